@@ -1,6 +1,7 @@
 //! Walking-pattern planning for biped11: walking parameters → footsteps, ZMP reference, CoM by preview control,
 //! swing-foot trajectories, joint trajectories, stability check (section VI.A of the paper).
 
+pub mod com;
 pub mod dynamics;
 pub mod plan;
 pub mod preview;

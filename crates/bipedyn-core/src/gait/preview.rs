@@ -73,6 +73,23 @@ pub struct PreviewController {
     pub gain_preview: Vec<Real>,
     /// Solution of the Riccati equation of the augmented system.
     pub riccati: Matrix4<Real>,
+    /// The preview gains' recursion, for [`PreviewController::preview_terms`].
+    recursion: PreviewRecursion,
+}
+
+/// `G_p(j) = wᵀ X(j − 1)` for `j ≥ 2` with `X(j) = A_cᵀ X(j − 1)` and `w = B̃ / (R + B̃ᵀPB̃)` (the gain design of
+/// the module docs, `X(j)` written `X_j` below): what [`PreviewController::preview_terms`] needs to sum the
+/// preview by a recursion instead of term by term.
+#[derive(Clone, Debug, PartialEq)]
+struct PreviewRecursion {
+    /// `A_cᵀ`.
+    ac_t: Matrix4<Real>,
+    /// `w`.
+    w: Vector4<Real>,
+    /// `X_1`, `X_{N−1}` and `Σ_{j=1}^{N−1} X_j` (zero for a horizon of one sample).
+    first: Vector4<Real>,
+    last: Vector4<Real>,
+    sum: Vector4<Real>,
 }
 
 /// The cart-table trajectory of one axis: CoM position, velocity, acceleration and the cart's ZMP, per sample.
@@ -188,8 +205,17 @@ impl PreviewController {
         let mut x = -(ac.transpose() * p * Vector4::new(1.0, 0.0, 0.0, 0.0));
         let mut gain_preview = Vec::with_capacity(n);
         gain_preview.push(-gain_integral);
+        let mut recursion = PreviewRecursion {
+            ac_t: ac.transpose(),
+            w: bt / s,
+            first: if n > 1 { x } else { Vector4::zeros() },
+            last: Vector4::zeros(),
+            sum: Vector4::zeros(),
+        };
         for _ in 1..n {
             gain_preview.push((bt.transpose() * x)[0] / s);
+            recursion.last = x;
+            recursion.sum += x;
             x = ac.transpose() * x;
         }
         Ok(Self {
@@ -203,11 +229,38 @@ impl PreviewController {
             gain_state,
             gain_preview,
             riccati: p,
+            recursion,
         })
     }
 
+    /// The preview term `Σ_{j=1}^{N} G_p(j) p_ref(k + j)` of the control law for every sample `k` of a ZMP
+    /// reference (held at its last value after its end), in O(1) per sample instead of O(N): with
+    /// `V_k = Σ_{j=1}^{N−1} X_j p_ref(k + 1 + j)` the term is `G_p(1) p_ref(k + 1) + wᵀ V_k` (see
+    /// [`PreviewRecursion`]), and shifting the window by one sample gives the backward recursion
+    /// `V_k = X_1 p_ref(k + 2) + A_cᵀ (V_{k+1} − X_{N−1} p_ref(k + 1 + N))` from `V_{n−1} = p_last Σ X_j`
+    /// (every sample past the end sees the last value). `A_c` is stable, so rounding errors do not grow: the
+    /// terms equal the direct sums to about 1e-15 relative (a unit test checks it).
+    pub fn preview_terms(&self, zmp_ref: &[Real]) -> Vec<Real> {
+        let n = zmp_ref.len();
+        let mut out = alloc::vec![0.0; n];
+        let Some(&last) = zmp_ref.last() else {
+            return out;
+        };
+        let np = self.gain_preview.len();
+        let z = |i: usize| if i < n { zmp_ref[i] } else { last };
+        let r = &self.recursion;
+        let mut v = r.sum * last;
+        for k in (0..n).rev() {
+            if k + 1 < n {
+                v = r.first * z(k + 2) + r.ac_t * (v - r.last * z(k + 1 + np));
+            }
+            out[k] = self.gain_preview[0] * z(k + 1) + r.w.dot(&v);
+        }
+        out
+    }
+
     /// Runs the controller along a ZMP reference (one axis, one value per sample, held constant after its end)
-    /// from the state `[c0, 0, 0]`.
+    /// from the state `[c0, 0, 0]`; the preview sums come from [`PreviewController::preview_terms`].
     pub fn track(&self, zmp_ref: &[Real], c0: Real) -> Result<CartTrajectory> {
         crate::error::check_finite("zmp_ref", zmp_ref)?;
         crate::error::check_finite("c0", &[c0])?;
@@ -218,14 +271,7 @@ impl PreviewController {
             com_acceleration: Vec::with_capacity(n),
             zmp: Vec::with_capacity(n),
         };
-        let last = zmp_ref.last().copied().unwrap_or(c0);
-        // Suffix sums of the preview gains: the part of the horizon past the end of the reference sees its last
-        // value, so its contribution is `last · Σ_{j ≥ m} G_p(j)`.
-        let np = self.gain_preview.len();
-        let mut tail = alloc::vec![0.0; np + 1];
-        for j in (0..np).rev() {
-            tail[j] = tail[j + 1] + self.gain_preview[j];
-        }
+        let preview = self.preview_terms(zmp_ref);
         let mut x = Vector3::new(c0, 0.0, 0.0);
         let mut sum_e = 0.0;
         for k in 0..n {
@@ -235,15 +281,7 @@ impl PreviewController {
             out.com_acceleration.push(x[2]);
             out.zmp.push(p);
             sum_e += p - zmp_ref[k];
-            let ahead = &zmp_ref[(k + 1).min(n)..];
-            let m = ahead.len().min(np);
-            let mut preview: Real = self.gain_preview[..m]
-                .iter()
-                .zip(&ahead[..m])
-                .map(|(g, z)| g * z)
-                .sum();
-            preview += last * tail[m];
-            let u = -self.gain_integral * sum_e - (self.gain_state * x)[0] - preview;
+            let u = -self.gain_integral * sum_e - (self.gain_state * x)[0] - preview[k];
             x = self.a * x + self.b * u;
         }
         Ok(out)
@@ -251,9 +289,8 @@ impl PreviewController {
 }
 
 impl PreviewController {
-    /// [`PreviewController::track`] of two axes sharing the controller (x and y of a walk), from rest at 0,
-    /// in one pass over the preview gains: bit for bit the two separate runs (each axis's sums are formed in
-    /// the same order), with half the gain loads and two independent dependency chains.
+    /// [`PreviewController::track`] of two axes sharing the controller (x and y of a walk), from rest at 0:
+    /// bit for bit the two separate runs.
     pub fn track_pair(&self, ref_x: &[Real], ref_y: &[Real]) -> Result<[CartTrajectory; 2]> {
         crate::error::check_finite("zmp_ref", ref_x)?;
         crate::error::check_finite("zmp_ref", ref_y)?;
@@ -273,15 +310,7 @@ impl PreviewController {
         };
         let mut out = [new_out(), new_out()];
         let refs = [ref_x, ref_y];
-        let last = [
-            ref_x.last().copied().unwrap_or(0.0),
-            ref_y.last().copied().unwrap_or(0.0),
-        ];
-        let np = self.gain_preview.len();
-        let mut tail = alloc::vec![0.0; np + 1];
-        for j in (0..np).rev() {
-            tail[j] = tail[j + 1] + self.gain_preview[j];
-        }
+        let preview = [self.preview_terms(ref_x), self.preview_terms(ref_y)];
         let mut x = [Vector3::zeros(); 2];
         let mut sum_e = [0.0; 2];
         for k in 0..n {
@@ -292,18 +321,7 @@ impl PreviewController {
                 out[a].com_acceleration.push(x[a][2]);
                 out[a].zmp.push(p);
                 sum_e[a] += p - refs[a][k];
-            }
-            let start = (k + 1).min(n);
-            let m = (n - start).min(np);
-            let (ax, ay) = (&ref_x[start..start + m], &ref_y[start..start + m]);
-            let (mut px, mut py): (Real, Real) = (0.0, 0.0);
-            for ((g, zx), zy) in self.gain_preview[..m].iter().zip(ax).zip(ay) {
-                px += g * zx;
-                py += g * zy;
-            }
-            let preview = [px + last[0] * tail[m], py + last[1] * tail[m]];
-            for a in 0..2 {
-                let u = -self.gain_integral * sum_e[a] - (self.gain_state * x[a])[0] - preview[a];
+                let u = -self.gain_integral * sum_e[a] - (self.gain_state * x[a])[0] - preview[a][k];
                 x[a] = self.a * x[a] + self.b * u;
             }
         }
@@ -364,6 +382,54 @@ mod tests {
         );
     }
 
+    /// The direct sum `Σ_{j=0}^{N−1} G_p(j+1) p̂_ref(k + 1 + j)` (the reference held after its end).
+    fn direct_preview(ctl: &PreviewController, zref: &[Real]) -> Vec<Real> {
+        let n = zref.len();
+        let last = zref[n - 1];
+        (0..n)
+            .map(|k| {
+                ctl.gain_preview
+                    .iter()
+                    .enumerate()
+                    .map(|(j, g)| g * zref.get(k + 1 + j).copied().unwrap_or(last))
+                    .sum()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn recursive_preview_terms_equal_the_direct_sums() {
+        // A walk-like reference (steps, ramps, a sine), shorter and longer than the horizon, two rates, and a
+        // horizon of one and of two samples.
+        for (dt, horizon) in [(0.005, 1.6), (0.01, 0.8), (0.005, 0.005), (0.005, 0.01)] {
+            let opts = PreviewOptions {
+                horizon,
+                ..PreviewOptions::default()
+            };
+            let ctl = PreviewController::new(dt, 0.7, 9.81, &opts).unwrap();
+            for n in [1, 2, 50, 1500] {
+                let zref: Vec<Real> = (0..n)
+                    .map(|k| {
+                        let t = k as Real * dt;
+                        0.1 * ((t / 0.9) as i64 % 2) as Real + 0.02 * crate::math::sin(7.0 * t) + 0.3 * t
+                    })
+                    .collect();
+                let fast = ctl.preview_terms(&zref);
+                let slow = direct_preview(&ctl, &zref);
+                let scale = ctl.gain_preview.iter().map(|g| g.abs()).sum::<Real>()
+                    * zref.iter().fold(0.0f64, |m, z| m.max(z.abs()));
+                for k in 0..n {
+                    assert!(
+                        (fast[k] - slow[k]).abs() <= 1e-13 * scale,
+                        "dt {dt} horizon {horizon} n {n} k {k}: {} vs {} (scale {scale:e})",
+                        fast[k],
+                        slow[k]
+                    );
+                }
+            }
+        }
+    }
+
     #[test]
     fn the_cart_zmp_tracks_a_step_reference() {
         let dt = 0.005;
@@ -411,6 +477,7 @@ mod tests {
         assert_eq!(py, ctl.track(&zy, 0.0).unwrap());
         assert!(ctl.track_pair(&zref, &zy[1..]).is_err());
         assert!(PreviewController::new(-1.0, 0.8, 9.81, &PreviewOptions::default()).is_err());
+        assert!(ctl.track(&[], 0.0).unwrap().com.is_empty());
         assert!(ctl.track(&[0.0, f64::NAN], 0.0).is_err());
     }
 }

@@ -8,10 +8,12 @@ use alloc::vec::Vec;
 
 use super::plan::{plan_task_space, TaskPlan, WalkParams};
 use super::spline::cubic_spline_derivatives;
+use super::com::TrigCom;
+use crate::algorithm::ik::leg::{FixedSoleOrientation, LegBranch};
 use crate::algorithm::ik::{LegIk, LegIkSolutions, LegSide, LegSolution};
 use crate::data::Data;
 use crate::error::{Error, Result};
-use crate::math::{Real, Vector3};
+use crate::math::{Matrix3, Real, Vector3};
 use crate::model::biped11::{Biped11Params, JOINT_NAMES};
 use crate::model::Model;
 use crate::spatial::SE3;
@@ -162,6 +164,125 @@ fn solve_legs(
     Ok(q)
 }
 
+/// The torso correction's quasi-Newton loop: from the torso position `p`, steps `p += jac⁻¹ e` on the
+/// floor-plane CoM error `e = target − com(p)` until `|e| <` [`COM_TOLERANCE`] (at most
+/// [`MAX_COM_ITERATIONS`] evaluations), keeping `jac` current by Broyden's update. `com_at(p)` gives the full
+/// model's CoM (world) with the torso at `p`, or `None` to abandon (then so does this). Returns the final
+/// torso position and CoM.
+fn broyden(
+    jac: &mut [[Real; 2]; 2],
+    target: [Real; 2],
+    mut p: Vector3,
+    mut com_at: impl FnMut(&Vector3) -> Result<Option<Vector3>>,
+) -> Result<Option<(Vector3, Vector3)>> {
+    let mut iterations = 0;
+    let mut last: Option<([Real; 2], [Real; 2])> = None;
+    loop {
+        let Some(com) = com_at(&p)? else {
+            return Ok(None);
+        };
+        let e = [target[0] - com.x, target[1] - com.y];
+        iterations += 1;
+        // Broyden's rank-one update from the last step: jac += (Δc − jac Δp) Δpᵀ / |Δp|², skipped for
+        // steps so small that Δc is mostly rounding.
+        if let Some((dp, e_before)) = last {
+            let dc = [e_before[0] - e[0], e_before[1] - e[1]];
+            let n2 = dp[0] * dp[0] + dp[1] * dp[1];
+            if n2 > 1e-18 {
+                for r in 0..2 {
+                    let res = dc[r] - (jac[r][0] * dp[0] + jac[r][1] * dp[1]);
+                    jac[r][0] += res * dp[0] / n2;
+                    jac[r][1] += res * dp[1] / n2;
+                }
+            }
+        }
+        if crate::math::sqrt(e[0] * e[0] + e[1] * e[1]) < COM_TOLERANCE
+            || iterations == MAX_COM_ITERATIONS
+        {
+            return Ok(Some((p, com)));
+        }
+        let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
+        let dp = [
+            (jac[1][1] * e[0] - jac[0][1] * e[1]) / det,
+            (jac[0][0] * e[1] - jac[1][0] * e[0]) / det,
+        ];
+        p.x += dp[0];
+        p.y += dp[1];
+        last = Some((dp, e));
+    }
+}
+
+/// The fast route of the torso correction, for flat soles and a torso of constant orientation: each
+/// iteration solves the two legs only up to the sines and cosines of their joint angles on the branches
+/// they followed at the last sample ([`LegIk::branch_at`]: no arc tangent) and takes the CoM from those
+/// ([`TrigCom`]: no trigonometry, no frame placements); the angles themselves are computed once, at the
+/// converged torso position ([`LegIk::branch_solution`]). The result is that of the reference route
+/// ([`solve_legs`] and [`center_of_mass`](crate::center_of_mass) at every iteration) to rounding, provided
+/// the reference would keep the same branches: the final solutions are checked exactly as [`solve_legs`]
+/// checks a followed branch (within limits, provably the nearest to the last sample), and an angle clamped
+/// onto a limit (whose sine and cosine then differ from those the CoM used) is refused too; on any refusal
+/// or error the caller redoes the sample by the reference route.
+struct FastRoute {
+    fixed: [FixedSoleOrientation; 2],
+    com: TrigCom,
+    lower: Option<[Real; NQ]>,
+    upper: Option<[Real; NQ]>,
+}
+
+impl FastRoute {
+    /// One sample's correction from `p0` on the followed `branches`, or `None` (see the type docs).
+    #[allow(clippy::too_many_arguments)]
+    fn correct(
+        &mut self,
+        legs: &[LegIk; 2],
+        rot: &Matrix3,
+        soles: &[&SE3; 2],
+        q_prev: &[Real; NQ],
+        branches: [usize; 2],
+        jac: &mut [[Real; 2]; 2],
+        target: [Real; 2],
+        p0: Vector3,
+    ) -> Option<(Vector3, [Real; NQ], Vector3)> {
+        let (lower, upper) = (self.lower?, self.upper?);
+        let rot_t = rot.transpose();
+        let mut solved: Option<[LegBranch; 2]> = None;
+        let mut sin = [0.0; NQ];
+        let mut cos = [1.0; NQ];
+        let (fixed, trig_com) = (&self.fixed, &mut self.com);
+        let (p, com) = broyden(jac, target, p0, |p| {
+            let mut pair = [None; 2];
+            for k in 0..2 {
+                // The sole position in the torso frame: Rᵀ (s − p).
+                let pos = rot_t * (soles[k].translation - p);
+                let Ok(b) = legs[k].branch_at(&fixed[k], &pos, branches[k]) else {
+                    return Ok(None);
+                };
+                sin[1 + 5 * k..6 + 5 * k].copy_from_slice(&b.sin);
+                cos[1 + 5 * k..6 + 5 * k].copy_from_slice(&b.cos);
+                pair[k] = Some(b);
+            }
+            solved = pair[0].zip(pair[1]).map(|(l, r)| [l, r]);
+            let c = trig_com.com(&sin, &cos)?;
+            Ok(Some(SE3::new(*rot, *p).act_point(&c)))
+        })
+        .ok()??;
+        let solved = solved?;
+        let mut q = [0.0; NQ];
+        for k in 0..2 {
+            let s = legs[k].branch_solution(&fixed[k], &solved[k]).ok()?;
+            let first = 1 + 5 * k;
+            let prev: [Real; 5] = core::array::from_fn(|i| q_prev[first + i]);
+            let d: Real = s.q.iter().zip(&prev).map(|(a, b)| (a - b) * (a - b)).sum();
+            let on_limit = (0..5).any(|i| s.q[i] == lower[first + i] || s.q[i] == upper[first + i]);
+            if !s.within_limits || on_limit || d >= 0.5 * other_branches_bound(&s, &prev) {
+                return None;
+            }
+            q[first..first + 5].copy_from_slice(&s.q);
+        }
+        Some((p, q, com))
+    }
+}
+
 /// Plans a walk of biped11 with parameters `biped` (see [`plan_task_space`] for the task-space part and the
 /// module docs for the rest). The torso keeps the pelvis height and the torso pitch of `params`; its horizontal
 /// position is corrected at each sample (quasi-Newton iterations with a Broyden-updated 2×2 Jacobian, at most 20, to [`COM_TOLERANCE`]) so that the full model's
@@ -233,6 +354,28 @@ pub fn plan_walk(biped: &Biped11Params, params: &WalkParams) -> Result<WalkPlan>
         }
     }
     let mut branches = [usize::MAX; 2];
+    // The fast route of the torso correction (see `correct_fast`): flat soles (the task plan's) and a torso
+    // of constant orientation give every leg target the same orientation; only the positions change.
+    let flat_soles = task
+        .left_sole
+        .iter()
+        .chain(&task.right_sole)
+        .all(|s| s.rotation == Matrix3::identity());
+    let fast = if pitched || !flat_soles {
+        None
+    } else {
+        let tr = rot.transpose();
+        Some(FastRoute {
+            fixed: [
+                legs[0].fix_sole_orientation(0.0, &tr)?,
+                legs[1].fix_sole_orientation(0.0, &tr)?,
+            ],
+            com: TrigCom::new(&model)?,
+            lower: model.lower_limits().try_into().ok(),
+            upper: model.upper_limits().try_into().ok(),
+        })
+    };
+    let mut fast = fast;
     for i in 0..n {
         let target = task.com[i];
         // Warm start: the CoM-to-torso offset extrapolated by the quartic through the last five samples (the
@@ -245,53 +388,43 @@ pub fn plan_walk(biped: &Biped11Params, params: &WalkParams) -> Result<WalkPlan>
                 .map(|(c, o)| c * o[k])
                 .sum::<Real>()
         });
-        let mut p = Vector3::new(target[0] - guess[0], target[1] - guess[1], h);
-        let mut q;
-        let mut com;
-        let mut iterations = 0;
-        let mut last: Option<([Real; 2], [Real; 2])> = None;
-        loop {
-            let t = SE3::new(rot, p);
-            q = solve_legs(
-                &legs,
-                &t,
-                &task.left_sole[i],
-                &task.right_sole[i],
-                &q_prev,
-                pitched,
-                task.time[i],
-                &mut branches,
-            )?;
-            com = t.act_point(&crate::center_of_mass(&model, &mut data, &q)?);
-            let e = [target[0] - com.x, target[1] - com.y];
-            iterations += 1;
-            // Broyden's rank-one update from the last step: jac += (Δc − jac Δp) Δpᵀ / |Δp|², skipped for
-            // steps so small that Δc is mostly rounding.
-            if let Some((dp, e_before)) = last {
-                let dc = [e_before[0] - e[0], e_before[1] - e[1]];
-                let n2 = dp[0] * dp[0] + dp[1] * dp[1];
-                if n2 > 1e-18 {
-                    for r in 0..2 {
-                        let res = dc[r] - (jac[r][0] * dp[0] + jac[r][1] * dp[1]);
-                        jac[r][0] += res * dp[0] / n2;
-                        jac[r][1] += res * dp[1] / n2;
-                    }
-                }
+        let p0 = Vector3::new(target[0] - guess[0], target[1] - guess[1], h);
+        let target = [target[0], target[1]];
+        let soles = [&task.left_sole[i], &task.right_sole[i]];
+        let jac_before = jac;
+        let fast_result = match &mut fast {
+            Some(route) if branches[0] < 4 && branches[1] < 4 => {
+                route.correct(&legs, &rot, &soles, &q_prev, branches, &mut jac, target, p0)
             }
-            if crate::math::sqrt(e[0] * e[0] + e[1] * e[1]) < COM_TOLERANCE
-                || iterations == MAX_COM_ITERATIONS
-            {
-                break;
+            _ => None,
+        };
+        let (p, q, com) = match fast_result {
+            Some(r) => r,
+            None => {
+                // The reference route, from the same state.
+                jac = jac_before;
+                let mut q = q_prev;
+                let (p, com) = broyden(&mut jac, target, p0, |p| {
+                    let t = SE3::new(rot, *p);
+                    q = solve_legs(
+                        &legs,
+                        &t,
+                        soles[0],
+                        soles[1],
+                        &q_prev,
+                        pitched,
+                        task.time[i],
+                        &mut branches,
+                    )?;
+                    Ok(Some(t.act_point(&crate::center_of_mass(&model, &mut data, &q)?)))
+                })?
+                .ok_or(Error::NotConverged {
+                    iterations: 0,
+                    residual: Real::NAN,
+                })?;
+                (p, q, com)
             }
-            let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
-            let dp = [
-                (jac[1][1] * e[0] - jac[0][1] * e[1]) / det,
-                (jac[0][0] * e[1] - jac[1][0] * e[0]) / det,
-            ];
-            p.x += dp[0];
-            p.y += dp[1];
-            last = Some((dp, e));
-        }
+        };
         let t = SE3::new(rot, p);
         let (ex, ey) = (target[0] - com.x, target[1] - com.y);
         worst_track = worst_track.max(crate::math::sqrt(ex * ex + ey * ey));

@@ -622,20 +622,20 @@ impl LegIk {
         Some([g2, g2.plus_pi()])
     }
 
-    /// The two hip roll angles (geometric) for a full pose. The position gives `(d_y, −d_z) ∝ (sin g2, cos g2)`
+    /// The hip roll angle (geometric) for a full pose. The position gives `(d_y, −d_z) ∝ (sin g2, cos g2)`
     /// with an error ~ε|d|/ρ (ρ the ankle's distance from the hip roll axis), the orientation
     /// `M = Rx(g2) Ry(σ) Rx(g6)` gives `(M₁₀, −M₂₀) = sin σ (sin g2, cos g2)` with an error ~ε/|sin σ|. When the
     /// two agree (a consistent target) their sum is used, accurate to ~ε/(ρ/|d| + |sin σ|) everywhere; when they
     /// disagree the position alone is used, so that the position is met exactly and the orientation error
-    /// reports the inconsistency.
-    fn hip_roll_full(&self, t: &LegTarget) -> Result<[Angle; 2]> {
-        let dn = t.d.norm();
+    /// reports the inconsistency. Returns the first branch `g2` (the second is `g2 + π`).
+    fn hip_roll_full(&self, d: &Vector3, m: &Matrix3) -> Result<Base> {
+        let dn = d.norm();
         let (py, pz) = if dn > 0.0 {
-            (t.d.y / dn, -t.d.z / dn)
+            (d.y / dn, -d.z / dn)
         } else {
             (0.0, 0.0)
         };
-        let (oy, oz) = (t.m[(1, 0)], -t.m[(2, 0)]);
+        let (oy, oz) = (m[(1, 0)], -m[(2, 0)]);
         let np = sqrt(py * py + pz * pz);
         let no = sqrt(oy * oy + oz * oz);
         let (vy, vz) = if np < 1e-6 {
@@ -656,14 +656,13 @@ impl LegIk {
             let sign = if py * oy + pz * oz >= 0.0 { 1.0 } else { -1.0 };
             (py + sign * oy, pz + sign * oz)
         };
-        let g2 = Angle::from_sc(vy, vz);
-        Ok([g2, g2.plus_pi()])
+        Ok(Base::from_sc(vy, vz))
     }
 
     /// The planar two-link problem for the ankle vector in the sagittal plane (`w = Rx(−g2) d`): the direction
     /// β of `u = −w`, the angle γ between `u` and the thigh, and the knee angle `g4 ≥ 0`, so that the knee
     /// branches are `(g3, g4) = (β − γ, g4)` and `(β + γ, −g4)`.
-    fn pitch_geometry(&self, w: &Vector3) -> Result<(Angle, Angle, Angle)> {
+    fn pitch_geometry(&self, w: &Vector3) -> Result<[Base; 3]> {
         let (l4, l5) = (self.thigh, self.shank);
         let (ux, uz) = (-w.x, -w.z);
         let r2 = ux * ux + uz * uz;
@@ -699,20 +698,19 @@ impl LegIk {
             c4 = -1.0;
         }
         let s4 = sqrt((1.0 - c4) * (1.0 + c4));
-        let g4 = Angle {
-            a: atan2(s4, c4),
-            s: s4,
-            c: c4,
+        let g4 = Base {
+            raw: [s4, c4],
+            trig: Trig { s: s4, c: c4 },
         };
         // u = (l4 + l5 cos g4) e(g3) + l5 sin g4 e(g3 + π/2) with e(a) = (sin a, cos a) in (x, z).
-        let beta = Angle::from_sc(ux, uz);
-        let gamma = Angle::from_sc(l5 * s4, l4 + l5 * c4);
-        Ok((beta, gamma, g4))
+        let beta = Base::from_sc(ux, uz);
+        let gamma = Base::from_sc(l5 * s4, l4 + l5 * c4);
+        Ok([beta, gamma, g4])
     }
 
     /// Both knee branches `[g3, g4]` from [`LegIk::pitch_geometry`], the one with θ_knee = s4 g4 ≥ 0 first.
     #[inline]
-    fn knee_branches(&self, beta: Angle, gamma: Angle, g4: Angle) -> [[Angle; 2]; 2] {
+    fn knee_branches<A: AngleOps>(&self, beta: A, gamma: A, g4: A) -> [[A; 2]; 2] {
         let plus = [beta.sub(gamma), g4];
         let minus = [beta.add(gamma), g4.neg()];
         if self.signs[2] > 0.0 {
@@ -778,48 +776,12 @@ impl LegIk {
         Self::check_waist(waist)?;
         Self::check_target(&target.translation, &target.rotation)?;
         let t = self.leg_target(waist, &target.translation, &target.rotation);
-        let [g2, g2b] = self.hip_roll_full(&t)?;
-        let r2t = g2.rx().transpose();
-        let w = r2t * t.d;
-        let rp = r2t * t.m;
-        // Ry(σ) Rx(g6): row 1 = (0, cos g6, −sin g6), column 0 = (cos σ, 0, −sin σ).
-        let g6 = Angle::from_sc(-rp[(1, 2)], rp[(1, 1)]);
-        let sigma = Angle::from_sc(-rp[(2, 0)], rp[(0, 0)]);
-        let (beta, gamma, g4) = self.pitch_geometry(&w)?;
-        // The second hip roll branch g2 + π: Rx(−π) negates rows 1 and 2 of w and of the rotation, so
-        // β → π − β, g6 → g6 + π and σ → −σ (Rx(π) Ry(σ) Rx(g6) = Ry(−σ) Rx(g6 + π)).
-        let branches = [
-            (g2, beta, g6, sigma),
-            (g2b, beta.pi_minus(), g6.plus_pi(), sigma.neg()),
-        ];
+        let angles = self.full_pose_bases(&t.d, &t.m)?.angles();
         let mut out = LegIkSolutions::EMPTY;
-        for (g2, beta, g6, sigma) in branches {
-            for [g3, g4] in self.knee_branches(beta, gamma, g4) {
-                let g5 = sigma.sub(g3).sub(g4);
-                out.push(self.finish([g2, g3, g4, g5, g6], &t, true));
-            }
+        for branch in 0..4 {
+            out.push(self.finish(self.branch_of(angles, branch), &t, true));
         }
-        let s0 = out.solutions[0];
-        if s0.orientation_error.is_nan() || s0.orientation_error > self.orientation_tolerance {
-            return Err(Error::Unreachable {
-                reason: format!(
-                    "{} leg: the target sole orientation is {:.3e} rad from the nearest the leg reaches at \
-                     that position (the foot yaw about the sole normal is fixed by the other five \
-                     constraints; use solve_normal to leave it free)",
-                    self.side.name(),
-                    s0.orientation_error
-                ),
-            });
-        }
-        if s0.position_error.is_nan() || s0.position_error > self.position_tolerance {
-            return Err(Error::Unreachable {
-                reason: format!(
-                    "{} leg: the sole position is reached only to {:.3e} m",
-                    self.side.name(),
-                    s0.position_error
-                ),
-            });
-        }
+        self.check_pose_errors(&out.solutions[0])?;
         Ok(out)
     }
 
@@ -828,36 +790,58 @@ impl LegIk {
     /// follow one branch along a trajectory (a quarter of the work). Errors as [`LegIk::solve`], judged on
     /// this solution's pose errors, and [`Error::IndexOutOfRange`] for `branch > 3`.
     pub fn solve_branch(&self, waist: Real, target: &SE3, branch: usize) -> Result<LegSolution> {
-        if branch > 3 {
-            return Err(Error::IndexOutOfRange {
-                kind: "leg IK branch",
-                index: branch,
-                len: 4,
-            });
-        }
+        check_branch(branch)?;
         Self::check_waist(waist)?;
         Self::check_target(&target.translation, &target.rotation)?;
         let t = self.leg_target(waist, &target.translation, &target.rotation);
-        let [g2a, g2b] = self.hip_roll_full(&t)?;
-        let r2t = g2a.rx().transpose();
-        let w = r2t * t.d;
-        let rp = r2t * t.m;
-        let g6 = Angle::from_sc(-rp[(1, 2)], rp[(1, 1)]);
-        let sigma = Angle::from_sc(-rp[(2, 0)], rp[(0, 0)]);
-        let (beta, gamma, g4) = self.pitch_geometry(&w)?;
+        let angles = self.full_pose_bases(&t.d, &t.m)?.angles();
+        let s = self.finish(self.branch_of(angles, branch), &t, true);
+        self.check_pose_errors(&s)?;
+        Ok(s)
+    }
+
+    /// The angles of [`LegIk::solve`] before any arc tangent: the hip roll `g2` from the target, then
+    /// `Rx(−g2) R_sole R0ᵀ = Ry(σ) Rx(g6)` gives `g6` and `σ` (row 1 of `Ry(σ) Rx(g6)` is `(0, cos g6,
+    /// −sin g6)`, column 0 is `(cos σ, 0, −sin σ)`), and the planar problem in `w = Rx(−g2) d` gives β, γ
+    /// and the knee.
+    fn full_pose_bases(&self, d: &Vector3, m: &Matrix3) -> Result<Bases> {
+        let g2 = self.hip_roll_full(d, m)?;
+        let (s2, c2) = (g2.trig.s, g2.trig.c);
+        // Rx(−g2) = [[1, 0, 0], [0, c, s], [0, −s, c]] applied to d and to the needed entries of m.
+        let w = Vector3::new(d.x, c2 * d.y + s2 * d.z, -s2 * d.y + c2 * d.z);
+        let (rp11, rp12) = (c2 * m[(1, 1)] + s2 * m[(2, 1)], c2 * m[(1, 2)] + s2 * m[(2, 2)]);
+        let (rp00, rp20) = (m[(0, 0)], -s2 * m[(1, 0)] + c2 * m[(2, 0)]);
+        let g6 = Base::from_sc(-rp12, rp11);
+        let sigma = Base::from_sc(-rp20, rp00);
+        let [beta, gamma, g4] = self.pitch_geometry(&w)?;
+        Ok(Bases([g2, g6, sigma, beta, gamma, g4]))
+    }
+
+    /// The five geometric angles of branch `branch` (0–3) from the base angles `[g2, g6, σ, β, γ, g4]`. The
+    /// second hip roll branch g2 + π: Rx(−π) negates rows 1 and 2 of w and of the rotation, so β → π − β,
+    /// g6 → g6 + π and σ → −σ (Rx(π) Ry(σ) Rx(g6) = Ry(−σ) Rx(g6 + π)). Generic so that the sines and
+    /// cosines ([`Trig`]) and the angles ([`Angle`]) go through the same operations, bit for bit.
+    #[inline]
+    fn branch_of<A: AngleOps>(&self, base: [A; 6], branch: usize) -> [A; 5] {
+        let [g2, g6, sigma, beta, gamma, g4] = base;
         let (g2, beta, g6, sigma) = if branch < 2 {
-            (g2a, beta, g6, sigma)
+            (g2, beta, g6, sigma)
         } else {
-            (g2b, beta.pi_minus(), g6.plus_pi(), sigma.neg())
+            (g2.plus_pi(), beta.pi_minus(), g6.plus_pi(), sigma.neg())
         };
         let [g3, g4] = self.knee_branches(beta, gamma, g4)[branch % 2];
         let g5 = sigma.sub(g3).sub(g4);
-        let s = self.finish([g2, g3, g4, g5, g6], &t, true);
+        [g2, g3, g4, g5, g6]
+    }
+
+    /// The pose-error checks of [`LegIk::solve`] on one solution.
+    fn check_pose_errors(&self, s: &LegSolution) -> Result<()> {
         if s.orientation_error.is_nan() || s.orientation_error > self.orientation_tolerance {
             return Err(Error::Unreachable {
                 reason: format!(
                     "{} leg: the target sole orientation is {:.3e} rad from the nearest the leg reaches at \
-                     that position (use solve_normal to leave the foot yaw free)",
+                     that position (the foot yaw about the sole normal is fixed by the other five \
+                     constraints; use solve_normal to leave it free)",
                     self.side.name(),
                     s.orientation_error
                 ),
@@ -872,6 +856,82 @@ impl LegIk {
                 ),
             });
         }
+        Ok(())
+    }
+
+    /// Prepares [`LegIk::branch_at`] for sole poses that share the orientation `rotation` (torso frame) at
+    /// waist angle `waist` — a walk on flat ground with a torso of constant orientation: the parts of the
+    /// leg target that depend only on them are computed once. Errors as [`LegIk::solve`] for a bad waist
+    /// angle or rotation.
+    pub fn fix_sole_orientation(
+        &self,
+        waist: Real,
+        rotation: &Matrix3,
+    ) -> Result<FixedSoleOrientation> {
+        Self::check_waist(waist)?;
+        Self::check_target(&Vector3::zeros(), rotation)?;
+        let rwt = self.waist_rotation(waist).transpose();
+        let bt = self.basis.transpose();
+        let normal: Vector3 = rotation.column(2).into_owned();
+        let to_leg = bt * rwt;
+        // As in `leg_target`: d = Bᵀ (R_wᵀ (p + h n − w) + w − H), sole = Bᵀ (R_wᵀ (p − w) + w − H).
+        let back = self.waist_point - self.hip;
+        Ok(FixedSoleOrientation {
+            waist,
+            rotation: *rotation,
+            to_leg,
+            ankle_offset: bt * (rwt * (normal * self.ankle_height - self.waist_point) + back),
+            sole_offset: bt * (rwt * -self.waist_point + back),
+            m: bt * rwt * rotation * self.r0t_basis,
+            n: bt * (rwt * normal),
+        })
+    }
+
+    /// Branch `branch` (0–3, as [`LegIk::solve_branch`]) for the sole at `position` (torso frame) with the
+    /// orientation of `fixed`, up to the sines and cosines of the five joint angles: no arc tangent is
+    /// evaluated, for callers that need only the leg's kinematics at intermediate iterations (the torso
+    /// correction of a walk). [`LegIk::branch_solution`] finishes it into the [`LegSolution`].
+    ///
+    /// Errors: as [`LegIk::solve_branch`] for the reach, a non-finite position or a branch > 3; the pose
+    /// errors are checked by [`LegIk::branch_solution`].
+    pub fn branch_at(
+        &self,
+        fixed: &FixedSoleOrientation,
+        position: &Vector3,
+        branch: usize,
+    ) -> Result<LegBranch> {
+        check_branch(branch)?;
+        check_finite("position", position.as_slice())?;
+        let p = fixed.to_leg * position;
+        let d = p + fixed.ankle_offset;
+        let bases = self.full_pose_bases(&d, &fixed.m)?;
+        let g = self.branch_of(bases.0.map(|b| b.trig), branch);
+        Ok(LegBranch {
+            branch,
+            bases,
+            d,
+            sole: p + fixed.sole_offset,
+            sin: core::array::from_fn(|k| self.signs[k] * g[k].s),
+            cos: core::array::from_fn(|k| g[k].c),
+        })
+    }
+
+    /// The [`LegSolution`] of a [`LegIk::branch_at`] result: the angles (six arc tangents), the limit check and
+    /// the pose errors, as [`LegIk::solve_branch`] for the same target (equal to rounding; the target is
+    /// brought into the leg frame by the precomputed products of `fixed`). Errors as [`LegIk::solve_branch`].
+    pub fn branch_solution(
+        &self,
+        fixed: &FixedSoleOrientation,
+        branch: &LegBranch,
+    ) -> Result<LegSolution> {
+        let t = LegTarget {
+            d: branch.d,
+            m: fixed.m,
+            n: fixed.n,
+            sole: branch.sole,
+        };
+        let s = self.finish(self.branch_of(branch.bases.angles(), branch.branch), &t, true);
+        self.check_pose_errors(&s)?;
         Ok(s)
     }
 
@@ -922,7 +982,7 @@ impl LegIk {
                 ),
             });
         }
-        let (beta, gamma, g4) = self.pitch_geometry(&w)?;
+        let [beta, gamma, g4] = self.pitch_geometry(&w)?.map(|b| b.angle());
         // |g6| ≤ 90° (cos g6 ≥ 0) first, then the foot turned over (π − g6, σ + π). The second hip roll
         // branch negates n_y and n_z: g6 → −g6, σ → π − σ, β → π − β.
         let g6 = Angle::from_sc(-n.y, c6);
@@ -1020,6 +1080,190 @@ impl Angle {
     #[inline]
     fn rx(&self) -> Matrix3 {
         Matrix3::new(1.0, 0.0, 0.0, 0.0, self.c, -self.s, 0.0, self.s, self.c)
+    }
+}
+
+/// The operations on angles that build the branches of a solution from the base angles (see
+/// [`LegIk::branch_of`]).
+trait AngleOps: Copy {
+    fn add(self, o: Self) -> Self;
+    fn sub(self, o: Self) -> Self;
+    fn neg(self) -> Self;
+    fn pi_minus(self) -> Self;
+    fn plus_pi(self) -> Self;
+}
+
+impl AngleOps for Angle {
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        Angle::add(self, o)
+    }
+    #[inline]
+    fn sub(self, o: Self) -> Self {
+        Angle::sub(self, o)
+    }
+    #[inline]
+    fn neg(self) -> Self {
+        Angle::neg(self)
+    }
+    #[inline]
+    fn pi_minus(self) -> Self {
+        Angle::pi_minus(self)
+    }
+    #[inline]
+    fn plus_pi(self) -> Self {
+        Angle::plus_pi(self)
+    }
+}
+
+/// An angle known only by its sine and cosine: [`Angle`] without the arc tangent, through the same
+/// formulas (so the sines and cosines of the two agree bit for bit).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Trig {
+    s: Real,
+    c: Real,
+}
+
+impl AngleOps for Trig {
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        Trig {
+            s: self.s * o.c + self.c * o.s,
+            c: self.c * o.c - self.s * o.s,
+        }
+    }
+    #[inline]
+    fn sub(self, o: Self) -> Self {
+        Trig {
+            s: self.s * o.c - self.c * o.s,
+            c: self.c * o.c + self.s * o.s,
+        }
+    }
+    #[inline]
+    fn neg(self) -> Self {
+        Trig {
+            s: -self.s,
+            c: self.c,
+        }
+    }
+    #[inline]
+    fn pi_minus(self) -> Self {
+        Trig {
+            s: self.s,
+            c: -self.c,
+        }
+    }
+    #[inline]
+    fn plus_pi(self) -> Self {
+        Trig {
+            s: -self.s,
+            c: -self.c,
+        }
+    }
+}
+
+/// A base angle of a solution as the direction it was read from: `raw = (y, x)` (any length; the arc tangent
+/// `atan2(y, x)` is deferred) and its normalised sine and cosine.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Base {
+    raw: [Real; 2],
+    trig: Trig,
+}
+
+impl Base {
+    /// The direction `(c, s)`; the zero vector gives the angle 0, as [`Angle::from_sc`].
+    #[inline]
+    fn from_sc(s: Real, c: Real) -> Base {
+        let n = sqrt(s * s + c * c);
+        if n > 0.0 {
+            Base {
+                raw: [s, c],
+                trig: Trig { s: s / n, c: c / n },
+            }
+        } else {
+            Base {
+                raw: [0.0, 1.0],
+                trig: Trig { s: 0.0, c: 1.0 },
+            }
+        }
+    }
+    /// The [`Angle`]: equal to `Angle::from_sc(raw)` bit for bit.
+    #[inline]
+    fn angle(self) -> Angle {
+        Angle {
+            a: atan2(self.raw[0], self.raw[1]),
+            s: self.trig.s,
+            c: self.trig.c,
+        }
+    }
+}
+
+/// The six base angles `[g2, g6, σ, β, γ, g4]` of a full-pose solve (see [`LegIk::full_pose_bases`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Bases([Base; 6]);
+
+impl Bases {
+    #[inline]
+    fn angles(&self) -> [Angle; 6] {
+        self.0.map(Base::angle)
+    }
+}
+
+fn check_branch(branch: usize) -> Result<()> {
+    if branch > 3 {
+        return Err(Error::IndexOutOfRange {
+            kind: "leg IK branch",
+            index: branch,
+            len: 4,
+        });
+    }
+    Ok(())
+}
+
+/// A sole orientation and waist angle shared by many leg targets, prepared by
+/// [`LegIk::fix_sole_orientation`] for [`LegIk::branch_at`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct FixedSoleOrientation {
+    waist: Real,
+    rotation: Matrix3,
+    /// `Bᵀ R_wᵀ`: torso-frame vectors into leg-frame coordinates.
+    to_leg: Matrix3,
+    /// Ankle centre and sole origin relative to the hip (leg frame) for the sole origin at the torso origin.
+    ankle_offset: Vector3,
+    sole_offset: Vector3,
+    /// `Bᵀ R_wᵀ R R0ᵀ B` and the sole normal, leg frame.
+    m: Matrix3,
+    n: Vector3,
+}
+
+impl FixedSoleOrientation {
+    /// The waist angle (rad).
+    pub fn waist(&self) -> Real {
+        self.waist
+    }
+    /// The sole orientation in the torso frame.
+    pub fn rotation(&self) -> &Matrix3 {
+        &self.rotation
+    }
+}
+
+/// One branch of the leg IK up to the sines and cosines of its joint angles ([`LegIk::branch_at`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LegBranch {
+    branch: usize,
+    bases: Bases,
+    d: Vector3,
+    sole: Vector3,
+    /// Sines of the five joint angles, chain order (hip roll … ankle roll), before any limit clamping.
+    pub sin: [Real; 5],
+    /// Their cosines.
+    pub cos: [Real; 5],
+}
+
+impl LegBranch {
+    /// The branch index (0–3).
+    pub fn branch(&self) -> usize {
+        self.branch
     }
 }
 

@@ -24,10 +24,47 @@ struct TrigJoint {
     /// The joint axis (joint frame), `None` for the z axis (the D-H joints of biped11: `R h` is then four
     /// multiplications).
     axis: Option<Vector3>,
-    /// Placement rotation times the rotation by the joint offset, row-major.
-    rotation: [[Real; 3]; 3],
+    /// Placement rotation times the rotation by the joint offset.
+    rotation: Rotation,
     /// Placement translation times the subtree mass.
     moment_of_translation: [Real; 3],
+}
+
+/// A constant rotation: a signed permutation (the D-H twists of ±90° of biped11: row `r` of `R x` is
+/// `sign_r x[index_r]`) or a general matrix (row-major).
+#[derive(Clone, Debug, PartialEq)]
+enum Rotation {
+    Permutation([(usize, Real); 3]),
+    Dense([[Real; 3]; 3]),
+}
+
+impl Rotation {
+    /// `r` as a signed permutation when it is one to 1e-15 (snapped), else as it is.
+    fn new(r: &crate::math::Matrix3) -> Self {
+        let mut perm = [(0, 0.0); 3];
+        for (row, p) in perm.iter_mut().enumerate() {
+            let mut found = None;
+            for col in 0..3 {
+                let x = r[(row, col)];
+                if (x.abs() - 1.0).abs() <= 1e-15 && found.is_none() {
+                    found = Some((col, x.signum()));
+                } else if x.abs() > 1e-15 {
+                    return Rotation::Dense(core::array::from_fn(|i| {
+                        core::array::from_fn(|j| r[(i, j)])
+                    }));
+                }
+            }
+            match found {
+                Some(f) => *p = f,
+                None => {
+                    return Rotation::Dense(core::array::from_fn(|i| {
+                        core::array::from_fn(|j| r[(i, j)])
+                    }))
+                }
+            }
+        }
+        Rotation::Permutation(perm)
+    }
 }
 
 /// Centre of mass from the sines and cosines of the joint angles (see the module docs).
@@ -77,7 +114,7 @@ impl TrigCom {
                 parent: j.parent,
                 idx_q: j.idx_q,
                 axis: (axis != Vector3::z()).then_some(axis),
-                rotation: core::array::from_fn(|r_| core::array::from_fn(|c| r[(r_, c)])),
+                rotation: Rotation::new(&r),
                 moment_of_translation: [t.x, t.y, t.z],
             });
         }
@@ -130,10 +167,22 @@ impl TrigCom {
                     (h * c + a.cross(&h) * s + a * (a.dot(&h) * (1.0 - c))).into()
                 }
             };
-            let (r, t) = (&j.rotation, &j.moment_of_translation);
+            let t = &j.moment_of_translation;
             let up = &mut self.moment[j.parent];
-            for (row, (u, tr)) in up.iter_mut().zip(t).enumerate() {
-                *u += r[row][0] * turned[0] + r[row][1] * turned[1] + r[row][2] * turned[2] + tr;
+            match &j.rotation {
+                Rotation::Permutation(p) => {
+                    for row in 0..3 {
+                        up[row] += p[row].1 * turned[p[row].0] + t[row];
+                    }
+                }
+                Rotation::Dense(r) => {
+                    for row in 0..3 {
+                        up[row] += r[row][0] * turned[0]
+                            + r[row][1] * turned[1]
+                            + r[row][2] * turned[2]
+                            + t[row];
+                    }
+                }
             }
         }
         let m = self.moment[0];

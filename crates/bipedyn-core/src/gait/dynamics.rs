@@ -24,7 +24,7 @@ use super::plan::{Support, WalkParams};
 use super::support::{signed_margin, Point2};
 use super::walk::{plan_walk, WalkPlan, NQ};
 use crate::algorithm::reroot::add_free_flyer;
-use crate::algorithm::rnea::rnea;
+use crate::algorithm::rnea::rnea_unchecked;
 use crate::algorithm::torque_profile::{summarize_profile, TorqueProfile};
 use crate::data::Data;
 use crate::error::{Error, Result};
@@ -84,20 +84,59 @@ pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynam
         wrench_residual: 0.0,
         profile: summarize_profile(&fixed, Vec::new(), Vec::new(), &[])?,
     };
+    // Every input of the RNEA comes from these series: checked once here (lengths and finiteness), the RNEA
+    // then runs unchecked.
+    for (what, len) in [
+        ("plan.qd", plan.qd.len()),
+        ("plan.qdd", plan.qdd.len()),
+        ("plan.torso", plan.torso.len()),
+        ("plan.torso_velocity", plan.torso_velocity.len()),
+        ("plan.torso_acceleration", plan.torso_acceleration.len()),
+        ("plan.task.time", plan.task.time.len()),
+        ("plan.task.support", plan.task.support.len()),
+        ("plan.task.support_polygon", plan.task.support_polygon.len()),
+        ("plan.task.left_sole", plan.task.left_sole.len()),
+        ("plan.task.right_sole", plan.task.right_sole.len()),
+    ] {
+        if len != n {
+            return Err(Error::SizeMismatch {
+                what,
+                expected: n,
+                got: len,
+            });
+        }
+    }
+    crate::error::check_finite("plan.q", plan.q.as_flattened())?;
+    crate::error::check_finite("plan.qd", plan.qd.as_flattened())?;
+    crate::error::check_finite("plan.qdd", plan.qdd.as_flattened())?;
+    crate::error::check_finite("plan.torso_velocity", plan.torso_velocity.as_flattened())?;
+    crate::error::check_finite(
+        "plan.torso_acceleration",
+        plan.torso_acceleration.as_flattened(),
+    )?;
+    for t in &plan.torso {
+        crate::error::check_finite("plan.torso", t.translation.as_slice())?;
+        crate::error::check_finite("plan.torso", t.rotation.as_slice())?;
+    }
     let mut q = alloc::vec![0.0; model.nq()];
     let mut v = alloc::vec![0.0; nv];
     let mut a = alloc::vec![0.0; nv];
-    let mut tau = crate::math::DVector::zeros(nv);
     let mut gen = alloc::vec![0.0; nv];
     let mut torques_flat = Vec::with_capacity(n * NQ);
     let mut speeds_flat = Vec::with_capacity(n * NQ);
+    // The quaternion of the torso orientation, recomputed only when the orientation changes.
+    let mut orientation: Option<crate::math::Matrix3> = None;
     for i in 0..n {
         let t = plan.torso[i];
         let r = t.rotation;
-        // The torso's orientation is a constant pitch: quaternion (0, sin(p/2), 0, cos(p/2)), zero angular rate.
-        let pitch = crate::math::atan2(r[(0, 2)], r[(0, 0)]);
+        if orientation != Some(r) {
+            // The torso's orientation is a constant pitch: quaternion (0, sin(p/2), 0, cos(p/2)), zero angular
+            // rate.
+            let pitch = crate::math::atan2(r[(0, 2)], r[(0, 0)]);
+            q[3..7].copy_from_slice(&[0.0, sin(0.5 * pitch), 0.0, cos(0.5 * pitch)]);
+            orientation = Some(r);
+        }
         q[0..3].copy_from_slice(t.translation.as_slice());
-        q[3..7].copy_from_slice(&[0.0, sin(0.5 * pitch), 0.0, cos(0.5 * pitch)]);
         q[7..].copy_from_slice(&plan.q[i]);
         let vb = r.transpose() * Vector3::from(plan.torso_velocity[i]);
         let ab = r.transpose() * Vector3::from(plan.torso_acceleration[i]);
@@ -107,7 +146,8 @@ pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynam
         a[0..3].copy_from_slice(ab.as_slice());
         a[3..6].fill(0.0);
         a[6..].copy_from_slice(&plan.qdd[i]);
-        tau.copy_from(rnea(&model, &mut data, &q, &v, &a)?);
+        rnea_unchecked(&model, &mut data, &q, &v, Some(&a));
+        let tau = &data.tau;
         let f_w = r * Vector3::new(tau[0], tau[1], tau[2]);
         let n_w = r * Vector3::new(tau[3], tau[4], tau[5]) + t.translation.cross(&f_w);
         let time = plan.task.time[i];
@@ -170,8 +210,13 @@ pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynam
         let wr = about(&w0r, &or);
         // τ = RNEA − Σ Jᵀ w; the free-flyer rows must balance (residual).
         gen.fill(0.0);
-        add_contact_torques(&model, &data, lj, &w0l, &mut gen);
-        add_contact_torques(&model, &data, rj, &w0r, &mut gen);
+        // A foot without load (single support) contributes exactly zero.
+        if alpha != 0.0 {
+            add_contact_torques(&model, &data, lj, &w0l, &mut gen);
+        }
+        if alpha != 1.0 {
+            add_contact_torques(&model, &data, rj, &w0r, &mut gen);
+        }
         for c in 0..6 {
             out.wrench_residual = out.wrench_residual.max((tau[c] - gen[c]).abs());
         }
@@ -253,6 +298,7 @@ pub fn plan(biped: &Biped11Params, params: &WalkParams) -> Result<Walk> {
 mod tests {
     use super::*;
     use crate::algorithm::jacobian::add_frame_wrench_torques;
+    use crate::algorithm::rnea::rnea;
     use crate::math::sqrt;
 
     #[test]

@@ -12,6 +12,19 @@ use crate::math::Real;
 /// instead, in [`torque_profile`](crate::algorithm::torque_profile)). Returns `(y', y'')`. Needs at least three
 /// samples; errors on a non-positive spacing or non-finite data.
 pub fn cubic_spline_derivatives(y: &[Real], h: Real) -> Result<(Vec<Real>, Vec<Real>)> {
+    let rows: Vec<[Real; 1]> = y.iter().map(|&v| [v]).collect();
+    let (d, m) = cubic_spline_derivatives_columns(&rows, h)?;
+    Ok((d.iter().map(|r| r[0]).collect(), m.iter().map(|r| r[0]).collect()))
+}
+
+/// [`cubic_spline_derivatives`] of `K` signals sampled together (`y[i][k]`: sample i of signal k), in one
+/// pass: the tridiagonal system is the same for every signal, so its elimination factors are formed once,
+/// and the `K` independent recurrences interleave. Each signal's result is that of
+/// [`cubic_spline_derivatives`] bit for bit (the same operations in the same order).
+pub fn cubic_spline_derivatives_columns<const K: usize>(
+    y: &[[Real; K]],
+    h: Real,
+) -> Result<(Vec<[Real; K]>, Vec<[Real; K]>)> {
     if !h.is_finite() || h <= 0.0 {
         return Err(Error::InvalidParameter {
             name: alloc::string::String::from("spline spacing h"),
@@ -19,7 +32,7 @@ pub fn cubic_spline_derivatives(y: &[Real], h: Real) -> Result<(Vec<Real>, Vec<R
             reason: "must be finite and > 0",
         });
     }
-    crate::error::check_finite("y", y)?;
+    crate::error::check_finite("y", y.as_flattened())?;
     let n = y.len();
     if n < 3 {
         return Err(Error::SizeMismatch {
@@ -29,35 +42,43 @@ pub fn cubic_spline_derivatives(y: &[Real], h: Real) -> Result<(Vec<Real>, Vec<R
         });
     }
     // Second derivatives M: M_0 = M_{n-1} = 0 and M_{i-1} + 4 M_i + M_{i+1} = 6 (y_{i+1} − 2 y_i + y_{i-1}) / h².
+    // Thomas algorithm on the tridiagonal system (diagonal 4, off-diagonals 1).
     let m_inner = n - 2;
     let mut c = vec![0.0; m_inner];
-    let mut d = vec![0.0; m_inner];
+    let mut d = vec![[0.0; K]; m_inner];
     for i in 0..m_inner {
-        let rhs = 6.0 * (y[i + 2] - 2.0 * y[i + 1] + y[i]) / (h * h);
-        // Thomas algorithm on the tridiagonal system (diagonal 4, off-diagonals 1).
-        if i == 0 {
-            c[i] = 1.0 / 4.0;
-            d[i] = rhs / 4.0;
-        } else {
-            let denom = 4.0 - c[i - 1];
-            c[i] = 1.0 / denom;
-            d[i] = (rhs - d[i - 1]) / denom;
+        let denom = if i == 0 { 4.0 } else { 4.0 - c[i - 1] };
+        c[i] = 1.0 / denom;
+        for k in 0..K {
+            let rhs = 6.0 * (y[i + 2][k] - 2.0 * y[i + 1][k] + y[i][k]) / (h * h);
+            d[i][k] = if i == 0 {
+                rhs / 4.0
+            } else {
+                (rhs - d[i - 1][k]) / denom
+            };
         }
     }
-    let mut m = vec![0.0; n];
+    let mut m = vec![[0.0; K]; n];
     for i in (0..m_inner).rev() {
-        m[i + 1] = d[i]
-            - if i + 1 < m_inner {
-                c[i] * m[i + 2]
-            } else {
-                0.0
-            };
+        for k in 0..K {
+            m[i + 1][k] = d[i][k]
+                - if i + 1 < m_inner {
+                    c[i] * m[i + 2][k]
+                } else {
+                    0.0
+                };
+        }
     }
-    let mut dy = vec![0.0; n];
+    let mut dy = vec![[0.0; K]; n];
     for i in 0..n - 1 {
-        dy[i] = (y[i + 1] - y[i]) / h - h * (2.0 * m[i] + m[i + 1]) / 6.0;
+        for k in 0..K {
+            dy[i][k] = (y[i + 1][k] - y[i][k]) / h - h * (2.0 * m[i][k] + m[i + 1][k]) / 6.0;
+        }
     }
-    dy[n - 1] = (y[n - 1] - y[n - 2]) / h + h * (m[n - 2] + 2.0 * m[n - 1]) / 6.0;
+    for k in 0..K {
+        dy[n - 1][k] =
+            (y[n - 1][k] - y[n - 2][k]) / h + h * (m[n - 2][k] + 2.0 * m[n - 1][k]) / 6.0;
+    }
     Ok((dy, m))
 }
 
@@ -89,6 +110,16 @@ mod tests {
         let (d, m) = cubic_spline_derivatives(&line, 0.1).unwrap();
         assert!(d.iter().all(|x| (x - 5.0).abs() < 1e-12) && m.iter().all(|x| x.abs() < 1e-9));
         assert!(cubic_spline_derivatives(&[1.0, 2.0], 0.1).is_err());
+        // Several signals at once: each exactly as alone.
+        let rows: Vec<[Real; 3]> = y.iter().zip(&line).map(|(a, b)| [*a, *b, a * b]).collect();
+        let (dd3, mm3) = cubic_spline_derivatives_columns(&rows, h).unwrap();
+        for k in 0..3 {
+            let col: Vec<Real> = rows.iter().map(|r| r[k]).collect();
+            let (d1, m1) = cubic_spline_derivatives(&col, h).unwrap();
+            assert!(dd3.iter().zip(&d1).all(|(a, b)| a[k].to_bits() == b.to_bits()));
+            assert!(mm3.iter().zip(&m1).all(|(a, b)| a[k].to_bits() == b.to_bits()));
+        }
+        assert!(cubic_spline_derivatives_columns(&[[0.0, f64::NAN]; 4], h).is_err());
         assert!(cubic_spline_derivatives(&[1.0, 2.0, 3.0], 0.0).is_err());
     }
 }

@@ -7,7 +7,7 @@ use alloc::string::String;
 use alloc::vec::Vec;
 
 use super::plan::{plan_task_space, TaskPlan, WalkParams};
-use super::spline::cubic_spline_derivatives;
+use super::spline::cubic_spline_derivatives_columns;
 use super::com::TrigCom;
 use crate::algorithm::ik::leg::{FixedSoleOrientation, LegBranch};
 use crate::algorithm::ik::{LegIk, LegIkSolutions, LegSide, LegSolution};
@@ -438,29 +438,9 @@ pub fn plan_walk(biped: &Biped11Params, params: &WalkParams) -> Result<WalkPlan>
 
     // Velocities and accelerations from C² cubic splines, per joint and per torso coordinate.
     let dt = task.dt;
-    let mut qd = alloc::vec![[0.0; NQ]; n];
-    let mut qdd = alloc::vec![[0.0; NQ]; n];
-    let mut col = Vec::with_capacity(n);
-    for j in 0..NQ {
-        col.clear();
-        col.extend(qs.iter().map(|q| q[j]));
-        let (d, dd) = cubic_spline_derivatives(&col, dt)?;
-        for i in 0..n {
-            qd[i][j] = d[i];
-            qdd[i][j] = dd[i];
-        }
-    }
-    let mut tv = alloc::vec![[0.0; 3]; n];
-    let mut ta = alloc::vec![[0.0; 3]; n];
-    for k in 0..3 {
-        col.clear();
-        col.extend(torso.iter().map(|t| t.translation[k]));
-        let (d, dd) = cubic_spline_derivatives(&col, dt)?;
-        for i in 0..n {
-            tv[i][k] = d[i];
-            ta[i][k] = dd[i];
-        }
-    }
+    let (qd, qdd) = cubic_spline_derivatives_columns(&qs, dt)?;
+    let position: Vec<[Real; 3]> = torso.iter().map(|t| t.translation.into()).collect();
+    let (tv, ta) = cubic_spline_derivatives_columns(&position, dt)?;
     let limit_violations = limit_violations(&model, &task.time, &qs);
     Ok(WalkPlan {
         task,

@@ -28,6 +28,9 @@ struct TrigJoint {
     rotation: Rotation,
     /// Placement translation times the subtree mass.
     moment_of_translation: [Real; 3],
+    /// True if a child of this joint is not the next joint in index order (a branching: the moments of such
+    /// children are accumulated in [`TrigCom::moment`]).
+    receives: bool,
 }
 
 /// A constant rotation: a signed permutation (the D-H twists of ±90° of biped11: row `r` of `R x` is
@@ -76,8 +79,11 @@ pub struct TrigCom {
     body_moment: Vec<[Real; 3]>,
     total_mass: Real,
     nq: usize,
-    /// Subtree mass moments, index = joint index (workspace).
+    /// Moments handed to branching joints by their children (workspace), index = joint index.
     moment: Vec<[Real; 3]>,
+    /// The branching joints (see [`TrigJoint::receives`]), and whether the root is one.
+    receivers: Vec<usize>,
+    root_receives: bool,
 }
 
 impl TrigCom {
@@ -116,7 +122,20 @@ impl TrigCom {
                 axis: (axis != Vector3::z()).then_some(axis),
                 rotation: Rotation::new(&r),
                 moment_of_translation: [t.x, t.y, t.z],
+                receives: false,
             });
+        }
+        let mut receivers = Vec::new();
+        for i in 1..n {
+            let p = model.joints()[i].parent;
+            if p + 1 != i && !receivers.contains(&p) {
+                receivers.push(p);
+            }
+        }
+        for &r in &receivers {
+            if r > 0 {
+                joints[r - 1].receives = true;
+            }
         }
         let total_mass = subtree[0];
         if !(total_mass > 0.0) {
@@ -136,6 +155,8 @@ impl TrigCom {
             total_mass,
             nq: model.nq(),
             moment: alloc::vec![[0.0; 3]; n],
+            root_receives: receivers.contains(&0),
+            receivers,
         })
     }
 
@@ -156,9 +177,20 @@ impl TrigCom {
                 });
             }
         }
-        self.moment.copy_from_slice(&self.body_moment);
+        // Joints in reverse order; the moment a joint hands to its parent stays in `carry` when the parent is the
+        // next joint processed (serial chains), and goes through `self.moment` at branchings.
+        for &r in &self.receivers {
+            self.moment[r] = [0.0; 3];
+        }
+        let mut carry = [0.0; 3];
         for (k, j) in self.joints.iter().enumerate().rev() {
-            let h = self.moment[k + 1];
+            let i = k + 1;
+            let b = &self.body_moment[i];
+            let mut h = [carry[0] + b[0], carry[1] + b[1], carry[2] + b[2]];
+            if j.receives {
+                let m = &self.moment[i];
+                h = [h[0] + m[0], h[1] + m[1], h[2] + m[2]];
+            }
             let (s, c) = (sin[j.idx_q], cos[j.idx_q]);
             let turned = match &j.axis {
                 None => [c * h[0] - s * h[1], s * h[0] + c * h[1], h[2]],
@@ -168,25 +200,30 @@ impl TrigCom {
                 }
             };
             let t = &j.moment_of_translation;
-            let up = &mut self.moment[j.parent];
-            match &j.rotation {
+            let up: [Real; 3] = match &j.rotation {
                 Rotation::Permutation(p) => {
-                    for row in 0..3 {
-                        up[row] += p[row].1 * turned[p[row].0] + t[row];
-                    }
+                    core::array::from_fn(|row| p[row].1 * turned[p[row].0] + t[row])
                 }
-                Rotation::Dense(r) => {
-                    for row in 0..3 {
-                        up[row] += r[row][0] * turned[0]
-                            + r[row][1] * turned[1]
-                            + r[row][2] * turned[2]
-                            + t[row];
-                    }
-                }
+                Rotation::Dense(r) => core::array::from_fn(|row| {
+                    r[row][0] * turned[0] + r[row][1] * turned[1] + r[row][2] * turned[2] + t[row]
+                }),
+            };
+            if j.parent + 1 == i {
+                carry = up;
+            } else {
+                let m = &mut self.moment[j.parent];
+                *m = [m[0] + up[0], m[1] + up[1], m[2] + up[2]];
+                carry = [0.0; 3];
             }
         }
-        let m = self.moment[0];
-        Ok(Vector3::new(m[0], m[1], m[2]) / self.total_mass)
+        let (b, m) = (&self.body_moment[0], &self.moment[0]);
+        let m = if self.root_receives { *m } else { [0.0; 3] };
+        let total = [
+            carry[0] + b[0] + m[0],
+            carry[1] + b[1] + m[1],
+            carry[2] + b[2] + m[2],
+        ];
+        Ok(Vector3::new(total[0], total[1], total[2]) / self.total_mass)
     }
 }
 

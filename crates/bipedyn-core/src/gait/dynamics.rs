@@ -1,21 +1,32 @@
 //! Dynamics along a planned walk: the zero-moment point from the full multibody dynamics of biped11, the
 //! contact wrenches of the feet, and the joint torques.
 //!
-//! The walk is replayed on biped11 with a free-flyer torso. Recursive Newton–Euler gives, at the free-flyer,
-//! the total wrench the ground must supply for the planned motion; its centre of pressure on the floor is the
-//! ZMP (Vukobratović's zero-moment point: the horizontal moment of the ground reaction vanishes there):
-//! `x = −n_y / f_z`, `y = n_x / f_z` with `(f, n)` the wrench about the world origin.
+//! The walk is replayed on biped11 with a floating torso. Recursive Newton–Euler gives the total wrench the
+//! ground must supply for the planned motion; its centre of pressure on the floor is the ZMP (Vukobratović's
+//! zero-moment point: the horizontal moment of the ground reaction vanishes there): `x = −n_y / f_z`,
+//! `y = n_x / f_z` with `(f, n)` the wrench about the world origin.
+//!
+//! **Floating base without a free-flyer joint.** The planned torso keeps its orientation (zero angular
+//! velocity and acceleration) and translates with acceleration `a_t`. Its frame is then a non-rotating frame
+//! with acceleration `a_t`: in it the dynamics are those of the fixed-base biped11 under the apparent gravity
+//! `g − a_t` (d'Alembert), and the torso's velocity drops out (a uniform translation, Galileo). So one
+//! fixed-base RNEA per sample with the model's gravity set to `Rᵀ (g − a_t)` (torso frame) gives the joint
+//! torques, and the torso link's `I₀ (−(g − a_t))` plus the wrench its child joints transmit gives the wrench
+//! the ground must supply, about the torso origin — the free-flyer RNEA on biped11 plus a free flyer (with the
+//! torso's twist and its derivative) to rounding, at one joint fewer (a unit test checks the two against each
+//! other, and the joint torques against the Jacobian-transpose route).
 //!
 //! **Load distribution.** In single support the stance foot carries the whole wrench, applied at the ZMP. In
 //! double support the force is split between the feet by the position of the ZMP along the segment between the
 //! sole centres (`α_left` from its projection, clamped to [0, 1]); each foot's centre of pressure is its sole
 //! centre shifted by the same offset `d = zmp − (α_l c_l + α_r c_r)`, so that the two centres of pressure
 //! average to the ZMP, and the vertical moment is split in the same ratio. This is the simplest distribution
-//! that reproduces the total wrench exactly (the tests check that the contact wrenches balance the free-flyer
+//! that reproduces the total wrench exactly (the tests check that the contact wrenches balance the torso's
 //! wrench to machine precision); other distributions change the joint torques in double support, not the ZMP.
 //!
 //! **Joint torques** follow from the floating-base equation of motion `M a + h = [0; τ] + Σ Jₖᵀ wₖ`:
-//! `τ = RNEA(q, v, a)[joints] − Σ (Jₖᵀ wₖ)[joints]` with `Jₖ` the world-aligned Jacobian of sole k.
+//! `τ = RNEA(q, v, a)[joints] − Σ (Jₖᵀ wₖ)[joints]` with `Jₖ` the Jacobian of sole k (the wrenches carried down
+//! the legs from the torso frame by [`add_contact_torques`]).
 
 use alloc::format;
 use alloc::vec::Vec;
@@ -23,16 +34,15 @@ use alloc::vec::Vec;
 use super::plan::{Support, WalkParams};
 use super::support::{signed_margin, Point2};
 use super::walk::{plan_walk, WalkPlan, NQ};
-use crate::algorithm::reroot::add_free_flyer;
 use crate::algorithm::rnea::rnea_unchecked;
 use crate::algorithm::torque_profile::{summarize_profile, TorqueProfile};
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::math::JointIndex;
-use crate::math::{cos, sin, Real, Vector3};
+use crate::math::{Real, Vector3};
 use crate::model::biped11::{Biped11Params, LEFT_SOLE, RIGHT_SOLE};
 use crate::model::{JointKind, Model};
-use crate::spatial::Force;
+use crate::spatial::{Force, Motion};
 
 /// Dynamics along a walk, one entry per sample.
 #[derive(Clone, Debug, PartialEq)]
@@ -55,7 +65,8 @@ pub struct WalkDynamics {
     pub right_wrench: Vec<[Real; 6]>,
     /// Joint torques (N·m), biped11 `q` order.
     pub torque: Vec<[Real; NQ]>,
-    /// Largest mismatch between the contact wrenches and the free-flyer wrench (a consistency check, N or N·m).
+    /// Largest mismatch between the contact wrenches and the wrench the torso's motion needs (a consistency
+    /// check, N or N·m).
     pub wrench_residual: Real,
     /// Peaks and servo-limit violations of the torques and speeds.
     pub profile: TorqueProfile,
@@ -63,12 +74,14 @@ pub struct WalkDynamics {
 
 /// Replays `plan` on the floating-base biped11 of `biped` (see the module docs).
 pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynamics> {
-    let fixed = biped.build()?;
-    let model = add_free_flyer(&fixed, "torso_free_flyer")?;
-    let mut data = Data::new(&model);
-    let (lf, rf) = (model.frame_id(LEFT_SOLE)?, model.frame_id(RIGHT_SOLE)?);
-    let (lj, rj) = (model.frame(lf)?.parent, model.frame(rf)?.parent);
-    let nv = model.nv();
+    let mut fixed = biped.build()?;
+    let mut data = Data::new(&fixed);
+    let (lf, rf) = (fixed.frame_id(LEFT_SOLE)?, fixed.frame_id(RIGHT_SOLE)?);
+    let (lj, rj) = (fixed.frame(lf)?.parent, fixed.frame(rf)?.parent);
+    let nv = fixed.nv();
+    // World gravity (the model's gravity is that of the world with the torso upright).
+    let gravity = fixed.gravity();
+    let root_children: Vec<usize> = fixed.children(0).to_vec();
     let n = plan.q.len();
     let foot_centre = 0.5 * biped.foot_length - biped.heel_to_ankle;
     let mut out = WalkDynamics {
@@ -118,38 +131,32 @@ pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynam
         crate::error::check_finite("plan.torso", t.translation.as_slice())?;
         crate::error::check_finite("plan.torso", t.rotation.as_slice())?;
     }
-    let mut q = alloc::vec![0.0; model.nq()];
-    let mut v = alloc::vec![0.0; nv];
-    let mut a = alloc::vec![0.0; nv];
     let mut gen = alloc::vec![0.0; nv];
     let mut torques_flat = Vec::with_capacity(n * NQ);
     let mut speeds_flat = Vec::with_capacity(n * NQ);
-    // The quaternion of the torso orientation, recomputed only when the orientation changes.
-    let mut orientation: Option<crate::math::Matrix3> = None;
     for i in 0..n {
         let t = plan.torso[i];
         let r = t.rotation;
-        if orientation != Some(r) {
-            // The torso's orientation is a constant pitch: quaternion (0, sin(p/2), 0, cos(p/2)), zero angular
-            // rate.
-            let pitch = crate::math::atan2(r[(0, 2)], r[(0, 0)]);
-            q[3..7].copy_from_slice(&[0.0, sin(0.5 * pitch), 0.0, cos(0.5 * pitch)]);
-            orientation = Some(r);
+        // The torso translates without turning: in its frame the walk is the fixed-base biped11 under the
+        // apparent gravity g − a_torso (see the module docs).
+        let apparent = r.transpose() * (gravity - Vector3::from(plan.torso_acceleration[i]));
+        fixed = fixed.with_gravity(apparent)?;
+        rnea_unchecked(
+            &fixed,
+            &mut data,
+            &plan.q[i],
+            &plan.qd[i],
+            Some(&plan.qdd[i]),
+        );
+        // The wrench the torso's support must supply (torso frame, about its origin): the torso link's own
+        // `I₀ a₀` (at rest, accelerating by −g′) plus what its children's joints transmit.
+        let mut base = fixed.inertias()[0].mul_motion(&Motion::new(-apparent, Vector3::zeros()));
+        for &c in &root_children {
+            base += data.local_placements[c].act_force(&data.dyn_f[c]);
         }
-        q[0..3].copy_from_slice(t.translation.as_slice());
-        q[7..].copy_from_slice(&plan.q[i]);
-        let vb = r.transpose() * Vector3::from(plan.torso_velocity[i]);
-        let ab = r.transpose() * Vector3::from(plan.torso_acceleration[i]);
-        v[0..3].copy_from_slice(vb.as_slice());
-        v[3..6].fill(0.0);
-        v[6..].copy_from_slice(&plan.qd[i]);
-        a[0..3].copy_from_slice(ab.as_slice());
-        a[3..6].fill(0.0);
-        a[6..].copy_from_slice(&plan.qdd[i]);
-        rnea_unchecked(&model, &mut data, &q, &v, Some(&a));
         let tau = &data.tau;
-        let f_w = r * Vector3::new(tau[0], tau[1], tau[2]);
-        let n_w = r * Vector3::new(tau[3], tau[4], tau[5]) + t.translation.cross(&f_w);
+        let f_w = r * base.linear;
+        let n_w = r * base.angular + t.translation.cross(&f_w);
         let time = plan.task.time[i];
         if f_w.z.is_nan() || f_w.z <= 0.0 {
             return Err(Error::Unstable {
@@ -209,20 +216,28 @@ pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynam
         let wl = about(&w0l, &ol);
         let wr = about(&w0r, &or);
         // τ = RNEA − Σ Jᵀ w; the free-flyer rows must balance (residual).
+        // τ = RNEA − Σ Jᵀ w, the wrenches in the torso frame about its origin; their sum must balance the
+        // torso's (residual).
+        let to_torso = |w: &Force| t.inv_act_force(w);
+        let (wtl, wtr) = (to_torso(&w0l), to_torso(&w0r));
         gen.fill(0.0);
         // A foot without load (single support) contributes exactly zero.
         if alpha != 0.0 {
-            add_contact_torques(&model, &data, lj, &w0l, &mut gen);
+            add_contact_torques(&fixed, &data, lj, &wtl, &mut gen);
         }
         if alpha != 1.0 {
-            add_contact_torques(&model, &data, rj, &w0r, &mut gen);
+            add_contact_torques(&fixed, &data, rj, &wtr, &mut gen);
         }
-        for c in 0..6 {
-            out.wrench_residual = out.wrench_residual.max((tau[c] - gen[c]).abs());
+        let balance = base - (wtl + wtr);
+        for k in 0..3 {
+            out.wrench_residual = out
+                .wrench_residual
+                .max(balance.linear[k].abs())
+                .max(balance.angular[k].abs());
         }
         let mut tj = [0.0; NQ];
         for k in 0..NQ {
-            tj[k] = tau[6 + k] - gen[6 + k];
+            tj[k] = tau[k] - gen[k];
         }
         torques_flat.extend_from_slice(&tj);
         speeds_flat.extend_from_slice(&plan.qd[i]);
@@ -238,8 +253,8 @@ pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynam
     Ok(out)
 }
 
-/// Adds `Jᵀ w` to `gen` for a wrench `w` (about the world origin, world axes) acting on the body of `joint`,
-/// from the joint-local placements that [`rnea`] has just stored in `data.local_placements`: the wrench is
+/// Adds `Jᵀ w` to `gen` for a wrench `w` (about the root origin, root axes) acting on the body of `joint`,
+/// from the joint-local placements that the RNEA has just stored in `data.local_placements`: the wrench is
 /// carried down the support chain (`w_i = ⁱX*_{λ(i)} w_{λ(i)}`, one force transform per joint) and projected
 /// on each joint's motion subspace (`τ_i = S_iᵀ w_i`). Equal to [`crate::algorithm::jacobian::add_frame_wrench_torques`]
 /// for the same wrench (the unit test checks it) without recomputing the kinematics of the support.
@@ -298,6 +313,7 @@ pub fn plan(biped: &Biped11Params, params: &WalkParams) -> Result<Walk> {
 mod tests {
     use super::*;
     use crate::algorithm::jacobian::add_frame_wrench_torques;
+    use crate::algorithm::reroot::add_free_flyer;
     use crate::algorithm::rnea::rnea;
     use crate::math::sqrt;
 

@@ -321,7 +321,8 @@ impl PreviewController {
                 out[a].com_acceleration.push(x[a][2]);
                 out[a].zmp.push(p);
                 sum_e[a] += p - refs[a][k];
-                let u = -self.gain_integral * sum_e[a] - (self.gain_state * x[a])[0] - preview[a][k];
+                let u =
+                    -self.gain_integral * sum_e[a] - (self.gain_state * x[a])[0] - preview[a][k];
                 x[a] = self.a * x[a] + self.b * u;
             }
         }
@@ -411,7 +412,9 @@ mod tests {
                 let zref: Vec<Real> = (0..n)
                     .map(|k| {
                         let t = k as Real * dt;
-                        0.1 * ((t / 0.9) as i64 % 2) as Real + 0.02 * crate::math::sin(7.0 * t) + 0.3 * t
+                        0.1 * ((t / 0.9) as i64 % 2) as Real
+                            + 0.02 * crate::math::sin(7.0 * t)
+                            + 0.3 * t
                     })
                     .collect();
                 let fast = ctl.preview_terms(&zref);

@@ -14,7 +14,10 @@ use crate::math::Real;
 pub fn cubic_spline_derivatives(y: &[Real], h: Real) -> Result<(Vec<Real>, Vec<Real>)> {
     let rows: Vec<[Real; 1]> = y.iter().map(|&v| [v]).collect();
     let (d, m) = cubic_spline_derivatives_columns(&rows, h)?;
-    Ok((d.iter().map(|r| r[0]).collect(), m.iter().map(|r| r[0]).collect()))
+    Ok((
+        d.iter().map(|r| r[0]).collect(),
+        m.iter().map(|r| r[0]).collect(),
+    ))
 }
 
 /// [`cubic_spline_derivatives`] of `K` signals sampled together (`y[i][k]`: sample i of signal k), in one
@@ -116,8 +119,14 @@ mod tests {
         for k in 0..3 {
             let col: Vec<Real> = rows.iter().map(|r| r[k]).collect();
             let (d1, m1) = cubic_spline_derivatives(&col, h).unwrap();
-            assert!(dd3.iter().zip(&d1).all(|(a, b)| a[k].to_bits() == b.to_bits()));
-            assert!(mm3.iter().zip(&m1).all(|(a, b)| a[k].to_bits() == b.to_bits()));
+            assert!(dd3
+                .iter()
+                .zip(&d1)
+                .all(|(a, b)| a[k].to_bits() == b.to_bits()));
+            assert!(mm3
+                .iter()
+                .zip(&m1)
+                .all(|(a, b)| a[k].to_bits() == b.to_bits()));
         }
         assert!(cubic_spline_derivatives_columns(&[[0.0, f64::NAN]; 4], h).is_err());
         assert!(cubic_spline_derivatives(&[1.0, 2.0, 3.0], 0.0).is_err());

@@ -6,9 +6,9 @@ use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;
 
+use super::com::TrigCom;
 use super::plan::{plan_task_space, TaskPlan, WalkParams};
 use super::spline::cubic_spline_derivatives_columns;
-use super::com::TrigCom;
 use crate::algorithm::ik::leg::{FixedSoleOrientation, LegBranch};
 use crate::algorithm::ik::{LegIk, LegIkSolutions, LegSide, LegSolution};
 use crate::data::Data;
@@ -227,6 +227,8 @@ struct FastRoute {
     com: TrigCom,
     lower: Option<[Real; NQ]>,
     upper: Option<[Real; NQ]>,
+    /// The two legs at the last evaluation (workspace).
+    solved: [LegBranch; 2],
 }
 
 impl FastRoute {
@@ -245,12 +247,12 @@ impl FastRoute {
     ) -> Option<(Vector3, [Real; NQ], Vector3)> {
         let (lower, upper) = (self.lower?, self.upper?);
         let rot_t = rot.transpose();
-        let mut solved: Option<[LegBranch; 2]> = None;
         let mut sin = [0.0; NQ];
         let mut cos = [1.0; NQ];
-        let (fixed, trig_com) = (&self.fixed, &mut self.com);
+        let (fixed, trig_com, solved) = (&self.fixed, &mut self.com, &mut self.solved);
+        let mut complete = false;
         let (p, com) = broyden(jac, target, p0, |p| {
-            let mut pair = [None; 2];
+            complete = false;
             for k in 0..2 {
                 // The sole position in the torso frame: Rᵀ (s − p).
                 let pos = rot_t * (soles[k].translation - p);
@@ -259,14 +261,17 @@ impl FastRoute {
                 };
                 sin[1 + 5 * k..6 + 5 * k].copy_from_slice(&b.sin);
                 cos[1 + 5 * k..6 + 5 * k].copy_from_slice(&b.cos);
-                pair[k] = Some(b);
+                solved[k] = b;
             }
-            solved = pair[0].zip(pair[1]).map(|(l, r)| [l, r]);
+            complete = true;
             let c = trig_com.com(&sin, &cos)?;
             Ok(Some(SE3::new(*rot, *p).act_point(&c)))
         })
         .ok()??;
-        let solved = solved?;
+        if !complete {
+            return None;
+        }
+        let solved = &self.solved;
         let mut q = [0.0; NQ];
         for k in 0..2 {
             let s = legs[k].branch_solution(&fixed[k], &solved[k]).ok()?;
@@ -361,26 +366,37 @@ pub fn plan_walk(biped: &Biped11Params, params: &WalkParams) -> Result<WalkPlan>
         .iter()
         .chain(&task.right_sole)
         .all(|s| s.rotation == Matrix3::identity());
-    let fast = if pitched || !flat_soles {
-        None
-    } else {
+    let task_soles = [task.left_sole[0], task.right_sole[0]];
+    let mut fast = None;
+    if !pitched && flat_soles {
         let tr = rot.transpose();
-        Some(FastRoute {
-            fixed: [
-                legs[0].fix_sole_orientation(0.0, &tr)?,
-                legs[1].fix_sole_orientation(0.0, &tr)?,
-            ],
-            com: TrigCom::new(&model)?,
-            lower: model.lower_limits().try_into().ok(),
-            upper: model.upper_limits().try_into().ok(),
-        })
-    };
-    let mut fast = fast;
+        let fixed = [
+            legs[0].fix_sole_orientation(0.0, &tr)?,
+            legs[1].fix_sole_orientation(0.0, &tr)?,
+        ];
+        // Any branch fills the workspace: the standing posture of the first sample.
+        let stand = |k: usize| {
+            let sole = &task_soles[k].translation;
+            legs[k]
+                .branch_at(&fixed[k], &(tr * (sole - torso0.translation)), 0)
+                .ok()
+        };
+        if let (Some(l), Some(r)) = (stand(0), stand(1)) {
+            fast = Some(FastRoute {
+                fixed,
+                solved: [l, r],
+                com: TrigCom::new(&model)?,
+                lower: model.lower_limits().try_into().ok(),
+                upper: model.upper_limits().try_into().ok(),
+            });
+        }
+    }
     for i in 0..n {
         let target = task.com[i];
-        // Warm start: the CoM-to-torso offset extrapolated by the quartic through the last five samples (the
-        // offset is smooth: at 200 Hz this lands within COM_TOLERANCE at two samples in three on the default
-        // walk, against one in five for the quadratic and one in two for the quintic, which amplifies more).
+        // Warm start: the CoM-to-torso offset extrapolated by the quartic through the last five samples. At
+        // 200 Hz this lands within COM_TOLERANCE at one sample in five of the default 10-step walk, and one
+        // Newton step from there at nearly all the others (1.83 CoM evaluations per sample on average; the
+        // quintic and sextic do no better: the phases of the walk start with a jump in jerk).
         let guess: [Real; 2] = core::array::from_fn(|k| {
             EXTRAPOLATE
                 .iter()
@@ -416,7 +432,9 @@ pub fn plan_walk(biped: &Biped11Params, params: &WalkParams) -> Result<WalkPlan>
                         task.time[i],
                         &mut branches,
                     )?;
-                    Ok(Some(t.act_point(&crate::center_of_mass(&model, &mut data, &q)?)))
+                    Ok(Some(
+                        t.act_point(&crate::center_of_mass(&model, &mut data, &q)?),
+                    ))
                 })?
                 .ok_or(Error::NotConverged {
                     iterations: 0,

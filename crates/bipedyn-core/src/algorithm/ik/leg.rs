@@ -809,7 +809,10 @@ impl LegIk {
         let (s2, c2) = (g2.trig.s, g2.trig.c);
         // Rx(−g2) = [[1, 0, 0], [0, c, s], [0, −s, c]] applied to d and to the needed entries of m.
         let w = Vector3::new(d.x, c2 * d.y + s2 * d.z, -s2 * d.y + c2 * d.z);
-        let (rp11, rp12) = (c2 * m[(1, 1)] + s2 * m[(2, 1)], c2 * m[(1, 2)] + s2 * m[(2, 2)]);
+        let (rp11, rp12) = (
+            c2 * m[(1, 1)] + s2 * m[(2, 1)],
+            c2 * m[(1, 2)] + s2 * m[(2, 2)],
+        );
         let (rp00, rp20) = (m[(0, 0)], -s2 * m[(1, 0)] + c2 * m[(2, 0)]);
         let g6 = Base::from_sc(-rp12, rp11);
         let sigma = Base::from_sc(-rp20, rp00);
@@ -930,7 +933,11 @@ impl LegIk {
             n: fixed.n,
             sole: branch.sole,
         };
-        let s = self.finish(self.branch_of(branch.bases.angles(), branch.branch), &t, true);
+        let s = self.finish(
+            self.branch_of(branch.bases.angles(), branch.branch),
+            &t,
+            true,
+        );
         self.check_pose_errors(&s)?;
         Ok(s)
     }

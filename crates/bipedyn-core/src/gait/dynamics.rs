@@ -119,11 +119,11 @@ pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynam
             });
         }
     }
-    crate::error::check_finite("plan.q", plan.q.as_flattened())?;
-    crate::error::check_finite("plan.qd", plan.qd.as_flattened())?;
-    crate::error::check_finite("plan.qdd", plan.qdd.as_flattened())?;
-    crate::error::check_finite("plan.torso_velocity", plan.torso_velocity.as_flattened())?;
-    crate::error::check_finite(
+    super::check_finite_series("plan.q", plan.q.as_flattened())?;
+    super::check_finite_series("plan.qd", plan.qd.as_flattened())?;
+    super::check_finite_series("plan.qdd", plan.qdd.as_flattened())?;
+    super::check_finite_series("plan.torso_velocity", plan.torso_velocity.as_flattened())?;
+    super::check_finite_series(
         "plan.torso_acceleration",
         plan.torso_acceleration.as_flattened(),
     )?;
@@ -140,7 +140,8 @@ pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynam
         // The torso translates without turning: in its frame the walk is the fixed-base biped11 under the
         // apparent gravity g − a_torso (see the module docs).
         let apparent = r.transpose() * (gravity - Vector3::from(plan.torso_acceleration[i]));
-        fixed = fixed.with_gravity(apparent)?;
+        // (Set in place: `Model::with_gravity` would move the whole model twice per sample.)
+        fixed.gravity = apparent;
         rnea_unchecked(
             &fixed,
             &mut data,

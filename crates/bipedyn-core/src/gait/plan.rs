@@ -375,6 +375,9 @@ pub fn plan_task_space(
     let zmp_of = |p: Point2| [p[0] + foot_centre, sway * p[1]];
     let mut zx = Vec::with_capacity(n);
     let mut zy = Vec::with_capacity(n);
+    let mut last_corners: Option<(usize, [Point2; 8])> = None;
+    let mut hull = [[0.0; 2]; 16];
+    let mut hull_len = 0;
     for i in 0..n {
         let t = i as Real * dt;
         // Which swing are we in (0 = before the first)?
@@ -480,9 +483,12 @@ pub fn plan_task_space(
                 count += 4;
             }
         }
-        let mut hull = [[0.0; 2]; 16];
-        let m = convex_hull_fixed(&pts[..count], &mut hull);
-        plan.support_polygon.push(hull[..m].to_vec());
+        // The feet on the ground move only at the phase switches: the hull is recomputed only then.
+        if last_corners.as_ref() != Some(&(count, pts)) {
+            hull_len = convex_hull_fixed(&pts[..count], &mut hull);
+            last_corners = Some((count, pts));
+        }
+        plan.support_polygon.push(hull[..hull_len].to_vec());
         plan.time.push(t);
         plan.support.push(support);
         plan.left_sole

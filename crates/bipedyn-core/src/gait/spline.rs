@@ -35,7 +35,7 @@ pub fn cubic_spline_derivatives_columns<const K: usize>(
             reason: "must be finite and > 0",
         });
     }
-    crate::error::check_finite("y", y.as_flattened())?;
+    super::check_finite_series("y", y.as_flattened())?;
     let n = y.len();
     if n < 3 {
         return Err(Error::SizeMismatch {

@@ -256,12 +256,12 @@ impl FastRoute {
             for k in 0..2 {
                 // The sole position in the torso frame: Rᵀ (s − p).
                 let pos = rot_t * (soles[k].translation - p);
-                let Ok(b) = legs[k].branch_at(&fixed[k], &pos, branches[k]) else {
+                let b = &mut solved[k];
+                if legs[k].branch_at(&fixed[k], &pos, branches[k], b).is_err() {
                     return Ok(None);
-                };
+                }
                 sin[1 + 5 * k..6 + 5 * k].copy_from_slice(&b.sin);
                 cos[1 + 5 * k..6 + 5 * k].copy_from_slice(&b.cos);
-                solved[k] = b;
             }
             complete = true;
             let c = trig_com.com(&sin, &cos)?;
@@ -366,7 +366,6 @@ pub fn plan_walk(biped: &Biped11Params, params: &WalkParams) -> Result<WalkPlan>
         .iter()
         .chain(&task.right_sole)
         .all(|s| s.rotation == Matrix3::identity());
-    let task_soles = [task.left_sole[0], task.right_sole[0]];
     let mut fast = None;
     if !pitched && flat_soles {
         let tr = rot.transpose();
@@ -374,22 +373,13 @@ pub fn plan_walk(biped: &Biped11Params, params: &WalkParams) -> Result<WalkPlan>
             legs[0].fix_sole_orientation(0.0, &tr)?,
             legs[1].fix_sole_orientation(0.0, &tr)?,
         ];
-        // Any branch fills the workspace: the standing posture of the first sample.
-        let stand = |k: usize| {
-            let sole = &task_soles[k].translation;
-            legs[k]
-                .branch_at(&fixed[k], &(tr * (sole - torso0.translation)), 0)
-                .ok()
-        };
-        if let (Some(l), Some(r)) = (stand(0), stand(1)) {
-            fast = Some(FastRoute {
-                fixed,
-                solved: [l, r],
-                com: TrigCom::new(&model)?,
-                lower: model.lower_limits().try_into().ok(),
-                upper: model.upper_limits().try_into().ok(),
-            });
-        }
+        fast = Some(FastRoute {
+            fixed,
+            solved: [LegBranch::new(); 2],
+            com: TrigCom::new(&model)?,
+            lower: model.lower_limits().try_into().ok(),
+            upper: model.upper_limits().try_into().ok(),
+        });
     }
     for i in 0..n {
         let target = task.com[i];

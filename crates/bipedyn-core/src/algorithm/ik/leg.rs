@@ -891,9 +891,10 @@ impl LegIk {
     }
 
     /// Branch `branch` (0–3, as [`LegIk::solve_branch`]) for the sole at `position` (torso frame) with the
-    /// orientation of `fixed`, up to the sines and cosines of the five joint angles: no arc tangent is
-    /// evaluated, for callers that need only the leg's kinematics at intermediate iterations (the torso
-    /// correction of a walk). [`LegIk::branch_solution`] finishes it into the [`LegSolution`].
+    /// orientation of `fixed`, up to the sines and cosines of the five joint angles, written into `out` (a
+    /// workspace: see [`LegBranch::new`]): no arc tangent is evaluated, for callers that need only the leg's
+    /// kinematics at intermediate iterations (the torso correction of a walk). [`LegIk::branch_solution`]
+    /// finishes it into the [`LegSolution`]. On error `out` is left in an unspecified state.
     ///
     /// Errors: as [`LegIk::solve_branch`] for the reach, a non-finite position or a branch > 3; the pose
     /// errors are checked by [`LegIk::branch_solution`].
@@ -902,21 +903,23 @@ impl LegIk {
         fixed: &FixedSoleOrientation,
         position: &Vector3,
         branch: usize,
-    ) -> Result<LegBranch> {
+        out: &mut LegBranch,
+    ) -> Result<()> {
         check_branch(branch)?;
         check_finite("position", position.as_slice())?;
         let p = fixed.to_leg * position;
         let d = p + fixed.ankle_offset;
         let bases = self.full_pose_bases(&d, &fixed.m)?;
         let g = self.branch_of(bases.0.map(|b| b.trig), branch);
-        Ok(LegBranch {
-            branch,
-            bases,
-            d,
-            sole: p + fixed.sole_offset,
-            sin: core::array::from_fn(|k| self.signs[k] * g[k].s),
-            cos: core::array::from_fn(|k| g[k].c),
-        })
+        out.branch = branch;
+        out.bases = bases;
+        out.d = d;
+        out.sole = p + fixed.sole_offset;
+        for k in 0..5 {
+            out.sin[k] = self.signs[k] * g[k].s;
+            out.cos[k] = g[k].c;
+        }
+        Ok(())
     }
 
     /// The [`LegSolution`] of a [`LegIk::branch_at`] result: the angles (six arc tangents), the limit check and
@@ -1267,7 +1270,25 @@ pub struct LegBranch {
     pub cos: [Real; 5],
 }
 
+impl Default for LegBranch {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 impl LegBranch {
+    /// A workspace for [`LegIk::branch_at`] (the straight leg, branch 0).
+    pub fn new() -> Self {
+        let zero = Base::from_sc(0.0, 1.0);
+        LegBranch {
+            branch: 0,
+            bases: Bases([zero; 6]),
+            d: Vector3::zeros(),
+            sole: Vector3::zeros(),
+            sin: [0.0; 5],
+            cos: [1.0; 5],
+        }
+    }
     /// The branch index (0–3).
     pub fn branch(&self) -> usize {
         self.branch

@@ -133,7 +133,6 @@ pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynam
     }
     let mut gen = alloc::vec![0.0; nv];
     let mut torques_flat = Vec::with_capacity(n * NQ);
-    let mut speeds_flat = Vec::with_capacity(n * NQ);
     for i in 0..n {
         let t = plan.torso[i];
         let r = t.rotation;
@@ -241,7 +240,6 @@ pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynam
             tj[k] = tau[k] - gen[k];
         }
         torques_flat.extend_from_slice(&tj);
-        speeds_flat.extend_from_slice(&plan.qd[i]);
         out.zmp.push(zmp);
         out.zmp_margin.push(margin);
         out.vertical_force.push(f_w.z);
@@ -250,7 +248,12 @@ pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynam
         out.right_wrench.push(wr);
         out.torque.push(tj);
     }
-    out.profile = summarize_profile(&fixed, plan.task.time.clone(), torques_flat, &speeds_flat)?;
+    out.profile = summarize_profile(
+        &fixed,
+        plan.task.time.clone(),
+        torques_flat,
+        plan.qd.as_flattened(),
+    )?;
     Ok(out)
 }
 

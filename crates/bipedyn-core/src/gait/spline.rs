@@ -46,30 +46,30 @@ pub fn cubic_spline_derivatives_columns<const K: usize>(
     }
     // Second derivatives M: M_0 = M_{n-1} = 0 and M_{i-1} + 4 M_i + M_{i+1} = 6 (y_{i+1} − 2 y_i + y_{i-1}) / h².
     // Thomas algorithm on the tridiagonal system (diagonal 4, off-diagonals 1).
+    // The forward sweep's right-hand sides are kept in `m` (`m[i + 1]` for unknown i), which the back
+    // substitution then overwrites in place.
     let m_inner = n - 2;
     let mut c = vec![0.0; m_inner];
-    let mut d = vec![[0.0; K]; m_inner];
+    let mut m = vec![[0.0; K]; n];
     for i in 0..m_inner {
         let denom = if i == 0 { 4.0 } else { 4.0 - c[i - 1] };
         c[i] = 1.0 / denom;
         for k in 0..K {
             let rhs = 6.0 * (y[i + 2][k] - 2.0 * y[i + 1][k] + y[i][k]) / (h * h);
-            d[i][k] = if i == 0 {
+            m[i + 1][k] = if i == 0 {
                 rhs / 4.0
             } else {
-                (rhs - d[i - 1][k]) / denom
+                (rhs - m[i][k]) / denom
             };
         }
     }
-    let mut m = vec![[0.0; K]; n];
     for i in (0..m_inner).rev() {
         for k in 0..K {
-            m[i + 1][k] = d[i][k]
-                - if i + 1 < m_inner {
-                    c[i] * m[i + 2][k]
-                } else {
-                    0.0
-                };
+            m[i + 1][k] -= if i + 1 < m_inner {
+                c[i] * m[i + 2][k]
+            } else {
+                0.0
+            };
         }
     }
     let mut dy = vec![[0.0; K]; n];

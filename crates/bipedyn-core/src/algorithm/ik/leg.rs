@@ -217,6 +217,8 @@ pub struct LegIk {
     r0t_basis: Matrix3,
     thigh: Real,
     shank: Real,
+    /// `1 / (2 l4 l5)`.
+    inv_2l4l5: Real,
     ankle_height: Real,
     /// `sₖ`: joint k turns about `sₖ b_x` (rolls) or `sₖ b_y` (pitches).
     signs: [Real; 5],
@@ -481,6 +483,7 @@ impl LegIk {
             r0t_basis: s0.rotation.transpose() * basis,
             thigh,
             shank,
+            inv_2l4l5: 1.0 / (2.0 * thigh * shank),
             ankle_height: ankle_in_sole.z,
             signs,
             lower,
@@ -631,16 +634,19 @@ impl LegIk {
     fn hip_roll_full(&self, d: &Vector3, m: &Matrix3) -> Result<Base> {
         let dn = d.norm();
         let (py, pz) = if dn > 0.0 {
-            (d.y / dn, -d.z / dn)
+            let inv = 1.0 / dn;
+            (d.y * inv, -d.z * inv)
         } else {
             (0.0, 0.0)
         };
         let (oy, oz) = (m[(1, 0)], -m[(2, 0)]);
-        let np = sqrt(py * py + pz * pz);
-        let no = sqrt(oy * oy + oz * oz);
-        let (vy, vz) = if np < 1e-6 {
+        // The lengths of the two directions enter only comparisons: squared (no square roots on the way).
+        let np2 = py * py + pz * pz;
+        let no2 = oy * oy + oz * oz;
+        let cross = py * oz - pz * oy;
+        let (vy, vz) = if np2 < 1e-12 {
             // Ankle (nearly) on the hip roll axis: the orientation decides.
-            if no < 1e-9 {
+            if no2 < 1e-18 {
                 return Err(Error::Singular {
                     what: format!(
                         "{} leg IK: ankle centre on the hip roll axis with the hip and ankle roll axes \
@@ -650,7 +656,7 @@ impl LegIk {
                 });
             }
             (oy, oz)
-        } else if no < 1e-9 || abs(py * oz - pz * oy) > 1e-7 * np * no {
+        } else if no2 < 1e-18 || cross * cross > 1e-14 * np2 * no2 {
             (py, pz)
         } else {
             let sign = if py * oy + pz * oz >= 0.0 { 1.0 } else { -1.0 };
@@ -666,7 +672,7 @@ impl LegIk {
         let (l4, l5) = (self.thigh, self.shank);
         let (ux, uz) = (-w.x, -w.z);
         let r2 = ux * ux + uz * uz;
-        let mut c4 = (r2 - l4 * l4 - l5 * l5) / (2.0 * l4 * l5);
+        let mut c4 = (r2 - l4 * l4 - l5 * l5) * self.inv_2l4l5;
         if !c4.is_finite() {
             return Err(Error::Unreachable {
                 reason: format!("{} leg: non-finite ankle position", self.side.name()),
@@ -1031,16 +1037,7 @@ impl Angle {
     /// The angle of the vector `(c, s)` (any length; the zero vector gives 0).
     #[inline]
     fn from_sc(s: Real, c: Real) -> Angle {
-        let n = sqrt(s * s + c * c);
-        if n > 0.0 {
-            Angle {
-                a: atan2(s, c),
-                s: s / n,
-                c: c / n,
-            }
-        } else {
-            Angle::ZERO
-        }
+        Base::from_sc(s, c).angle()
     }
     #[inline]
     fn of(a: Real) -> Angle {
@@ -1181,14 +1178,18 @@ struct Base {
 }
 
 impl Base {
-    /// The direction `(c, s)`; the zero vector gives the angle 0, as [`Angle::from_sc`].
+    /// The direction `(c, s)`; the zero vector gives the angle 0.
     #[inline]
     fn from_sc(s: Real, c: Real) -> Base {
         let n = sqrt(s * s + c * c);
         if n > 0.0 {
+            let inv = 1.0 / n;
             Base {
                 raw: [s, c],
-                trig: Trig { s: s / n, c: c / n },
+                trig: Trig {
+                    s: s * inv,
+                    c: c * inv,
+                },
             }
         } else {
             Base {
@@ -1197,7 +1198,7 @@ impl Base {
             }
         }
     }
-    /// The [`Angle`]: equal to `Angle::from_sc(raw)` bit for bit.
+    /// The [`Angle`]: `Angle::from_sc(raw)`.
     #[inline]
     fn angle(self) -> Angle {
         Angle {

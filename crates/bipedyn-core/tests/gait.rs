@@ -306,3 +306,39 @@ fn walk_torques_from_newton_euler_equal_the_lagrangian_equations_of_motion() {
     }
     assert!(worst < 1e-9, "|RNEA − (D a + C v + g)| = {worst:e}");
 }
+
+#[test]
+fn planned_com_is_the_full_model_com_on_the_cart_table_com() {
+    // The CoM the plan reports (from the sines and cosines of the IK) against the model's forward kinematics
+    // at the planned angles, and its distance from the preview-control CoM against the tolerance; the cart
+    // table's CoM against its own ZMP (c − z_c c̈ / g).
+    use bipedyn_core::gait::walk::{plan_walk, COM_TOLERANCE};
+    let biped = Biped11Params::default();
+    let model = biped.build().unwrap();
+    let mut data = bipedyn_core::Data::new(&model);
+    for steps in [1, 4] {
+        let params = WalkParams {
+            steps,
+            ..WalkParams::for_biped(&biped)
+        };
+        let plan = plan_walk(&biped, &params).unwrap();
+        for i in 0..plan.q.len() {
+            let c = plan.torso[i]
+                .act_point(&bipedyn_core::center_of_mass(&model, &mut data, &plan.q[i]).unwrap());
+            let reported = plan.com[i];
+            for k in 0..3 {
+                assert!((c[k] - reported[k]).abs() < 1e-12, "sample {i} axis {k}");
+            }
+            let t = plan.task.com[i];
+            assert!(((c.x - t[0]).powi(2) + (c.y - t[1]).powi(2)).sqrt() < COM_TOLERANCE);
+            let z = plan.task.com_height;
+            for k in 0..2 {
+                let cart = t[k] - z * plan.task.com_acceleration[i][k] / 9.80665;
+                assert!(
+                    (cart - plan.task.cart_zmp[i][k]).abs() < 1e-12,
+                    "sample {i}"
+                );
+            }
+        }
+    }
+}

@@ -320,6 +320,7 @@ mod tests {
     use crate::algorithm::reroot::add_free_flyer;
     use crate::algorithm::rnea::rnea;
     use crate::math::sqrt;
+    use crate::math::{cos, sin};
 
     #[test]
     fn contact_torques_from_rnea_placements_equal_the_frame_jacobian_transpose() {
@@ -366,6 +367,91 @@ mod tests {
                 );
             }
             assert!(slow[8..].iter().any(|x| x.abs() > 1.0));
+        }
+    }
+    #[test]
+    fn walk_dynamics_equal_the_free_flyer_rnea_and_the_jacobian_transpose() {
+        // The reference: biped11 with a free flyer, the torso's twist and its derivative in the base frame,
+        // and τ = RNEA − Σ Jᵀ w with the frame Jacobians of the soles.
+        let biped = Biped11Params::default();
+        for pitch in [0.0, 0.1] {
+            let params = WalkParams {
+                steps: 2,
+                torso_pitch: pitch,
+                ..WalkParams::for_biped(&biped)
+            };
+            let plan = plan_walk(&biped, &params).unwrap();
+            let dynamics = walk_dynamics(&biped, &plan).unwrap();
+            let model = add_free_flyer(&biped.build().unwrap(), "ff").unwrap();
+            let mut data = Data::new(&model);
+            let nv = model.nv();
+            let frames = [
+                model.frame_id(LEFT_SOLE).unwrap(),
+                model.frame_id(RIGHT_SOLE).unwrap(),
+            ];
+            for i in (0..plan.q.len()).step_by(23) {
+                let t = plan.torso[i];
+                let r = t.rotation;
+                let p = crate::math::atan2(r[(0, 2)], r[(0, 0)]);
+                let mut q = alloc::vec![0.0; model.nq()];
+                q[0..3].copy_from_slice(t.translation.as_slice());
+                q[3..7].copy_from_slice(&[0.0, sin(0.5 * p), 0.0, cos(0.5 * p)]);
+                q[7..].copy_from_slice(&plan.q[i]);
+                let mut v = alloc::vec![0.0; nv];
+                let mut a = alloc::vec![0.0; nv];
+                v[0..3].copy_from_slice(
+                    (r.transpose() * Vector3::from(plan.torso_velocity[i])).as_slice(),
+                );
+                a[0..3].copy_from_slice(
+                    (r.transpose() * Vector3::from(plan.torso_acceleration[i])).as_slice(),
+                );
+                v[6..].copy_from_slice(&plan.qd[i]);
+                a[6..].copy_from_slice(&plan.qdd[i]);
+                let tau = rnea(&model, &mut data, &q, &v, &a).unwrap().clone();
+                let f_w = r * Vector3::new(tau[0], tau[1], tau[2]);
+                let n_w = r * Vector3::new(tau[3], tau[4], tau[5]) + t.translation.cross(&f_w);
+                let zmp = [-n_w.y / f_w.z, n_w.x / f_w.z];
+                for k in 0..2 {
+                    assert!((zmp[k] - dynamics.zmp[i][k]).abs() < 1e-12, "sample {i}");
+                }
+                assert!((f_w.z - dynamics.vertical_force[i]).abs() < 1e-10 * f_w.z);
+                // The reported sole wrenches (world axes, about the planned sole origins), moved to the sole
+                // frames of the model, through the Jacobian transposes.
+                let mut gen = alloc::vec![0.0; nv];
+                let soles = [&plan.task.left_sole[i], &plan.task.right_sole[i]];
+                for (k, w) in [&dynamics.left_wrench[i], &dynamics.right_wrench[i]]
+                    .iter()
+                    .enumerate()
+                {
+                    let f = Vector3::new(w[0], w[1], w[2]);
+                    let about_origin =
+                        Vector3::new(w[3], w[4], w[5]) + soles[k].translation.cross(&f);
+                    let mut d2 = Data::new(&model);
+                    let o = crate::algorithm::kinematics::frame_placement(
+                        &model, &mut d2, &q, frames[k],
+                    )
+                    .unwrap()
+                    .translation;
+                    let at_sole = Force::new(f, about_origin - o.cross(&f));
+                    add_frame_wrench_torques(&model, &mut d2, &q, frames[k], &at_sole, &mut gen)
+                        .unwrap();
+                }
+                let scale = tau.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+                for j in 0..6 {
+                    assert!(
+                        (tau[j] - gen[j]).abs() < 1e-9 * scale,
+                        "sample {i}: free-flyer row {j}"
+                    );
+                }
+                for j in 0..NQ {
+                    let reference = tau[6 + j] - gen[6 + j];
+                    assert!(
+                        (reference - dynamics.torque[i][j]).abs() < 1e-10 * scale,
+                        "sample {i} joint {j}: {reference} vs {}",
+                        dynamics.torque[i][j]
+                    );
+                }
+            }
         }
     }
 }

@@ -293,6 +293,12 @@ impl FastRoute {
 /// position is corrected at each sample (quasi-Newton iterations with a Broyden-updated 2×2 Jacobian, at most 20, to [`COM_TOLERANCE`]) so that the full model's
 /// CoM lies on the preview-control CoM.
 pub fn plan_walk(biped: &Biped11Params, params: &WalkParams) -> Result<WalkPlan> {
+    plan_walk_by(biped, params, true)
+}
+
+/// [`plan_walk`], by the fast route of the torso correction where it applies (`fast`) or by the reference
+/// route at every sample (for the tests that check the two against each other).
+fn plan_walk_by(biped: &Biped11Params, params: &WalkParams, fast_route: bool) -> Result<WalkPlan> {
     params.validate(biped)?;
     let model = biped.build()?;
     let mut data = Data::new(&model);
@@ -367,7 +373,7 @@ pub fn plan_walk(biped: &Biped11Params, params: &WalkParams) -> Result<WalkPlan>
         .chain(&task.right_sole)
         .all(|s| s.rotation == Matrix3::identity());
     let mut fast = None;
-    if !pitched && flat_soles {
+    if fast_route && !pitched && flat_soles {
         let tr = rot.transpose();
         let fixed = [
             legs[0].fix_sole_orientation(0.0, &tr)?,
@@ -538,6 +544,124 @@ mod tests {
             }
             assert_eq!(checked, 160);
             assert!(leg.solve_branch(0.0, &SE3::identity(), 4).is_err());
+            let fixed = leg.fix_sole_orientation(0.0, &Matrix3::identity()).unwrap();
+            let mut b = LegBranch::new();
+            assert!(leg.branch_at(&fixed, &Vector3::zeros(), 4, &mut b).is_err());
+            assert!(leg
+                .branch_at(&fixed, &Vector3::new(Real::NAN, 0.0, -0.7), 0, &mut b)
+                .is_err());
         }
+    }
+
+    #[test]
+    fn leg_branch_by_sines_and_cosines_equals_the_branch_solve() {
+        // Flat soles under a torso of constant orientation (upright, and pitched about y with the hip roll at
+        // zero, where the full pose is reachable): the prepared route equals solve_branch to rounding, and its
+        // sines and cosines are those of its angles.
+        let model = Biped11Params::default().build().unwrap();
+        for side in [LegSide::Left, LegSide::Right] {
+            let leg = LegIk::new(&model, side).unwrap();
+            for pitch in [0.0, 0.2] {
+                let rot = SE3::rot_y(pitch).rotation.transpose();
+                let fixed = leg.fix_sole_orientation(0.0, &rot).unwrap();
+                let mut b = LegBranch::new();
+                let mut compared = 0;
+                for k in 0..30 {
+                    let x = k as Real;
+                    let roll = if pitch == 0.0 {
+                        0.1 * crate::math::sin(x)
+                    } else {
+                        0.0
+                    };
+                    let q = [
+                        roll,
+                        -0.3 + 0.2 * crate::math::cos(1.3 * x),
+                        0.4 + 0.4 * crate::math::sin(0.7 * x).abs(),
+                        0.0,
+                        -roll,
+                    ];
+                    // The ankle pitch that keeps the sole at the fixed orientation.
+                    let mut q = q;
+                    q[3] = -(q[1] + q[2]) - pitch * leg_sign(&leg);
+                    let target = leg.forward(0.0, &q);
+                    if (target.rotation - rot).abs().max() > 1e-12 {
+                        continue;
+                    }
+                    for branch in 0..4 {
+                        let Ok(reference) = leg.solve_branch(0.0, &target, branch) else {
+                            continue;
+                        };
+                        leg.branch_at(&fixed, &target.translation, branch, &mut b)
+                            .unwrap();
+                        let s = leg.branch_solution(&fixed, &b).unwrap();
+                        for i in 0..5 {
+                            assert!(
+                                (s.q[i] - reference.q[i]).abs() < 1e-13,
+                                "{side:?} {k} {branch} {i}"
+                            );
+                            let (sn, cs) = crate::math::sin_cos(s.q[i]);
+                            assert!((sn - b.sin[i]).abs() < 1e-14 && (cs - b.cos[i]).abs() < 1e-14);
+                        }
+                        assert_eq!(s.within_limits, reference.within_limits);
+                        compared += 1;
+                    }
+                }
+                assert!(compared >= 60, "{side:?} pitch {pitch}: {compared}");
+            }
+        }
+    }
+
+    /// +1 if the leg's pitch joints turn about +y of the torso.
+    fn leg_sign(leg: &LegIk) -> Real {
+        let up = leg.forward(0.0, &[0.0, 0.0, 0.0, 0.1, 0.0]).rotation;
+        // A positive ankle pitch tilts the sole normal forward (+x) for +y.
+        if up[(0, 2)] > 0.0 {
+            1.0
+        } else {
+            -1.0
+        }
+    }
+
+    #[test]
+    fn the_fast_torso_correction_plans_the_same_walk_as_the_reference_route() {
+        let biped = Biped11Params::default();
+        let model = biped.build().unwrap();
+        let mut data = Data::new(&model);
+        let params = WalkParams {
+            steps: 10,
+            ..WalkParams::for_biped(&biped)
+        };
+        let fast = plan_walk(&biped, &params).unwrap();
+        let reference = plan_walk_by(&biped, &params, false).unwrap();
+        assert_eq!(fast.task, reference.task);
+        assert_eq!(fast.q.len(), reference.q.len());
+        let mut worst_q: Real = 0.0;
+        for i in 0..fast.q.len() {
+            for j in 0..NQ {
+                worst_q = worst_q.max((fast.q[i][j] - reference.q[i][j]).abs());
+            }
+            // The CoM of the planned angles by the model's forward kinematics (an independent route) is the
+            // reported one and lies on the preview-control CoM to the tolerance.
+            let c = fast.torso[i]
+                .act_point(&crate::center_of_mass(&model, &mut data, &fast.q[i]).unwrap());
+            let reported = Vector3::from(fast.com[i]);
+            assert!(
+                (c - reported).norm() < 1e-12,
+                "sample {i}: {c} vs {reported}"
+            );
+            let target = fast.task.com[i];
+            let e = ((c.x - target[0]).powi(2) + (c.y - target[1]).powi(2)).sqrt();
+            assert!(
+                e < COM_TOLERANCE * 1.01,
+                "sample {i}: CoM {e:e} from the target"
+            );
+        }
+        // The torso (hence the angles) is determined to COM_TOLERANCE only: the two routes round differently
+        // and may stop at different iterations, a few 1e-10 rad apart at most.
+        assert!(worst_q < 1e-9, "joint angles differ by {worst_q:e} rad");
+        assert!(
+            fast.com_tracking_error < COM_TOLERANCE && reference.com_tracking_error < COM_TOLERANCE
+        );
+        assert_eq!(fast.limit_violations, reference.limit_violations);
     }
 }

@@ -138,7 +138,7 @@ impl TrigCom {
             }
         }
         let total_mass = subtree[0];
-        if !(total_mass > 0.0) {
+        if total_mass.is_nan() || total_mass <= 0.0 {
             return Err(Error::InvalidModel {
                 reason: alloc::string::String::from(
                     "the model has no mass, its centre of mass is undefined",

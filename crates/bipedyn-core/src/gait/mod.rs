@@ -12,7 +12,7 @@ pub mod walk;
 use crate::error::Result;
 use crate::math::Real;
 
-/// [`check_finite`](crate::error::check_finite) over long series: a branch-free first pass (`x − x` is 0 for
+/// [`check_finite`](crate::error::check_finite) over long series: a branch-free first pass (`0 · x` is ±0 for
 /// a finite `x`, NaN otherwise, summed in four lanes) and the element-wise check, for the error naming the
 /// first bad index, only if it fails.
 pub(crate) fn check_finite_series(what: &'static str, x: &[Real]) -> Result<()> {
@@ -20,11 +20,11 @@ pub(crate) fn check_finite_series(what: &'static str, x: &[Real]) -> Result<()> 
     let mut chunks = x.chunks_exact(4);
     for c in &mut chunks {
         for k in 0..4 {
-            acc[k] += c[k] - c[k];
+            acc[k] += c[k] * 0.0;
         }
     }
     for (k, v) in chunks.remainder().iter().enumerate() {
-        acc[k] += v - v;
+        acc[k] += v * 0.0;
     }
     if acc == [0.0; 4] {
         Ok(())

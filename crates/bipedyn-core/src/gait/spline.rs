@@ -20,6 +20,9 @@ pub fn cubic_spline_derivatives(y: &[Real], h: Real) -> Result<(Vec<Real>, Vec<R
     ))
 }
 
+/// First and second derivatives of `K` signals, sample by sample: `(y', y'')`.
+pub type SplineDerivatives<const K: usize> = (Vec<[Real; K]>, Vec<[Real; K]>);
+
 /// [`cubic_spline_derivatives`] of `K` signals sampled together (`y[i][k]`: sample i of signal k), in one
 /// pass: the tridiagonal system is the same for every signal, so its elimination factors are formed once,
 /// and the `K` independent recurrences interleave. Each signal's result is that of
@@ -27,7 +30,7 @@ pub fn cubic_spline_derivatives(y: &[Real], h: Real) -> Result<(Vec<Real>, Vec<R
 pub fn cubic_spline_derivatives_columns<const K: usize>(
     y: &[[Real; K]],
     h: Real,
-) -> Result<(Vec<[Real; K]>, Vec<[Real; K]>)> {
+) -> Result<SplineDerivatives<K>> {
     if !h.is_finite() || h <= 0.0 {
         return Err(Error::InvalidParameter {
             name: alloc::string::String::from("spline spacing h"),

@@ -31,6 +31,11 @@ pub struct Data {
     pub com: Vector3,
     /// Jacobian of the whole-body centre of mass, 3 × nv.
     pub com_jacobian: Matrix3xX,
+    /// Scratch: `sin q` and `cos q` of every configuration coordinate, taken in one vectorised call
+    /// ([`sin_cos_slice`](crate::math::sin_cos_slice)) before a pass over the joints. Length `nq`.
+    pub(crate) q_sin: Vec<Real>,
+    /// Scratch: see `q_sin`.
+    pub(crate) q_cos: Vec<Real>,
     /// Scratch: per-joint velocities (world-aligned, at each joint origin). Length `njoints`.
     pub(crate) vel: Vec<Motion>,
     /// Scratch: per-joint accelerations (world-aligned, classical, at each joint origin). Length `njoints`.
@@ -130,6 +135,8 @@ impl Data {
             jacobian: Matrix6xX::zeros(nv),
             com: Vector3::zeros(),
             com_jacobian: Matrix3xX::zeros(nv),
+            q_sin: vec![0.0; model.nq()],
+            q_cos: vec![1.0; model.nq()],
             vel: vec![Motion::zero(); n],
             acc: vec![Motion::zero(); n],
             subtree_mass: vec![0.0; n],

@@ -2,9 +2,14 @@
 //!
 //! Transcendental functions go through nalgebra's [`ComplexField`](na::ComplexField), which uses the standard
 //! library when the `std` feature is on and `libm` otherwise, so the same code builds for microcontrollers —
-//! except sine and cosine, which always come from the `libm` crate (a port of musl's, accurate to < 1 ulp): they
-//! are evaluated for every joint in every algorithm, and `libm::sincos` costs about 80 instructions against
-//! 130 for glibc's `sincos` (measured with callgrind), which is 15 % of forward kinematics.
+//! except sine and cosine. Those are evaluated for every joint in every algorithm, so bipedyn has its own
+//! branch-free [`sin_cos`] (see its docs) and a slice version, [`sin_cos_slice`], that the compiler turns into
+//! SIMD code: the algorithms take the sine and cosine of the whole configuration vector in one call before their
+//! pass over the joints. Arguments beyond ±10⁵ rad, infinities and NaN go to the `libm` crate (a port of musl).
+//!
+//! Measured with callgrind / criterion on this project's machine (x86-64 baseline, SSE2), 12 angles: glibc's
+//! `sincos` ≈ 130 instructions each, `libm::sincos` ≈ 80, [`sin_cos_slice`] ≈ 49 (78 ns for the
+//! `wide` crate's 4-lane `f64x4::sin_cos`, 87 ns for `libm`, 58 ns for [`sin_cos_slice`], same run).
 
 pub use nalgebra as na;
 
@@ -35,10 +40,86 @@ pub type FrameIndex = usize;
 
 use na::ComplexField;
 
+// Minimax polynomials of sin and cos on [−π/4, π/4] (the coefficients of fdlibm's k_sin.c and k_cos.c,
+// Sun Microsystems 1993, also used by musl and the libm crate: |error| < 2⁻⁵⁸ on the interval).
+const S1: Real = -1.666_666_666_666_663_243_48e-1;
+const S2: Real = 8.333_333_333_322_489_461_24e-3;
+const S3: Real = -1.984_126_982_985_794_931_34e-4;
+const S4: Real = 2.755_731_370_707_006_767_89e-6;
+const S5: Real = -2.505_076_025_340_686_341_95e-8;
+const S6: Real = 1.589_690_995_211_550_102_21e-10;
+const C1: Real = 4.166_666_666_666_660_190_37e-2;
+const C2: Real = -1.388_888_888_887_410_957_49e-3;
+const C3: Real = 2.480_158_728_947_672_941_78e-5;
+const C4: Real = -2.755_731_435_139_066_330_35e-7;
+const C5: Real = 2.087_572_321_298_174_827_90e-9;
+const C6: Real = -1.135_964_755_778_819_482_65e-11;
+/// 2/π.
+const INV_PIO2: Real = 6.366_197_723_675_813_824_33e-1;
+/// π/2 in three parts (Cody–Waite): the first two have 33 significant bits, so `n · part` is exact for
+/// |n| < 2²⁰.
+const PIO2_1: Real = 1.570_796_326_734_125_614_17;
+const PIO2_2: Real = 6.077_100_506_303_965_976_60e-11;
+const PIO2_3: Real = 2.022_266_248_711_166_455_80e-21;
+/// Largest |x| handled by the fast path (|n| ≤ 63,662, far inside the exact range of the reduction).
+const FAST_LIMIT: Real = 1.0e5;
+
+/// Sine and cosine for |x| ≤ [`FAST_LIMIT`], without a branch: reduction `x = n π/2 + y`, |y| ≤ π/4, then
+/// the two polynomials and a quadrant swap and sign flip done on the bits.
+#[inline(always)]
+fn sin_cos_kernel(x: Real) -> (Real, Real) {
+    // Round x·2/π to the nearest integer by adding 1.5·2⁵²: the integer then sits in the low mantissa bits.
+    const SHIFT: Real = 6_755_399_441_055_744.0;
+    let t = x * INV_PIO2 + SHIFT;
+    let quadrant = t.to_bits();
+    let n = t - SHIFT;
+    let y = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_3;
+    let z = y * y;
+    let w = z * z;
+    let r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+    let sin_y = y + z * y * (S1 + z * r);
+    let rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+    let hz = 0.5 * z;
+    let one_minus = 1.0 - hz;
+    let cos_y = one_minus + (((1.0 - one_minus) - hz) + z * rc);
+    // Quadrant n mod 4: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s).
+    let swap = 0u64.wrapping_sub(quadrant & 1);
+    let (sb, cb) = (sin_y.to_bits(), cos_y.to_bits());
+    let s = (sb & !swap) | (cb & swap);
+    let c = (cb & !swap) | (sb & swap);
+    let sign_s = (quadrant & 2) << 62;
+    let sign_c = (quadrant.wrapping_add(1) & 2) << 62;
+    (Real::from_bits(s ^ sign_s), Real::from_bits(c ^ sign_c))
+}
+
 /// Sine and cosine of `x`.
+///
+/// Accuracy (tested against the standard library): absolute error ≤ 1.2e-16 and within 1.04 ulp of `std`
+/// (itself < 1 ulp from exact) for |x| ≤ 10⁵; beyond that, and for infinities and NaN, the `libm` crate's
+/// `sincos`. Bit-for-bit equal to [`sin_cos_slice`]. (The sign of zero is not kept: `sin(−0)` is `+0`.)
 #[inline(always)]
 pub fn sin_cos(x: Real) -> (Real, Real) {
-    libm::sincos(x)
+    if x.abs() <= FAST_LIMIT {
+        sin_cos_kernel(x)
+    } else {
+        libm::sincos(x)
+    }
+}
+
+/// `sin[i], cos[i] = sin_cos(x[i])` for every `i`: the vectorised form of [`sin_cos`] (the same results, bit
+/// for bit). The three slices must have the same length (extra entries of `sin` and `cos` are left alone).
+#[inline]
+pub fn sin_cos_slice(x: &[Real], sin: &mut [Real], cos: &mut [Real]) {
+    let n = x.len().min(sin.len()).min(cos.len());
+    let (x, sin, cos) = (&x[..n], &mut sin[..n], &mut cos[..n]);
+    for ((xi, si), ci) in x.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
+        (*si, *ci) = sin_cos_kernel(*xi);
+    }
+    for ((xi, si), ci) in x.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
+        if !(xi.abs() <= FAST_LIMIT) {
+            (*si, *ci) = libm::sincos(*xi);
+        }
+    }
 }
 /// Square root.
 #[inline(always)]
@@ -63,12 +144,12 @@ pub fn asin(x: Real) -> Real {
 /// Sine.
 #[inline(always)]
 pub fn sin(x: Real) -> Real {
-    libm::sin(x)
+    sin_cos(x).0
 }
 /// Cosine.
 #[inline(always)]
 pub fn cos(x: Real) -> Real {
-    libm::cos(x)
+    sin_cos(x).1
 }
 /// Absolute value.
 #[inline(always)]
@@ -98,25 +179,73 @@ pub fn axis_angle(axis: &Vector3, angle: Real) -> Matrix3 {
 
 #[cfg(all(test, feature = "std"))]
 mod tests {
+    use super::*;
+
+    /// Distance in units of the last place of `exact` (at least the smallest normal's ulp).
+    fn ulps(a: f64, exact: f64) -> f64 {
+        (a - exact).abs() / (f64::EPSILON * exact.abs().max(f64::MIN_POSITIVE))
+    }
+
     #[test]
     fn sin_cos_agree_with_the_standard_library() {
-        // Joint angles, large arguments and special values: within 2 ulp of std (both are < 1 ulp from exact).
-        let mut x = -1.0e4;
-        while x < 1.0e4 {
-            let (s, c) = super::sin_cos(x);
-            assert!(
-                (s - x.sin()).abs() <= 4.5e-16 * (1.0 + x.sin().abs()),
-                "sin {x}"
-            );
-            assert!(
-                (c - x.cos()).abs() <= 4.5e-16 * (1.0 + x.cos().abs()),
-                "cos {x}"
-            );
-            assert_eq!(super::sin(x), s);
-            assert_eq!(super::cos(x), c);
-            x += 0.0137;
+        // Joint angles densely, then large arguments up to the fast path's limit and beyond.
+        let mut worst_abs: f64 = 0.0;
+        let mut worst_ulp: f64 = 0.0;
+        let mut check = |x: f64| {
+            let (s, c) = sin_cos(x);
+            let (es, ec) = (x.sin(), x.cos());
+            worst_abs = worst_abs.max((s - es).abs()).max((c - ec).abs());
+            // Relative accuracy away from the zeros (near them the absolute error is what is bounded).
+            if es.abs() > 1e-8 {
+                worst_ulp = worst_ulp.max(ulps(s, es));
+            }
+            if ec.abs() > 1e-8 {
+                worst_ulp = worst_ulp.max(ulps(c, ec));
+            }
+            assert_eq!(sin(x), s);
+            assert_eq!(cos(x), c);
+        };
+        let mut x = -7.0;
+        while x < 7.0 {
+            check(x);
+            x += 1.37e-5;
         }
-        assert!(super::sin_cos(f64::NAN).0.is_nan() && super::sin_cos(f64::INFINITY).1.is_nan());
-        assert_eq!(super::sin_cos(0.0), (0.0, 1.0));
+        let mut x = -2.0e5;
+        while x < 2.0e5 {
+            check(x);
+            x += 0.731;
+        }
+        // Near multiples of π/2, where the reduction cancels most bits.
+        for k in -1000..1000 {
+            let m = k as f64 * core::f64::consts::FRAC_PI_2;
+            for d in [-1e-9, -1e-15, 0.0, 1e-15, 1e-9] {
+                check(m + d);
+            }
+        }
+        assert!(worst_abs <= 1.2e-16, "absolute error {worst_abs:e}");
+        assert!(worst_ulp <= 1.05, "{worst_ulp} ulp");
+        assert!(sin_cos(f64::NAN).0.is_nan() && sin_cos(f64::NAN).1.is_nan());
+        assert!(sin_cos(f64::INFINITY).0.is_nan() && sin_cos(f64::NEG_INFINITY).1.is_nan());
+        assert_eq!(sin_cos(0.0), (0.0, 1.0));
+        assert_eq!(sin_cos(1e300), libm::sincos(1e300));
+    }
+
+    #[test]
+    fn the_slice_version_equals_the_scalar_one_bit_for_bit() {
+        let x: Vec<f64> = (0..37)
+            .map(|i| match i {
+                5 => f64::NAN,
+                9 => f64::INFINITY,
+                13 => -3.0e7,
+                _ => 0.37 * i as f64 - 6.0,
+            })
+            .collect();
+        let (mut s, mut c) = (vec![0.0; 37], vec![0.0; 37]);
+        sin_cos_slice(&x, &mut s, &mut c);
+        for i in 0..37 {
+            let (es, ec) = sin_cos(x[i]);
+            assert_eq!(s[i].to_bits(), es.to_bits(), "{i}");
+            assert_eq!(c[i].to_bits(), ec.to_bits(), "{i}");
+        }
     }
 }

@@ -2,7 +2,7 @@
 
 use crate::data::Data;
 use crate::error::{Error, Result};
-use crate::math::{FrameIndex, JointIndex, Real};
+use crate::math::{sin_cos, sin_cos_slice, FrameIndex, JointIndex, Real};
 use crate::model::Model;
 use crate::spatial::SE3;
 
@@ -20,34 +20,47 @@ pub fn forward_kinematics<'a>(model: &Model, data: &'a mut Data, q: &[Real]) -> 
 /// `q` must have length `nq`.
 pub fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
     joint_placements_unchecked(model, data, q);
-    for ((f, out), &is_joint) in model
-        .frames
-        .iter()
-        .zip(data.frame_placements.iter_mut())
-        .zip(&model.frame_is_joint)
-    {
-        *out = if is_joint {
-            data.joint_placements[f.parent]
-        } else {
-            data.joint_placements[f.parent] * f.placement
-        };
+    let joints = &data.joint_placements;
+    for (out, &p) in data.frame_placements.iter_mut().zip(&model.frame_parent) {
+        *out = joints[p];
+    }
+    for &(k, ref placement) in &model.frame_offsets {
+        data.frame_placements[k] = &joints[model.frame_parent[k]] * placement;
     }
 }
 
 /// Joint placements only (`data.joint_placements`), no frames.
+///
+/// The sines and cosines of all of `q` are taken first in one vectorised call (into `data.q_sin`,
+/// `data.q_cos`), then the joints are placed root to leaves.
 pub(crate) fn joint_placements_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
-    for i in 1..model.joints.len() {
-        update_joint(model, data, q, i);
+    sin_cos_slice(q, &mut data.q_sin, &mut data.q_cos);
+    for (i, j) in model.joints.iter().enumerate().skip(1) {
+        let (s, c) = (data.q_sin[j.idx_q], data.q_cos[j.idx_q]);
+        let parent = &data.joint_placements[j.parent];
+        data.joint_placements[i] = if j.about_z {
+            j.world_placement_about_z(parent, s, c)
+        } else {
+            j.world_placement(parent, &q[j.idx_q..j.idx_q + j.nq()], s, c)
+        };
     }
 }
 
+/// One joint's root-frame placement from its parent's, with its own sin/cos (for partial passes).
 #[inline(always)]
 fn update_joint(model: &Model, data: &mut Data, q: &[Real], i: usize) {
     let j = &model.joints[i];
-    data.joint_placements[i] = j.world_placement(
-        &data.joint_placements[j.parent],
-        &q[j.idx_q..j.idx_q + j.nq()],
-    );
+    let qj = &q[j.idx_q..j.idx_q + j.nq()];
+    let (s, c) = match j.kind {
+        crate::model::JointKind::Revolute { .. } => sin_cos(qj[0]),
+        _ => (0.0, 1.0),
+    };
+    let parent = &data.joint_placements[j.parent];
+    data.joint_placements[i] = if j.about_z {
+        j.world_placement_about_z(parent, s, c)
+    } else {
+        j.world_placement(parent, qj, s, c)
+    };
 }
 
 /// Joint placements along the support of `joint` only (what a single Jacobian needs).

@@ -68,12 +68,16 @@ pub(crate) fn gravity_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
     // One pass down the tree: placements, subspace columns, mass-weighted centres of mass; then the subtree
     // sums leaves to root, then g_k = −S_kᵀ [M g; (Σ m c) × g].
     let n = model.joints.len();
+    crate::math::sin_cos_slice(q, &mut data.q_sin, &mut data.q_cos);
     for i in 1..n {
         let j = &model.joints[i];
-        let (_, m) = j.placements(
-            &data.joint_placements[j.parent],
-            &q[j.idx_q..j.idx_q + j.nq()],
-        );
+        let (s, c) = (data.q_sin[j.idx_q], data.q_cos[j.idx_q]);
+        let parent = &data.joint_placements[j.parent];
+        let m = if j.about_z {
+            j.world_placement_about_z(parent, s, c)
+        } else {
+            j.world_placement(parent, &q[j.idx_q..j.idx_q + j.nq()], s, c)
+        };
         data.joint_placements[i] = m;
         if j.about_z {
             let w: Vector3 = m.rotation.column(2).into_owned();
@@ -136,10 +140,15 @@ pub(crate) fn rnea_unchecked(
     let n = model.joints.len();
     data.dyn_v[0] = Motion::zero();
     data.dyn_a[0] = root_acceleration(model);
+    crate::math::sin_cos_slice(q, &mut data.q_sin, &mut data.q_cos);
     for i in 1..n {
         let j = &model.joints[i];
         let p = j.parent;
-        let local = j.local_transform(&q[j.idx_q..j.idx_q + j.nq()]);
+        let local = j.local_transform_sc(
+            &q[j.idx_q..j.idx_q + j.nq()],
+            data.q_sin[j.idx_q],
+            data.q_cos[j.idx_q],
+        );
         data.local_placements[i] = local;
         let (vi, ai) = if j.about_z {
             // D-H joints: S = e_z (angular), so S q̇ and v × S q̇ have two non-zero entries each.

@@ -178,13 +178,16 @@ pub(crate) fn fill_inertias(model: &Model, data: &mut Data) {
 /// `data.local_placements`, which forward kinematics and RNEA write).
 #[inline]
 pub(crate) fn world_pass(model: &Model, data: &mut Data, q: &[Real]) {
+    crate::math::sin_cos_slice(q, &mut data.q_sin, &mut data.q_cos);
     for i in 1..model.joints.len() {
         let j = &model.joints[i];
-        // Only the root-frame placement is kept: not storing the local one lets the compiler skip it.
-        let (_, m) = j.placements(
-            &data.joint_placements[j.parent],
-            &q[j.idx_q..j.idx_q + j.nq()],
-        );
+        let (s, c) = (data.q_sin[j.idx_q], data.q_cos[j.idx_q]);
+        let parent = &data.joint_placements[j.parent];
+        let m = if j.about_z {
+            j.world_placement_about_z(parent, s, c)
+        } else {
+            j.world_placement(parent, &q[j.idx_q..j.idx_q + j.nq()], s, c)
+        };
         data.joint_placements[i] = m;
         if j.about_z {
             // D-H joints: the axis is the third column of the placement.

@@ -198,10 +198,20 @@ impl Joint {
     /// `parentMjoint(q) = placement · motion(offset + q)`.
     #[inline]
     pub fn local_transform(&self, qj: &[Real]) -> SE3 {
+        let (s, c) = match self.kind {
+            JointKind::Revolute { .. } => crate::math::sin_cos(qj[0]),
+            _ => (0.0, 1.0),
+        };
+        self.local_transform_sc(qj, s, c)
+    }
+
+    /// [`Joint::local_transform`] with `s, c = sin qj[0], cos qj[0]` given (revolute joints; ignored by the
+    /// others).
+    #[inline(always)]
+    pub(crate) fn local_transform_sc(&self, qj: &[Real], s: Real, c: Real) -> SE3 {
         match self.kind {
             JointKind::Root => SE3::identity(),
             JointKind::Revolute { .. } if self.about_z => {
-                let (s, c) = crate::math::sin_cos(qj[0]);
                 let a = &self.rot_a;
                 let (a0, a1) = (a.column(0), a.column(1));
                 let mut r = *a;
@@ -209,13 +219,10 @@ impl Joint {
                 r.set_column(1, &(a1 * c - a0 * s));
                 SE3::new(r, self.placement.translation)
             }
-            JointKind::Revolute { .. } => {
-                let (s, c) = crate::math::sin_cos(qj[0]);
-                SE3::new(
-                    self.rot_a + self.rot_b * s + self.rot_c * (1.0 - c),
-                    self.placement.translation,
-                )
-            }
+            JointKind::Revolute { .. } => SE3::new(
+                self.rot_a + self.rot_b * s + self.rot_c * (1.0 - c),
+                self.placement.translation,
+            ),
             JointKind::Prismatic { axis } => SE3::new(
                 self.rot_a,
                 self.placement.translation + self.rot_a * axis * (qj[0] + self.offset),
@@ -276,71 +283,49 @@ fn signed_permutation(a: &Matrix3) -> Option<([usize; 3], [Real; 3])> {
 
 impl Joint {
     /// Root-frame placement of this joint given its parent's: [`Joint::placements`] without the local part.
+    /// `s, c = sin qj[0], cos qj[0]` (used by revolute joints only).
     #[inline(always)]
-    pub(crate) fn world_placement(&self, parent: &SE3, qj: &[Real]) -> SE3 {
+    pub(crate) fn world_placement(&self, parent: &SE3, qj: &[Real], s: Real, c: Real) -> SE3 {
         if self.about_z {
-            let (s, c) = crate::math::sin_cos(qj[0]);
-            let b = match &self.perm {
-                Some((index, sign)) => {
-                    let p = &parent.rotation;
-                    Matrix3::from_columns(&[
-                        p.column(index[0]) * sign[0],
-                        p.column(index[1]) * sign[1],
-                        p.column(index[2]) * sign[2],
-                    ])
-                }
-                None => parent.rotation * self.rot_a,
-            };
-            let (b0, b1) = (b.column(0), b.column(1));
-            let r = Matrix3::from_columns(&[
-                b0 * c + b1 * s,
-                b1 * c - b0 * s,
-                b.column(2).into_owned(),
-            ]);
-            SE3::new(
-                r,
-                parent.rotation * self.placement.translation + parent.translation,
-            )
+            self.world_placement_about_z(parent, s, c)
         } else {
-            parent * &self.local_transform(qj)
+            parent * &self.local_transform_sc(qj, s, c)
         }
+    }
+
+    /// [`Joint::world_placement`] of a revolute joint about its z axis (`self.about_z`: every D-H joint):
+    /// `R = R_parent · A · Rz(q)`, the first two columns of `R_parent · A` turned by q.
+    #[inline(always)]
+    pub(crate) fn world_placement_about_z(&self, parent: &SE3, s: Real, c: Real) -> SE3 {
+        let r = match &self.perm {
+            Some((index, sign)) => {
+                // Column k of R_parent · A is sign[k] · (column index[k] of R_parent): fold the signs into
+                // the sine and cosine (exact: the signs are ±1).
+                let cols = &parent.rotation.data.0;
+                let col = |k: usize| Vector3::from(cols[index[k]]);
+                let (u, v, w) = (col(0), col(1), col(2));
+                let (c0, s0, c1, s1) = (c * sign[0], s * sign[0], c * sign[1], s * sign[1]);
+                Matrix3::from_columns(&[u * c0 + v * s1, v * c1 - u * s0, w * sign[2]])
+            }
+            None => {
+                let b = parent.rotation * self.rot_a;
+                let (b0, b1) = (b.column(0), b.column(1));
+                Matrix3::from_columns(&[b0 * c + b1 * s, b1 * c - b0 * s, b.column(2).into_owned()])
+            }
+        };
+        SE3::new(
+            r,
+            parent.rotation * self.placement.translation + parent.translation,
+        )
     }
 
     /// Local and root-frame placements of this joint given its parent's root-frame placement: the inner step of
     /// forward kinematics, `⁰Hᵢ = ⁰H_parent · parentHᵢ(q)` (eq. 2), with the D-H fast paths.
-    #[inline(always)]
-    pub(crate) fn placements(&self, parent: &SE3, qj: &[Real]) -> (SE3, SE3) {
-        if self.about_z {
-            let (s, c) = crate::math::sin_cos(qj[0]);
-            let a = &self.rot_a;
-            let rot_z = |m: &Matrix3| {
-                let (m0, m1) = (m.column(0), m.column(1));
-                let mut r = *m;
-                r.set_column(0, &(m0 * c + m1 * s));
-                r.set_column(1, &(m1 * c - m0 * s));
-                r
-            };
-            let local = SE3::new(rot_z(a), self.placement.translation);
-            let b = match &self.perm {
-                Some((index, sign)) => {
-                    let p = &parent.rotation;
-                    let mut b = Matrix3::zeros();
-                    for k in 0..3 {
-                        b.set_column(k, &(p.column(index[k]) * sign[k]));
-                    }
-                    b
-                }
-                None => parent.rotation * a,
-            };
-            let world = SE3::new(
-                rot_z(&b),
-                parent.rotation * self.placement.translation + parent.translation,
-            );
-            (local, world)
-        } else {
-            let local = self.local_transform(qj);
-            (local, parent * &local)
-        }
+    /// `s, c = sin qj[0], cos qj[0]` (used by revolute joints only).
+    #[cfg(test)]
+    pub(crate) fn placements(&self, parent: &SE3, qj: &[Real], s: Real, c: Real) -> (SE3, SE3) {
+        let local = self.local_transform_sc(qj, s, c);
+        (local, self.world_placement(parent, qj, s, c))
     }
 }
 
@@ -421,7 +406,8 @@ mod tests {
                     0,
                 );
                 for q in [-1.0, 0.2] {
-                    let (local, world) = j.placements(&parent, &[q]);
+                    let (s, c) = crate::math::sin_cos(q);
+                    let (local, world) = j.placements(&parent, &[q], s, c);
                     assert!(local.max_abs_diff(&j.local_transform(&[q])) < 1e-15);
                     assert!(world.max_abs_diff(&(parent * local)) < 1e-15);
                 }

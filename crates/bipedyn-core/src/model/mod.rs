@@ -46,9 +46,11 @@ pub struct Model {
     pub(crate) children: Vec<Vec<JointIndex>>,
     /// For each velocity index, the joint it belongs to.
     pub(crate) v_joint: Vec<JointIndex>,
-    /// For each frame, whether its placement on its joint is exactly the identity (FK copies instead of
-    /// multiplying).
-    pub(crate) frame_is_joint: Vec<bool>,
+    /// Parent joint of each frame (a compact copy of `frames[k].parent` for the forward-kinematics loop).
+    pub(crate) frame_parent: Vec<JointIndex>,
+    /// The frames whose placement on their joint is not exactly the identity, with that placement; forward
+    /// kinematics copies the joint placement into every frame, then multiplies these.
+    pub(crate) frame_offsets: Vec<(FrameIndex, SE3)>,
 }
 
 impl Model {
@@ -572,12 +574,16 @@ impl ModelBuilder {
             }
             frames.push(f.clone());
         }
-        let frame_is_joint = frames
+        let frame_parent = frames.iter().map(|f| f.parent).collect();
+        let frame_offsets = frames
             .iter()
-            .map(|f| f.placement == SE3::identity())
+            .enumerate()
+            .filter(|(_, f)| f.placement != SE3::identity())
+            .map(|(k, f)| (k, f.placement))
             .collect();
         Ok(Model {
-            frame_is_joint,
+            frame_parent,
+            frame_offsets,
             name: self.name.clone(),
             joints,
             link_names,

@@ -40,29 +40,40 @@ pub type FrameIndex = usize;
 
 use na::ComplexField;
 
-// Minimax polynomials of sin and cos on [−π/4, π/4] (the coefficients of fdlibm's k_sin.c and k_cos.c,
-// Sun Microsystems 1993, also used by musl and the libm crate: |error| < 2⁻⁵⁸ on the interval).
-const S1: Real = -1.666_666_666_666_663_243_48e-1;
-const S2: Real = 8.333_333_333_322_489_461_24e-3;
-const S3: Real = -1.984_126_982_985_794_931_34e-4;
-const S4: Real = 2.755_731_370_707_006_767_89e-6;
-const S5: Real = -2.505_076_025_340_686_341_95e-8;
-const S6: Real = 1.589_690_995_211_550_102_21e-10;
-const C1: Real = 4.166_666_666_666_660_190_37e-2;
-const C2: Real = -1.388_888_888_887_410_957_49e-3;
-const C3: Real = 2.480_158_728_947_672_941_78e-5;
-const C4: Real = -2.755_731_435_139_066_330_35e-7;
-const C5: Real = 2.087_572_321_298_174_827_90e-9;
-const C6: Real = -1.135_964_755_778_819_482_65e-11;
+// Minimax polynomials of sin and cos on [−π/4, π/4]: the coefficients of fdlibm's k_sin.c and k_cos.c (Sun
+// Microsystems 1993, also used by musl and the libm crate; |error| < 2⁻⁵⁸ on the interval), and π/2 in three
+// parts for the Cody–Waite reduction (the first two have 33 significant bits, so `n · part` is exact for
+// |n| < 2²⁰). The decimal strings are fdlibm's: more digits than a double holds, rounding to the intended values.
+#[allow(clippy::excessive_precision)]
+mod coefficients {
+    use super::Real;
+    pub(super) const S1: Real = -1.666_666_666_666_663_243_48e-1;
+    pub(super) const S2: Real = 8.333_333_333_322_489_461_24e-3;
+    pub(super) const S3: Real = -1.984_126_982_985_794_931_34e-4;
+    pub(super) const S4: Real = 2.755_731_370_707_006_767_89e-6;
+    pub(super) const S5: Real = -2.505_076_025_340_686_341_95e-8;
+    pub(super) const S6: Real = 1.589_690_995_211_550_102_21e-10;
+    pub(super) const C1: Real = 4.166_666_666_666_660_190_37e-2;
+    pub(super) const C2: Real = -1.388_888_888_887_410_957_49e-3;
+    pub(super) const C3: Real = 2.480_158_728_947_672_941_78e-5;
+    pub(super) const C4: Real = -2.755_731_435_139_066_330_35e-7;
+    pub(super) const C5: Real = 2.087_572_321_298_174_827_90e-9;
+    pub(super) const C6: Real = -1.135_964_755_778_819_482_65e-11;
+    pub(super) const PIO2_1: Real = 1.570_796_326_734_125_614_17;
+    pub(super) const PIO2_2: Real = 6.077_100_506_303_965_976_60e-11;
+    pub(super) const PIO2_3: Real = 2.022_266_248_711_166_455_80e-21;
+}
+use coefficients::*;
 /// 2/π.
-const INV_PIO2: Real = 6.366_197_723_675_813_824_33e-1;
-/// π/2 in three parts (Cody–Waite): the first two have 33 significant bits, so `n · part` is exact for
-/// |n| < 2²⁰.
-const PIO2_1: Real = 1.570_796_326_734_125_614_17;
-const PIO2_2: Real = 6.077_100_506_303_965_976_60e-11;
-const PIO2_3: Real = 2.022_266_248_711_166_455_80e-21;
+const INV_PIO2: Real = core::f64::consts::FRAC_2_PI;
 /// Largest |x| handled by the fast path (|n| ≤ 63,662, far inside the exact range of the reduction).
 const FAST_LIMIT: Real = 1.0e5;
+
+/// Whether `x` is for the fast path (false for NaN).
+#[inline(always)]
+fn is_fast(x: Real) -> bool {
+    x.abs() <= FAST_LIMIT
+}
 
 /// Sine and cosine for |x| ≤ [`FAST_LIMIT`], without a branch: reduction `x = n π/2 + y`, |y| ≤ π/4, then
 /// the two polynomials and a quadrant swap and sign flip done on the bits.
@@ -99,7 +110,7 @@ fn sin_cos_kernel(x: Real) -> (Real, Real) {
 /// `sincos`. Bit-for-bit equal to [`sin_cos_slice`]. (The sign of zero is not kept: `sin(−0)` is `+0`.)
 #[inline(always)]
 pub fn sin_cos(x: Real) -> (Real, Real) {
-    if x.abs() <= FAST_LIMIT {
+    if is_fast(x) {
         sin_cos_kernel(x)
     } else {
         libm::sincos(x)
@@ -107,7 +118,7 @@ pub fn sin_cos(x: Real) -> (Real, Real) {
 }
 
 /// `sin[i], cos[i] = sin_cos(x[i])` for every `i`: the vectorised form of [`sin_cos`] (the same results, bit
-/// for bit). The three slices must have the same length (extra entries of `sin` and `cos` are left alone).
+/// for bit). The three slices should have the same length (only the common length is processed).
 #[inline]
 pub fn sin_cos_slice(x: &[Real], sin: &mut [Real], cos: &mut [Real]) {
     let n = x.len().min(sin.len()).min(cos.len());
@@ -115,12 +126,17 @@ pub fn sin_cos_slice(x: &[Real], sin: &mut [Real], cos: &mut [Real]) {
     for ((xi, si), ci) in x.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
         (*si, *ci) = sin_cos_kernel(*xi);
     }
-    for ((xi, si), ci) in x.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
-        if !(xi.abs() <= FAST_LIMIT) {
-            (*si, *ci) = libm::sincos(*xi);
+    // Arguments for the slow path (|x| > FAST_LIMIT, inf, NaN), looked for without a branch per entry.
+    let slow = x.iter().fold(false, |slow, xi| slow | !is_fast(*xi));
+    if slow {
+        for ((xi, si), ci) in x.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
+            if !is_fast(*xi) {
+                (*si, *ci) = libm::sincos(*xi);
+            }
         }
     }
 }
+
 /// Square root.
 #[inline(always)]
 pub fn sqrt(x: Real) -> Real {
@@ -184,6 +200,19 @@ mod tests {
     /// Distance in units of the last place of `exact` (at least the smallest normal's ulp).
     fn ulps(a: f64, exact: f64) -> f64 {
         (a - exact).abs() / (f64::EPSILON * exact.abs().max(f64::MIN_POSITIVE))
+    }
+
+    #[test]
+    fn constants_are_the_published_doubles() {
+        // fdlibm's INV_PIO2 = 6.36619772367581382433e-01 is the double nearest 2/π.
+        #[allow(clippy::excessive_precision, clippy::approx_constant)]
+        let fdlibm: f64 = 6.366_197_723_675_813_824_33e-1;
+        assert_eq!(INV_PIO2, fdlibm);
+        // The first two parts of π/2 have 33 significant bits (the low 20 mantissa bits are zero).
+        assert_eq!(PIO2_1.to_bits() & 0xF_FFFF, 0);
+        assert_eq!(PIO2_2.to_bits() & 0xF_FFFF, 0);
+        let sum = PIO2_1 + PIO2_2;
+        assert_eq!(sum, core::f64::consts::FRAC_PI_2);
     }
 
     #[test]

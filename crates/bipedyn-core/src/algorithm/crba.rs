@@ -35,20 +35,22 @@ pub(crate) fn crba_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
     let nv = model.nv();
     let dm = data.mass_matrix.as_mut_slice();
     dm.fill(0.0);
+    // Slices of length nv: indexing them with `l < nv` needs no bounds check.
+    let (s, dof_parent) = (&data.dyn_s[..nv], &data.dof_parent[..nv]);
     // Leaves to root: when joint i is reached, every child has already added its subtree into
     // `dyn_inertia[i]`, which is then the composite inertia of i (the body inertias are overwritten).
     for i in (1..model.joints.len()).rev() {
         let j = &model.joints[i];
         let ic = data.dyn_inertia[i];
         for k in j.idx_v..j.idx_v + j.nv() {
-            let f = ic.mul_motion(&data.dyn_s[k]);
+            let f = ic.mul_motion(&s[k]);
             // Column k, rows of k and of every DOF above it (column-major storage).
             let mut l = k;
             while l < nv {
-                let d = data.dyn_s[l].dot(&f);
+                let d = s[l].dot(&f);
                 dm[k * nv + l] = d;
                 dm[l * nv + k] = d;
-                l = data.dof_parent[l];
+                l = dof_parent[l];
             }
         }
         let p = j.parent;

@@ -24,8 +24,8 @@ pub fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[Real]) 
     for (out, &p) in data.frame_placements.iter_mut().zip(&model.frame_parent) {
         *out = joints[p];
     }
-    for &(k, ref placement) in &model.frame_offsets {
-        data.frame_placements[k] = &joints[model.frame_parent[k]] * placement;
+    for f in &model.frame_offsets {
+        data.frame_placements[f.frame] = f.apply(&joints[model.frame_parent[f.frame]]);
     }
 }
 

@@ -15,7 +15,7 @@ use crate::data::Data;
 use crate::error::Result;
 use crate::math::Vector3;
 use crate::math::{DVector, Real};
-use crate::model::{JointKind, Model};
+use crate::model::{BodyShape, JointKind, Model};
 use crate::spatial::{Force, Motion};
 
 use super::world::root_acceleration;
@@ -176,7 +176,11 @@ pub(crate) fn rnea_unchecked(
         data.dyn_v[i] = vi;
         data.dyn_a[i] = ai;
         let inertia = &model.inertias[i];
-        data.dyn_f[i] = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
+        data.dyn_f[i] = if model.body_shape[i] == BodyShape::Massless {
+            Force::zero()
+        } else {
+            inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi))
+        };
     }
     for i in (1..n).rev() {
         let j = &model.joints[i];

@@ -10,7 +10,7 @@
 
 use crate::data::Data;
 use crate::math::{skew, Matrix3, Matrix6, Real, Vector3};
-use crate::model::{JointKind, Model};
+use crate::model::{BodyShape, JointKind, Model};
 use crate::spatial::{Force, Inertia, Motion, SE3};
 
 /// A rigid body's spatial inertia about the root origin in root axes: mass `m`, first moment `h = m c`
@@ -45,10 +45,36 @@ impl WorldInertia {
     #[inline(always)]
     pub fn from_body(inertia: &Inertia, o_m_b: &SE3) -> Self {
         let r = &o_m_b.rotation;
-        let m = inertia.mass;
         let c = r * inertia.com + o_m_b.translation;
+        Self::from_rotated(inertia.mass, &c, r, &(r * inertia.inertia))
+    }
+
+    /// [`WorldInertia::from_body`] using what is known of the body's shape: zero for a massless body, and
+    /// for a body-frame-diagonal rotational inertia `R diag(d) Rᵀ` without the full `R I` product (the same
+    /// result bit for bit: the skipped terms are exact zeros).
+    #[inline(always)]
+    pub(crate) fn from_body_shaped(inertia: &Inertia, shape: BodyShape, o_m_b: &SE3) -> Self {
+        match shape {
+            BodyShape::Massless => Self::zero(),
+            BodyShape::Diagonal => {
+                let r = &o_m_b.rotation;
+                let d = inertia.inertia.diagonal();
+                let ri = Matrix3::from_columns(&[
+                    r.column(0) * d.x,
+                    r.column(1) * d.y,
+                    r.column(2) * d.z,
+                ]);
+                Self::from_rotated(inertia.mass, &(r * inertia.com + o_m_b.translation), r, &ri)
+            }
+            BodyShape::General => Self::from_body(inertia, o_m_b),
+        }
+    }
+
+    /// The inertia of mass `m` with its centre of mass at `c` (root frame) and rotational inertia about it
+    /// `ri · rᵀ` (`ri = R I_c`, `r = R`).
+    #[inline(always)]
+    fn from_rotated(m: Real, c: &Vector3, r: &Matrix3, ri: &Matrix3) -> Self {
         // R I_c Rᵀ is symmetric: the upper triangle of (R I_c) Rᵀ, with Rᵀ's columns the rows of R.
-        let ri = r * inertia.inertia;
         let e = |a: usize, b: usize| {
             ri[(a, 0)] * r[(b, 0)] + ri[(a, 1)] * r[(b, 1)] + ri[(a, 2)] * r[(b, 2)]
         };
@@ -168,8 +194,11 @@ pub(crate) fn fill_subspace(model: &Model, data: &mut Data) {
 #[inline]
 pub(crate) fn fill_inertias(model: &Model, data: &mut Data) {
     for i in 1..model.joints.len() {
-        data.dyn_inertia[i] =
-            WorldInertia::from_body(&model.inertias[i], &data.joint_placements[i]);
+        data.dyn_inertia[i] = WorldInertia::from_body_shaped(
+            &model.inertias[i],
+            model.body_shape[i],
+            &data.joint_placements[i],
+        );
     }
 }
 
@@ -196,7 +225,8 @@ pub(crate) fn world_pass(model: &Model, data: &mut Data, q: &[Real]) {
         } else {
             subspace_of(j, &m, &mut data.dyn_s);
         }
-        data.dyn_inertia[i] = WorldInertia::from_body(&model.inertias[i], &m);
+        data.dyn_inertia[i] =
+            WorldInertia::from_body_shaped(&model.inertias[i], model.body_shape[i], &m);
     }
 }
 

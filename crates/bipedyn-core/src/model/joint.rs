@@ -255,7 +255,7 @@ impl Joint {
 }
 
 /// If `a` is a signed permutation matrix (to 1e-15, then snapped), its column → (row index, sign) map.
-fn signed_permutation(a: &Matrix3) -> Option<([usize; 3], [Real; 3])> {
+pub(crate) fn signed_permutation(a: &Matrix3) -> Option<([usize; 3], [Real; 3])> {
     let mut index = [0usize; 3];
     let mut sign = [0.0; 3];
     for k in 0..3 {

@@ -48,9 +48,67 @@ pub struct Model {
     pub(crate) v_joint: Vec<JointIndex>,
     /// Parent joint of each frame (a compact copy of `frames[k].parent` for the forward-kinematics loop).
     pub(crate) frame_parent: Vec<JointIndex>,
-    /// The frames whose placement on their joint is not exactly the identity, with that placement; forward
-    /// kinematics copies the joint placement into every frame, then multiplies these.
-    pub(crate) frame_offsets: Vec<(FrameIndex, SE3)>,
+    /// The frames whose placement on their joint is not exactly the identity; forward kinematics copies the
+    /// joint placement into every frame, then applies these.
+    pub(crate) frame_offsets: Vec<FrameOffset>,
+    /// The shape of each body's inertia, for the dynamics fast paths.
+    pub(crate) body_shape: Vec<BodyShape>,
+}
+
+/// What a body's inertial parameters allow the dynamics algorithms to skip.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum BodyShape {
+    /// No mass and no rotational inertia (a virtual link between two joints of one D-H chain, e.g. the
+    /// intermediate links of biped11's 2-DOF hips and ankles): its spatial inertia is zero.
+    Massless,
+    /// Rotational inertia diagonal in the body frame: rotating it costs 27 multiplications fewer.
+    Diagonal,
+    /// Anything else.
+    General,
+}
+
+impl BodyShape {
+    pub(crate) fn of(body: &Inertia) -> Self {
+        let i = &body.inertia;
+        let off_diagonal_zero = (0..3).all(|r| (0..3).all(|c| r == c || i[(r, c)] == 0.0));
+        if body.mass == 0.0 && i.iter().all(|x| *x == 0.0) {
+            BodyShape::Massless
+        } else if off_diagonal_zero {
+            BodyShape::Diagonal
+        } else {
+            BodyShape::General
+        }
+    }
+}
+
+/// A frame's placement on its joint, prepared for forward kinematics.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct FrameOffset {
+    /// The frame.
+    pub(crate) frame: FrameIndex,
+    /// Its placement in its parent joint's frame.
+    pub(crate) placement: SE3,
+    /// When the placement's rotation is a signed permutation (sole frames, D-H link frames): column k is
+    /// `sign[k] · e[index[k]]`, so composing with it needs no rotation product.
+    pub(crate) perm: Option<([usize; 3], [Real; 3])>,
+}
+
+impl FrameOffset {
+    /// `oMjoint · placement`.
+    #[inline(always)]
+    pub(crate) fn apply(&self, o_m_joint: &SE3) -> SE3 {
+        match &self.perm {
+            Some((index, sign)) => {
+                let cols = &o_m_joint.rotation.data.0;
+                let col = |k: usize| Vector3::from(cols[index[k]]) * sign[k];
+                crate::spatial::SE3::new(
+                    crate::math::Matrix3::from_columns(&[col(0), col(1), col(2)]),
+                    o_m_joint.act_point(&self.placement.translation),
+                )
+            }
+            None => o_m_joint * &self.placement,
+        }
+    }
 }
 
 impl Model {
@@ -579,9 +637,15 @@ impl ModelBuilder {
             .iter()
             .enumerate()
             .filter(|(_, f)| f.placement != SE3::identity())
-            .map(|(k, f)| (k, f.placement))
+            .map(|(k, f)| FrameOffset {
+                frame: k,
+                placement: f.placement,
+                perm: joint::signed_permutation(&f.placement.rotation),
+            })
             .collect();
+        let body_shape = inertias.iter().map(BodyShape::of).collect();
         Ok(Model {
+            body_shape,
             frame_parent,
             frame_offsets,
             name: self.name.clone(),

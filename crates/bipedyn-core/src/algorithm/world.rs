@@ -278,3 +278,37 @@ pub(crate) fn fill_velocities(model: &Model, data: &mut Data, v: &[Real]) {
 pub(crate) fn is_ancestor_or_self(data: &Data, a: usize, b: usize) -> bool {
     data.dyn_ancestor[a * data.dyn_njoints + b]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shaped_inertias_equal_the_general_formula() {
+        let placement = SE3::from_rpy_xyz([0.4, -1.1, 2.3], [0.3, -0.2, 0.9]);
+        let diagonal = Inertia {
+            mass: 2.5,
+            com: Vector3::new(0.01, -0.2, 0.05),
+            inertia: Matrix3::from_diagonal(&Vector3::new(0.03, 0.02, 0.011)),
+        };
+        assert_eq!(BodyShape::of(&diagonal), BodyShape::Diagonal);
+        let fast = WorldInertia::from_body_shaped(&diagonal, BodyShape::Diagonal, &placement);
+        let slow = WorldInertia::from_body(&diagonal, &placement);
+        assert_eq!(fast, slow);
+        let mut general = diagonal;
+        general.inertia[(0, 1)] = 0.004;
+        general.inertia[(1, 0)] = 0.004;
+        assert_eq!(BodyShape::of(&general), BodyShape::General);
+        let massless = Inertia::zero();
+        assert_eq!(BodyShape::of(&massless), BodyShape::Massless);
+        let zero = WorldInertia::from_body_shaped(&massless, BodyShape::Massless, &placement);
+        assert_eq!(zero, WorldInertia::from_body(&massless, &placement));
+        // A point mass is not massless.
+        let point = Inertia {
+            mass: 1.0,
+            com: Vector3::x(),
+            inertia: Matrix3::zeros(),
+        };
+        assert_eq!(BodyShape::of(&point), BodyShape::Diagonal);
+    }
+}

@@ -54,7 +54,7 @@ pub fn benches(c: &mut Criterion) {
     g.finish();
 }
 
-/// The floor under FK: eleven sin/cos pairs.
+/// The floor under FK: eleven sin/cos pairs, one at a time and in one vectorised call (what FK does).
 pub fn sincos_floor(c: &mut Criterion) {
     let xs: Vec<f64> = (0..11).map(|i| 0.1 * i as f64).collect();
     c.bench_function("kinematics/floor_11_sin_cos", |b| {
@@ -62,6 +62,23 @@ pub fn sincos_floor(c: &mut Criterion) {
             let mut s = 0.0;
             for &x in black_box(&xs) {
                 let (a, c) = bipedyn::math::sin_cos(x);
+                s += a + c;
+            }
+            s
+        })
+    });
+    let (mut sin, mut cos) = (vec![0.0; 11], vec![0.0; 11]);
+    c.bench_function("kinematics/floor_11_sin_cos_slice", |b| {
+        b.iter(|| {
+            bipedyn::math::sin_cos_slice(black_box(&xs), &mut sin, &mut cos);
+            black_box(sin[3] + cos[7])
+        })
+    });
+    c.bench_function("kinematics/floor_11_sin_cos_libm", |b| {
+        b.iter(|| {
+            let mut s = 0.0;
+            for &x in black_box(&xs) {
+                let (a, c) = libm::sincos(x);
                 s += a + c;
             }
             s

@@ -10,7 +10,7 @@
 
 use crate::data::Data;
 use crate::math::{skew, Matrix3, Matrix6, Real, Vector3};
-use crate::model::{JointKind, Model};
+use crate::model::{BodyShape, JointKind, Model};
 use crate::spatial::{Force, Inertia, Motion, SE3};
 
 /// A rigid body's spatial inertia about the root origin in root axes: mass `m`, first moment `h = m c`
@@ -45,10 +45,36 @@ impl WorldInertia {
     #[inline(always)]
     pub fn from_body(inertia: &Inertia, o_m_b: &SE3) -> Self {
         let r = &o_m_b.rotation;
-        let m = inertia.mass;
         let c = r * inertia.com + o_m_b.translation;
+        Self::from_rotated(inertia.mass, &c, r, &(r * inertia.inertia))
+    }
+
+    /// [`WorldInertia::from_body`] using what is known of the body's shape: zero for a massless body, and
+    /// for a body-frame-diagonal rotational inertia `R diag(d) Rᵀ` without the full `R I` product (the same
+    /// result bit for bit: the skipped terms are exact zeros).
+    #[inline(always)]
+    pub(crate) fn from_body_shaped(inertia: &Inertia, shape: BodyShape, o_m_b: &SE3) -> Self {
+        match shape {
+            BodyShape::Massless => Self::zero(),
+            BodyShape::Diagonal => {
+                let r = &o_m_b.rotation;
+                let d = inertia.inertia.diagonal();
+                let ri = Matrix3::from_columns(&[
+                    r.column(0) * d.x,
+                    r.column(1) * d.y,
+                    r.column(2) * d.z,
+                ]);
+                Self::from_rotated(inertia.mass, &(r * inertia.com + o_m_b.translation), r, &ri)
+            }
+            BodyShape::General => Self::from_body(inertia, o_m_b),
+        }
+    }
+
+    /// The inertia of mass `m` with its centre of mass at `c` (root frame) and rotational inertia about it
+    /// `ri · rᵀ` (`ri = R I_c`, `r = R`).
+    #[inline(always)]
+    fn from_rotated(m: Real, c: &Vector3, r: &Matrix3, ri: &Matrix3) -> Self {
         // R I_c Rᵀ is symmetric: the upper triangle of (R I_c) Rᵀ, with Rᵀ's columns the rows of R.
-        let ri = r * inertia.inertia;
         let e = |a: usize, b: usize| {
             ri[(a, 0)] * r[(b, 0)] + ri[(a, 1)] * r[(b, 1)] + ri[(a, 2)] * r[(b, 2)]
         };
@@ -168,8 +194,11 @@ pub(crate) fn fill_subspace(model: &Model, data: &mut Data) {
 #[inline]
 pub(crate) fn fill_inertias(model: &Model, data: &mut Data) {
     for i in 1..model.joints.len() {
-        data.dyn_inertia[i] =
-            WorldInertia::from_body(&model.inertias[i], &data.joint_placements[i]);
+        data.dyn_inertia[i] = WorldInertia::from_body_shaped(
+            &model.inertias[i],
+            model.body_shape[i],
+            &data.joint_placements[i],
+        );
     }
 }
 
@@ -178,13 +207,16 @@ pub(crate) fn fill_inertias(model: &Model, data: &mut Data) {
 /// `data.local_placements`, which forward kinematics and RNEA write).
 #[inline]
 pub(crate) fn world_pass(model: &Model, data: &mut Data, q: &[Real]) {
+    crate::math::sin_cos_slice(q, &mut data.q_sin, &mut data.q_cos);
     for i in 1..model.joints.len() {
         let j = &model.joints[i];
-        // Only the root-frame placement is kept: not storing the local one lets the compiler skip it.
-        let (_, m) = j.placements(
-            &data.joint_placements[j.parent],
-            &q[j.idx_q..j.idx_q + j.nq()],
-        );
+        let (s, c) = (data.q_sin[j.idx_q], data.q_cos[j.idx_q]);
+        let parent = &data.joint_placements[j.parent];
+        let m = if j.about_z {
+            j.world_placement_about_z(parent, s, c)
+        } else {
+            j.world_placement(parent, &q[j.idx_q..j.idx_q + j.nq()], s, c)
+        };
         data.joint_placements[i] = m;
         if j.about_z {
             // D-H joints: the axis is the third column of the placement.
@@ -193,7 +225,8 @@ pub(crate) fn world_pass(model: &Model, data: &mut Data, q: &[Real]) {
         } else {
             subspace_of(j, &m, &mut data.dyn_s);
         }
-        data.dyn_inertia[i] = WorldInertia::from_body(&model.inertias[i], &m);
+        data.dyn_inertia[i] =
+            WorldInertia::from_body_shaped(&model.inertias[i], model.body_shape[i], &m);
     }
 }
 
@@ -244,4 +277,38 @@ pub(crate) fn fill_velocities(model: &Model, data: &mut Data, v: &[Real]) {
 #[inline]
 pub(crate) fn is_ancestor_or_self(data: &Data, a: usize, b: usize) -> bool {
     data.dyn_ancestor[a * data.dyn_njoints + b]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shaped_inertias_equal_the_general_formula() {
+        let placement = SE3::from_rpy_xyz([0.4, -1.1, 2.3], [0.3, -0.2, 0.9]);
+        let diagonal = Inertia {
+            mass: 2.5,
+            com: Vector3::new(0.01, -0.2, 0.05),
+            inertia: Matrix3::from_diagonal(&Vector3::new(0.03, 0.02, 0.011)),
+        };
+        assert_eq!(BodyShape::of(&diagonal), BodyShape::Diagonal);
+        let fast = WorldInertia::from_body_shaped(&diagonal, BodyShape::Diagonal, &placement);
+        let slow = WorldInertia::from_body(&diagonal, &placement);
+        assert_eq!(fast, slow);
+        let mut general = diagonal;
+        general.inertia[(0, 1)] = 0.004;
+        general.inertia[(1, 0)] = 0.004;
+        assert_eq!(BodyShape::of(&general), BodyShape::General);
+        let massless = Inertia::zero();
+        assert_eq!(BodyShape::of(&massless), BodyShape::Massless);
+        let zero = WorldInertia::from_body_shaped(&massless, BodyShape::Massless, &placement);
+        assert_eq!(zero, WorldInertia::from_body(&massless, &placement));
+        // A point mass is not massless.
+        let point = Inertia {
+            mass: 1.0,
+            com: Vector3::x(),
+            inertia: Matrix3::zeros(),
+        };
+        assert_eq!(BodyShape::of(&point), BodyShape::Diagonal);
+    }
 }

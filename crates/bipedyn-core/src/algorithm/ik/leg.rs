@@ -632,20 +632,18 @@ impl LegIk {
     /// disagree the position alone is used, so that the position is met exactly and the orientation error
     /// reports the inconsistency. Returns the first branch `g2` (the second is `g2 + π`).
     fn hip_roll_full(&self, d: &Vector3, m: &Matrix3) -> Result<Base> {
-        let dn = d.norm();
-        let (py, pz) = if dn > 0.0 {
-            let inv = 1.0 / dn;
-            (d.y * inv, -d.z * inv)
-        } else {
-            (0.0, 0.0)
-        };
+        // The position's direction unnormalised, `p = (d_y, −d_z)` (length ρ); only its comparisons with the
+        // orientation's `o` need scale, so they are made on squares, and the one square root (|d|) is taken in
+        // the usual case, where `|d| (p/|d| ± o)` is the direction: two long-latency operations fewer on the way
+        // to the hip roll.
+        let d2 = d.norm_squared();
+        let (py, pz) = (d.y, -d.z);
         let (oy, oz) = (m[(1, 0)], -m[(2, 0)]);
-        // The lengths of the two directions enter only comparisons: squared (no square roots on the way).
         let np2 = py * py + pz * pz;
         let no2 = oy * oy + oz * oz;
         let cross = py * oz - pz * oy;
-        let (vy, vz) = if np2 < 1e-12 {
-            // Ankle (nearly) on the hip roll axis: the orientation decides.
+        let (vy, vz) = if !(d2 > 0.0) || np2 < 1e-12 * d2 {
+            // Ankle (nearly) on the hip roll axis (ρ < 1e-6 |d|): the orientation decides.
             if no2 < 1e-18 {
                 return Err(Error::Singular {
                     what: format!(
@@ -657,10 +655,12 @@ impl LegIk {
             }
             (oy, oz)
         } else if no2 < 1e-18 || cross * cross > 1e-14 * np2 * no2 {
+            // The two disagree by more than 1e-7 rad: the position alone.
             (py, pz)
         } else {
+            let dn = sqrt(d2);
             let sign = if py * oy + pz * oz >= 0.0 { 1.0 } else { -1.0 };
-            (py + sign * oy, pz + sign * oz)
+            (py + sign * oy * dn, pz + sign * oz * dn)
         };
         Ok(Base::from_sc(vy, vz))
     }
@@ -673,6 +673,7 @@ impl LegIk {
         let (ux, uz) = (-w.x, -w.z);
         let r2 = ux * ux + uz * uz;
         let mut c4 = (r2 - l4 * l4 - l5 * l5) * self.inv_2l4l5;
+        let mut clamped = false;
         if !c4.is_finite() {
             return Err(Error::Unreachable {
                 reason: format!("{} leg: non-finite ankle position", self.side.name()),
@@ -690,6 +691,7 @@ impl LegIk {
                 });
             }
             c4 = 1.0;
+            clamped = true;
         } else if c4 < -1.0 {
             if c4 < -1.0 - REACH_TOLERANCE {
                 return Err(Error::Unreachable {
@@ -702,6 +704,7 @@ impl LegIk {
                 });
             }
             c4 = -1.0;
+            clamped = true;
         }
         let s4 = sqrt((1.0 - c4) * (1.0 + c4));
         let g4 = Base {
@@ -709,8 +712,27 @@ impl LegIk {
             trig: Trig { s: s4, c: c4 },
         };
         // u = (l4 + l5 cos g4) e(g3) + l5 sin g4 e(g3 + π/2) with e(a) = (sin a, cos a) in (x, z).
-        let beta = Base::from_sc(ux, uz);
-        let gamma = Base::from_sc(l5 * s4, l4 + l5 * c4);
+        let (gs, gc) = (l5 * s4, l4 + l5 * c4);
+        if clamped || !(r2 > 0.0) {
+            return Ok([Base::from_sc(ux, uz), Base::from_sc(gs, gc), g4]);
+        }
+        // |(l5 sin g4, l4 + l5 cos g4)|² = l4² + l5² + 2 l4 l5 cos g4 = |u|² by the definition of cos g4 (to
+        // rounding, unless clamped): one norm for β and γ.
+        let inv = 1.0 / sqrt(r2);
+        let beta = Base {
+            raw: [ux, uz],
+            trig: Trig {
+                s: ux * inv,
+                c: uz * inv,
+            },
+        };
+        let gamma = Base {
+            raw: [gs, gc],
+            trig: Trig {
+                s: gs * inv,
+                c: gc * inv,
+            },
+        };
         Ok([beta, gamma, g4])
     }
 

@@ -32,7 +32,7 @@ use alloc::format;
 use alloc::vec::Vec;
 
 use super::plan::{Support, WalkParams};
-use super::support::{signed_margin, Point2};
+use super::support::{MarginCache, Point2};
 use super::walk::{plan_walk, WalkPlan, NQ};
 use crate::algorithm::rnea::rnea_unchecked;
 use crate::algorithm::torque_profile::{summarize_profile, TorqueProfile};
@@ -132,6 +132,7 @@ pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynam
         crate::error::check_finite("plan.torso", t.rotation.as_slice())?;
     }
     let mut gen = alloc::vec![0.0; nv];
+    let mut margins = MarginCache::new();
     let mut torques_flat = Vec::with_capacity(n * NQ);
     for i in 0..n {
         let t = plan.torso[i];
@@ -169,7 +170,7 @@ pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynam
         }
         let zmp = [-n_w.y / f_w.z, n_w.x / f_w.z];
         let m_z = n_w.z - (zmp[0] * f_w.y - zmp[1] * f_w.x);
-        let margin = signed_margin(&plan.task.support_polygon[i], &zmp);
+        let margin = margins.margin(&plan.task.support_polygon[i], &zmp);
         if margin < out.min_margin {
             out.min_margin = margin;
             out.min_margin_time = time;

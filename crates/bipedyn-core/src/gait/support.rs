@@ -122,9 +122,87 @@ pub fn signed_margin(poly: &[Point2], p: &Point2) -> Real {
     }
 }
 
+/// [`signed_margin`] of many points against polygons that change rarely (the support polygon of a walk changes
+/// at the phase switches only): each edge's direction and inverse length are kept until the polygon changes,
+/// so a point inside costs no square root and no division. Equal to [`signed_margin`] to rounding (a
+/// multiplication by the inverse length instead of a division); points outside go to [`signed_margin`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MarginCache {
+    poly: Vec<Point2>,
+    /// Per edge of non-zero length: its start, direction and inverse length.
+    edges: Vec<(Point2, Point2, Real)>,
+}
+
+impl MarginCache {
+    /// An empty cache.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// [`signed_margin`]`(poly, p)`.
+    pub fn margin(&mut self, poly: &[Point2], p: &Point2) -> Real {
+        if poly.len() < 3 {
+            return signed_margin(poly, p);
+        }
+        if self.poly != poly {
+            self.poly.clear();
+            self.poly.extend_from_slice(poly);
+            self.edges.clear();
+            let n = poly.len();
+            for i in 0..n {
+                let (a, b) = (poly[i], poly[(i + 1) % n]);
+                let e = [b[0] - a[0], b[1] - a[1]];
+                let len = sqrt(e[0] * e[0] + e[1] * e[1]);
+                if len != 0.0 {
+                    self.edges.push((a, e, 1.0 / len));
+                }
+            }
+        }
+        let mut min_edge = Real::INFINITY;
+        for (a, e, inv) in &self.edges {
+            let d_line = (e[0] * (p[1] - a[1]) - e[1] * (p[0] - a[0])) * inv;
+            if !(d_line >= 0.0) {
+                return signed_margin(poly, p);
+            }
+            min_edge = min_edge.min(d_line);
+        }
+        min_edge
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cached_margin_equals_the_margin() {
+        let mut cache = MarginCache::new();
+        let polys = [
+            convex_hull(&[[0.0, 0.0], [0.2, 0.0], [0.2, 0.1], [0.0, 0.1]]),
+            convex_hull(&[
+                [0.0, 0.0],
+                [0.2, 0.0],
+                [0.2, 0.1],
+                [0.0, 0.1],
+                [0.3, -0.2],
+                [0.5, -0.2],
+                [0.5, -0.1],
+                [0.3, -0.1],
+            ]),
+            alloc::vec![[0.0, 0.0], [0.1, 0.0]],
+        ];
+        for k in 0..600 {
+            let poly = &polys[(k / 50) % 3];
+            let x = k as Real;
+            let p = [
+                0.25 * crate::math::sin(1.7 * x) + 0.2,
+                0.2 * crate::math::cos(0.9 * x),
+            ];
+            let (fast, slow) = (cache.margin(poly, &p), signed_margin(poly, &p));
+            assert!((fast - slow).abs() <= 1e-15, "{k}: {fast} vs {slow}");
+        }
+        assert_eq!(cache.margin(&[], &[0.0, 0.0]), Real::NEG_INFINITY);
+    }
 
     #[test]
     fn hull_and_margin_of_two_feet() {

@@ -9,8 +9,11 @@ use criterion::Criterion;
 
 pub fn benches(c: &mut Criterion) {
     let biped = Biped11Params::default();
-    // The defaults otherwise: 1.6 s of quiet standing at each end (the preview horizon) make it 2,880 samples
-    // (about 33k instructions per sample under callgrind: RNEA, the CoM's forward kinematics, the leg IK).
+    // The defaults otherwise: 1.6 s of quiet standing at each end (the preview horizon) make it 2,880 samples,
+    // about 19k instructions per sample under callgrind (36k before the gait-speed work): the fixed-base RNEA
+    // 6.4k, the torso correction (leg IK by sines and cosines + CoM, 1.8 evaluations per sample, then the
+    // angles) 6.4k, the torque profile 1.3k, the task-space plan with the preview control 1.5k, the contact
+    // torques 0.9k, the splines 0.4k.
     let params = WalkParams {
         steps: 10,
         ..WalkParams::for_biped(&biped)

@@ -161,7 +161,7 @@ impl MarginCache {
         let mut min_edge = Real::INFINITY;
         for (a, e, inv) in &self.edges {
             let d_line = (e[0] * (p[1] - a[1]) - e[1] * (p[0] - a[0])) * inv;
-            if !(d_line >= 0.0) {
+            if d_line < 0.0 || d_line.is_nan() {
                 return signed_margin(poly, p);
             }
             min_edge = min_edge.min(d_line);

@@ -642,7 +642,7 @@ impl LegIk {
         let np2 = py * py + pz * pz;
         let no2 = oy * oy + oz * oz;
         let cross = py * oz - pz * oy;
-        let (vy, vz) = if !(d2 > 0.0) || np2 < 1e-12 * d2 {
+        let (vy, vz) = if d2 <= 0.0 || d2.is_nan() || np2 < 1e-12 * d2 {
             // Ankle (nearly) on the hip roll axis (ρ < 1e-6 |d|): the orientation decides.
             if no2 < 1e-18 {
                 return Err(Error::Singular {
@@ -713,7 +713,7 @@ impl LegIk {
         };
         // u = (l4 + l5 cos g4) e(g3) + l5 sin g4 e(g3 + π/2) with e(a) = (sin a, cos a) in (x, z).
         let (gs, gc) = (l5 * s4, l4 + l5 * c4);
-        if clamped || !(r2 > 0.0) {
+        if clamped || r2 <= 0.0 || r2.is_nan() {
             return Ok([Base::from_sc(ux, uz), Base::from_sc(gs, gc), g4]);
         }
         // |(l5 sin g4, l4 + l5 cos g4)|² = l4² + l5² + 2 l4 l5 cos g4 = |u|² by the definition of cos g4 (to

@@ -2,14 +2,15 @@
 //!
 //! Transcendental functions go through nalgebra's [`ComplexField`](na::ComplexField), which uses the standard
 //! library when the `std` feature is on and `libm` otherwise, so the same code builds for microcontrollers —
-//! except sine and cosine. Those are evaluated for every joint in every algorithm, so bipedyn has its own
-//! branch-free [`sin_cos`] (see its docs) and a slice version, [`sin_cos_slice`], that the compiler turns into
-//! SIMD code: the algorithms take the sine and cosine of the whole configuration vector in one call before their
-//! pass over the joints. Arguments beyond ±10⁵ rad, infinities and NaN go to the `libm` crate (a port of musl).
-//!
-//! Measured with callgrind / criterion on this project's machine (x86-64 baseline, SSE2), 12 angles: glibc's
-//! `sincos` ≈ 130 instructions each, `libm::sincos` ≈ 80, [`sin_cos_slice`] ≈ 49 (78 ns for the
-//! `wide` crate's 4-lane `f64x4::sin_cos`, 87 ns for `libm`, 58 ns for [`sin_cos_slice`], same run).
+//! except sine and cosine, which are evaluated for every joint in every algorithm. One at a time they come from
+//! the `libm` crate ([`sin_cos`]: ~80 instructions against ~130 for glibc's, measured with callgrind). For a
+//! whole configuration vector bipedyn has its own branch-free kernel, [`sin_cos_slice`], which the compiler
+//! maps onto SIMD registers; forward kinematics and the dynamics passes call it once before their pass over the
+//! joints. Measured on this project's machine (x86-64 baseline: SSE2, 11 angles): `libm` one at a time 60 ns,
+//! [`sin_cos_slice`] 55 ns and 57 instructions per angle against 94 — and, more important, no branch on the
+//! quadrant to mispredict and all eleven done before the joint pass, which then runs without waiting on them
+//! (FK 176 ns against 198 ns with `libm` called per joint in the same pass). The `wide` crate's 4-lane
+//! `f64x4::sin_cos` was tried and measured slower than `libm` here.
 
 pub use nalgebra as na;
 
@@ -103,22 +104,21 @@ fn sin_cos_kernel(x: Real) -> (Real, Real) {
     (Real::from_bits(s ^ sign_s), Real::from_bits(c ^ sign_c))
 }
 
-/// Sine and cosine of `x`.
-///
-/// Accuracy (tested against the standard library): absolute error ≤ 1.2e-16 and within 1.04 ulp of `std`
-/// (itself < 1 ulp from exact) for |x| ≤ 10⁵; beyond that, and for infinities and NaN, the `libm` crate's
-/// `sincos`. Bit-for-bit equal to [`sin_cos_slice`]. (The sign of zero is not kept: `sin(−0)` is `+0`.)
+/// Sine and cosine of `x`: the `libm` crate's `sincos` (a port of musl's; < 1 ulp). For many angles at once
+/// (a configuration vector) use [`sin_cos_slice`], which is faster.
 #[inline(always)]
 pub fn sin_cos(x: Real) -> (Real, Real) {
-    if is_fast(x) {
-        sin_cos_kernel(x)
-    } else {
-        libm::sincos(x)
-    }
+    libm::sincos(x)
 }
 
-/// `sin[i], cos[i] = sin_cos(x[i])` for every `i`: the vectorised form of [`sin_cos`] (the same results, bit
-/// for bit). The three slices should have the same length (only the common length is processed).
+/// `sin[i], cos[i] = sin(x[i]), cos(x[i])` for every `i`, vectorised (two lanes with SSE2): the algorithms
+/// take the sine and cosine of a whole configuration vector with it before their pass over the joints.
+/// The three slices should have the same length (only the common length is processed).
+///
+/// Accuracy (tested against the standard library): absolute error ≤ 1.2e-16 and within 1.05 ulp of `std`
+/// (itself < 1 ulp from exact) for |x| ≤ 10⁵; beyond that, and for infinities and NaN, the `libm` crate's
+/// `sincos`. The results can differ from [`sin_cos`] in the last bit. (The sign of zero is not kept:
+/// `sin(−0)` is `+0`.)
 #[inline]
 pub fn sin_cos_slice(x: &[Real], sin: &mut [Real], cos: &mut [Real]) {
     let n = x.len().min(sin.len()).min(cos.len());
@@ -160,12 +160,12 @@ pub fn asin(x: Real) -> Real {
 /// Sine.
 #[inline(always)]
 pub fn sin(x: Real) -> Real {
-    sin_cos(x).0
+    libm::sin(x)
 }
 /// Cosine.
 #[inline(always)]
 pub fn cos(x: Real) -> Real {
-    sin_cos(x).1
+    libm::cos(x)
 }
 /// Absolute value.
 #[inline(always)]
@@ -221,7 +221,9 @@ mod tests {
         let mut worst_abs: f64 = 0.0;
         let mut worst_ulp: f64 = 0.0;
         let mut check = |x: f64| {
-            let (s, c) = sin_cos(x);
+            let (mut s, mut c) = ([0.0], [0.0]);
+            sin_cos_slice(&[x], &mut s, &mut c);
+            let (s, c) = (s[0], c[0]);
             let (es, ec) = (x.sin(), x.cos());
             worst_abs = worst_abs.max((s - es).abs()).max((c - ec).abs());
             // Relative accuracy away from the zeros (near them the absolute error is what is bounded).
@@ -231,8 +233,6 @@ mod tests {
             if ec.abs() > 1e-8 {
                 worst_ulp = worst_ulp.max(ulps(c, ec));
             }
-            assert_eq!(sin(x), s);
-            assert_eq!(cos(x), c);
         };
         let mut x = -7.0;
         while x < 7.0 {
@@ -253,14 +253,21 @@ mod tests {
         }
         assert!(worst_abs <= 1.2e-16, "absolute error {worst_abs:e}");
         assert!(worst_ulp <= 1.05, "{worst_ulp} ulp");
-        assert!(sin_cos(f64::NAN).0.is_nan() && sin_cos(f64::NAN).1.is_nan());
-        assert!(sin_cos(f64::INFINITY).0.is_nan() && sin_cos(f64::NEG_INFINITY).1.is_nan());
-        assert_eq!(sin_cos(0.0), (0.0, 1.0));
-        assert_eq!(sin_cos(1e300), libm::sincos(1e300));
+        let x = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, 1e300, -3e7];
+        let (mut s, mut c) = ([0.0; 6], [0.0; 6]);
+        sin_cos_slice(&x, &mut s, &mut c);
+        assert!(s[..3].iter().chain(&c[..3]).all(|v| v.is_nan()));
+        assert_eq!((s[3], c[3]), (0.0, 1.0));
+        for k in 4..6 {
+            assert_eq!((s[k], c[k]), libm::sincos(x[k]));
+        }
+        // The scalar function is libm's.
+        assert_eq!(sin_cos(0.7), libm::sincos(0.7));
+        assert_eq!((sin(0.7), cos(0.7)), (libm::sin(0.7), libm::cos(0.7)));
     }
 
     #[test]
-    fn the_slice_version_equals_the_scalar_one_bit_for_bit() {
+    fn the_slice_version_handles_any_length_and_mixed_paths() {
         let x: Vec<f64> = (0..37)
             .map(|i| match i {
                 5 => f64::NAN,
@@ -269,12 +276,25 @@ mod tests {
                 _ => 0.37 * i as f64 - 6.0,
             })
             .collect();
-        let (mut s, mut c) = (vec![0.0; 37], vec![0.0; 37]);
-        sin_cos_slice(&x, &mut s, &mut c);
-        for i in 0..37 {
-            let (es, ec) = sin_cos(x[i]);
-            assert_eq!(s[i].to_bits(), es.to_bits(), "{i}");
-            assert_eq!(c[i].to_bits(), ec.to_bits(), "{i}");
+        for n in 0..x.len() {
+            let (mut s, mut c) = (vec![9.0; n], vec![9.0; n]);
+            sin_cos_slice(&x[..n], &mut s, &mut c);
+            for i in 0..n {
+                let (es, ec) = (x[i].sin(), x[i].cos());
+                if es.is_nan() {
+                    assert!(s[i].is_nan() && c[i].is_nan(), "{i}");
+                } else {
+                    assert!(
+                        (s[i] - es).abs() <= 2.3e-16 && (c[i] - ec).abs() <= 2.3e-16,
+                        "{i}"
+                    );
+                }
+            }
         }
+        // Shorter output slices: only the common length is written.
+        let (mut s, mut c) = ([7.0; 2], [7.0; 3]);
+        sin_cos_slice(&x[..4], &mut s, &mut c);
+        assert_eq!(c[2], 7.0);
+        assert!((s[1] - (0.37f64 - 6.0).sin()).abs() <= 2.3e-16);
     }
 }

@@ -39,7 +39,7 @@ pub(crate) fn crba_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
     let (s, dof_parent) = (&data.dyn_s[..nv], &data.dof_parent[..nv]);
     // Leaves to root: when joint i is reached, every child has already added its subtree into
     // `dyn_inertia[i]`, which is then the composite inertia of i (the body inertias are overwritten).
-    for i in (1..model.joints.len()).rev() {
+    for &i in model.level_order.iter().rev() {
         let j = &model.joints[i];
         let ic = data.dyn_inertia[i];
         for k in j.idx_v..j.idx_v + j.nv() {

@@ -69,7 +69,7 @@ pub(crate) fn gravity_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
     // sums leaves to root, then g_k = −S_kᵀ [M g; (Σ m c) × g].
     let n = model.joints.len();
     crate::math::sin_cos_slice(q, &mut data.q_sin, &mut data.q_cos);
-    for i in 1..n {
+    for &i in &model.level_order {
         let j = &model.joints[i];
         let (s, c) = (data.q_sin[j.idx_q], data.q_cos[j.idx_q]);
         let parent = &data.joint_placements[j.parent];
@@ -137,11 +137,10 @@ pub(crate) fn rnea_unchecked(
     v: &[Real],
     a: Option<&[Real]>,
 ) {
-    let n = model.joints.len();
     data.dyn_v[0] = Motion::zero();
     data.dyn_a[0] = root_acceleration(model);
     crate::math::sin_cos_slice(q, &mut data.q_sin, &mut data.q_cos);
-    for i in 1..n {
+    for &i in &model.level_order {
         let j = &model.joints[i];
         let p = j.parent;
         let local = j.local_transform_sc(
@@ -182,7 +181,7 @@ pub(crate) fn rnea_unchecked(
             inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi))
         };
     }
-    for i in (1..n).rev() {
+    for &i in model.level_order.iter().rev() {
         let j = &model.joints[i];
         let f = data.dyn_f[i];
         match j.kind {

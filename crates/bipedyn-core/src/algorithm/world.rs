@@ -208,7 +208,7 @@ pub(crate) fn fill_inertias(model: &Model, data: &mut Data) {
 #[inline]
 pub(crate) fn world_pass(model: &Model, data: &mut Data, q: &[Real]) {
     crate::math::sin_cos_slice(q, &mut data.q_sin, &mut data.q_cos);
-    for i in 1..model.joints.len() {
+    for &i in &model.level_order {
         let j = &model.joints[i];
         let (s, c) = (data.q_sin[j.idx_q], data.q_cos[j.idx_q]);
         let parent = &data.joint_placements[j.parent];

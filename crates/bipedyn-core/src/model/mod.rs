@@ -53,6 +53,11 @@ pub struct Model {
     pub(crate) frame_offsets: Vec<FrameOffset>,
     /// The shape of each body's inertia, for the dynamics fast paths.
     pub(crate) body_shape: Vec<BodyShape>,
+    /// The moving joints (root excluded) sorted by depth in the tree, ties in index order: parents still come
+    /// before children, and consecutive joints are mostly on different branches (left and right leg
+    /// alternate), so a pass in this order has two independent dependency chains for the processor to
+    /// overlap instead of one long one.
+    pub(crate) level_order: Vec<JointIndex>,
 }
 
 /// What a body's inertial parameters allow the dynamics algorithms to skip.
@@ -644,7 +649,10 @@ impl ModelBuilder {
             })
             .collect();
         let body_shape = inertias.iter().map(BodyShape::of).collect();
+        let mut level_order: Vec<JointIndex> = (1..joints.len()).collect();
+        level_order.sort_by_key(|&i| supports[i].len());
         Ok(Model {
+            level_order,
             body_shape,
             frame_parent,
             frame_offsets,

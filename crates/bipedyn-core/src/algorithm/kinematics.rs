@@ -19,9 +19,15 @@ pub fn forward_kinematics<'a>(model: &Model, data: &'a mut Data, q: &[Real]) -> 
 /// [`forward_kinematics`] without the input checks (for inner loops whose inputs are known good).
 /// `q` must have length `nq`.
 pub fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
-    joint_placements_unchecked(model, data, q);
+    place_joints::<true>(model, data, q);
+    // The frames added to the model (sole frames, user frames): a copy of their joint's placement, or that
+    // times their own placement.
     let joints = &data.joint_placements;
-    for (out, &p) in data.frame_placements.iter_mut().zip(&model.frame_parent) {
+    let first = model.first_user_frame;
+    for (out, &p) in data.frame_placements[first..]
+        .iter_mut()
+        .zip(&model.frame_parent[first..])
+    {
         *out = joints[p];
     }
     for f in &model.frame_offsets {
@@ -30,22 +36,38 @@ pub fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[Real]) 
 }
 
 /// Joint placements only (`data.joint_placements`), no frames.
+pub(crate) fn joint_placements_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
+    place_joints::<false>(model, data, q);
+}
+
+/// The joint pass of forward kinematics; with `FRAMES`, each joint's placement is also written to its joint
+/// and body frames (frames `2i − 1` and `2i` of joint `i`, the root body is frame 0: the layout
+/// [`ModelBuilder::build`](crate::ModelBuilder::build) creates), straight from registers.
 ///
 /// The sines and cosines of all of `q` are taken first in one vectorised call (into `data.q_sin`,
 /// `data.q_cos`), then the joints are placed in `model.level_order` (by depth, the two legs alternating): the
 /// two chains then overlap in the processor instead of waiting on each other (176 ns against 190 ns in index
 /// order, measured with the same build).
-pub(crate) fn joint_placements_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
+#[inline(always)]
+fn place_joints<const FRAMES: bool>(model: &Model, data: &mut Data, q: &[Real]) {
     sin_cos_slice(q, &mut data.q_sin, &mut data.q_cos);
+    if FRAMES {
+        data.frame_placements[0] = data.joint_placements[0];
+    }
     for &i in &model.level_order {
         let j = &model.joints[i];
         let (s, c) = (data.q_sin[j.idx_q], data.q_cos[j.idx_q]);
         let parent = &data.joint_placements[j.parent];
-        data.joint_placements[i] = if j.about_z {
+        let m = if j.about_z {
             j.world_placement_about_z(parent, s, c)
         } else {
             j.world_placement(parent, &q[j.idx_q..j.idx_q + j.nq()], s, c)
         };
+        data.joint_placements[i] = m;
+        if FRAMES {
+            data.frame_placements[2 * i - 1] = m;
+            data.frame_placements[2 * i] = m;
+        }
     }
 }
 

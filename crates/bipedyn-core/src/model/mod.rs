@@ -48,6 +48,9 @@ pub struct Model {
     pub(crate) v_joint: Vec<JointIndex>,
     /// Parent joint of each frame (a compact copy of `frames[k].parent` for the forward-kinematics loop).
     pub(crate) frame_parent: Vec<JointIndex>,
+    /// Index of the first frame added by the user (sole frames, …): before it, frame 0 is the root body and
+    /// frames `2i − 1`, `2i` are the joint and body frames of joint `i`, all at their joint's placement.
+    pub(crate) first_user_frame: FrameIndex,
     /// The frames whose placement on their joint is not exactly the identity; forward kinematics copies the
     /// joint placement into every frame, then applies these.
     pub(crate) frame_offsets: Vec<FrameOffset>,
@@ -615,6 +618,8 @@ impl ModelBuilder {
                 kind: FrameKind::Body,
             });
         }
+        let first_user_frame = frames.len();
+        debug_assert_eq!(first_user_frame, 2 * n - 1);
         for f in &self.frames {
             if f.parent >= n {
                 return Err(invalid(format!(
@@ -652,6 +657,7 @@ impl ModelBuilder {
         let mut level_order: Vec<JointIndex> = (1..joints.len()).collect();
         level_order.sort_by_key(|&i| supports[i].len());
         Ok(Model {
+            first_user_frame,
             level_order,
             body_shape,
             frame_parent,

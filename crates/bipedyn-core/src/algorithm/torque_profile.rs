@@ -450,61 +450,39 @@ pub fn summarize_profile(
             torque_limit: model.effort_limits()[k],
             speed_limit: model.velocity_limits()[k],
         };
-        let mut tv: Option<LimitViolation> = None;
-        let mut sv: Option<LimitViolation> = None;
-        let mut max_abs_power: Real = 0.0;
-        for s in 0..n {
-            let t = time[s];
-            let tau = torque[s * nv + k];
-            let qd = speed[s * nv + k];
-            let pw = power[s * nv + k];
-            p.rms_torque += tau * tau;
-            if tau.abs() > p.max_abs_torque {
-                p.max_abs_torque = tau.abs();
-                p.torque_time = t;
+        // One simple pass per quantity over the joint's column (each keeps few values live, unlike one pass
+        // doing all of them); the limit scans run only when the peak exceeds the limit.
+        let col = |v| column(v, k, nv);
+        (p.max_abs_torque, p.torque_time) = peak_abs(col(&torque), &time);
+        (p.max_abs_speed, p.speed_time) = peak_abs(col(speed), &time);
+        (_, p.power_time) = peak_abs(col(&power), &time);
+        p.rms_torque = col(&torque).map(|x| x * x).sum::<Real>();
+        for pw in col(&power) {
+            if pw > p.max_power {
+                p.max_power = pw;
             }
-            if qd.abs() > p.max_abs_speed {
-                p.max_abs_speed = qd.abs();
-                p.speed_time = t;
+            if pw < p.min_power {
+                p.min_power = pw;
             }
-            p.max_power = p.max_power.max(pw);
-            p.min_power = p.min_power.min(pw);
-            if pw.abs() > max_abs_power {
-                max_abs_power = pw.abs();
-                p.power_time = t;
-            }
-            if s > 0 {
-                let prev = power[(s - 1) * nv + k].max(0.0);
-                p.positive_work += 0.5 * (prev + pw.max(0.0)) * (t - time[s - 1]);
-            }
-            for (slot, value, limit, kind) in [
-                (&mut tv, tau.abs(), p.torque_limit, LimitKind::Torque),
-                (&mut sv, qd.abs(), p.speed_limit, LimitKind::Speed),
-            ] {
-                if value > limit {
-                    let e = slot.get_or_insert_with(|| LimitViolation {
-                        joint: p.joint.clone(),
-                        dof: k,
-                        kind,
-                        limit,
-                        peak: 0.0,
-                        peak_time: t,
-                        first_time: t,
-                        last_time: t,
-                        samples: 0,
-                    });
-                    e.samples += 1;
-                    e.last_time = t;
-                    if value > e.peak {
-                        e.peak = value;
-                        e.peak_time = t;
+        }
+        for ((before, pw), t) in col(&power).zip(col(&power).skip(1)).zip(time.windows(2)) {
+            p.positive_work += 0.5 * (before.max(0.0) + pw.max(0.0)) * (t[1] - t[0]);
+        }
+        for (values, limit, peak, kind) in [
+            (&torque[..], p.torque_limit, p.max_abs_torque, LimitKind::Torque),
+            (speed, p.speed_limit, p.max_abs_speed, LimitKind::Speed),
+        ] {
+            if peak > limit {
+                let mut slot = None;
+                for (value, &t) in col(values).zip(&time) {
+                    if value.abs() > limit {
+                        record_violation(&mut slot, &p.joint, k, kind, limit, value.abs(), t);
                     }
                 }
+                violations.extend(slot);
             }
         }
         p.rms_torque = crate::math::sqrt(p.rms_torque / (n.max(1) as Real));
-        violations.extend(tv);
-        violations.extend(sv);
         peaks.push(p);
     }
     Ok(TorqueProfile {
@@ -515,6 +493,57 @@ pub fn summarize_profile(
         peaks,
         violations,
     })
+}
+
+/// Column `k` of a row-major array with rows of `nv`.
+#[inline]
+fn column(v: &[Real], k: usize, nv: usize) -> impl Iterator<Item = Real> + '_ {
+    v.chunks_exact(nv.max(1)).map(move |row| row[k])
+}
+
+/// The largest magnitude in `values` and the time of its first occurrence (`time[0]`, 0 when all are zero).
+#[inline]
+fn peak_abs(values: impl Iterator<Item = Real>, time: &[Real]) -> (Real, Real) {
+    let mut peak: Real = 0.0;
+    let mut when = time.first().copied().unwrap_or(0.0);
+    for (v, &t) in values.zip(time) {
+        if v.abs() > peak {
+            peak = v.abs();
+            when = t;
+        }
+    }
+    (peak, when)
+}
+
+/// Adds one sample beyond the limit to the violation record `slot` (created at the first one).
+#[cold]
+#[inline(never)]
+fn record_violation(
+    slot: &mut Option<LimitViolation>,
+    joint: &str,
+    dof: usize,
+    kind: LimitKind,
+    limit: Real,
+    value: Real,
+    t: Real,
+) {
+    let e = slot.get_or_insert_with(|| LimitViolation {
+        joint: String::from(joint),
+        dof,
+        kind,
+        limit,
+        peak: 0.0,
+        peak_time: t,
+        first_time: t,
+        last_time: t,
+        samples: 0,
+    });
+    e.samples += 1;
+    e.last_time = t;
+    if value > e.peak {
+        e.peak = value;
+        e.peak_time = t;
+    }
 }
 
 #[cfg(test)]

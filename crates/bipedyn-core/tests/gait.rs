@@ -22,13 +22,48 @@ fn task_plan_footsteps_and_cart_zmp_inside_the_support_polygon() {
     for w in plan.footsteps[2..plan.footsteps.len() - 1].windows(2) {
         assert!((w[1].position[0] - w[0].position[0] - params.step_length).abs() < 1e-12);
     }
+    // One support polygon per stretch with the same feet on the ground (double support, then single support
+    // on the alternate feet, …), each the hull of the corners of the feet down at its samples.
+    assert_eq!(plan.support_polygon_index.len(), n);
+    assert!(plan.support_polygons.len() <= 2 * params.steps + 3);
+    assert!(plan.support_polygon(n).is_empty());
+    for i in 0..n {
+        let mut corners = Vec::new();
+        for (foot, sole) in [
+            (Support::Left, &plan.left_sole[i]),
+            (Support::Right, &plan.right_sole[i]),
+        ] {
+            if plan.support[i] == Support::Double || plan.support[i] == foot {
+                let (x, y) = (sole.translation.x, sole.translation.y);
+                let (back, front) = (
+                    -biped.heel_to_ankle,
+                    biped.foot_length - biped.heel_to_ankle,
+                );
+                let w = 0.5 * biped.foot_width;
+                corners.extend([
+                    [x + back, y - w],
+                    [x + front, y - w],
+                    [x + front, y + w],
+                    [x + back, y + w],
+                ]);
+            }
+        }
+        let hull = bipedyn_core::gait::support::convex_hull(&corners);
+        assert_eq!(plan.support_polygon(i).len(), hull.len(), "sample {i}");
+        for (a, b) in plan.support_polygon(i).iter().zip(&hull) {
+            assert!(
+                (a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12,
+                "sample {i}"
+            );
+        }
+    }
     // The cart-table ZMP stays inside the support polygon with the margin; the reference too.
     let mut worst = f64::INFINITY;
     for i in 0..n {
-        let m = signed_margin(&plan.support_polygon[i], &plan.cart_zmp[i]);
+        let m = signed_margin(plan.support_polygon(i), &plan.cart_zmp[i]);
         worst = worst.min(m);
         assert!(
-            signed_margin(&plan.support_polygon[i], &plan.zmp_reference[i])
+            signed_margin(plan.support_polygon(i), &plan.zmp_reference[i])
                 >= params.zmp_margin - 1e-12
         );
     }

@@ -331,8 +331,8 @@ fn convert(py: Python<'_>, w: Walk, p: PyWalkParams) -> PyResult<PyWalkResult> {
     let (k, d) = (&w.plan, &w.dynamics);
     let task = &k.task;
     let polygons = PyList::empty(py);
-    for poly in &task.support_polygon {
-        polygons.append(table(py, poly))?;
+    for i in 0..task.support_polygon_index.len() {
+        polygons.append(table(py, task.support_polygon(i)))?;
     }
     let side = |s: Support| match s {
         Support::Double => "double",

@@ -469,7 +469,12 @@ pub fn summarize_profile(
             p.positive_work += 0.5 * (before.max(0.0) + pw.max(0.0)) * (t[1] - t[0]);
         }
         for (values, limit, peak, kind) in [
-            (&torque[..], p.torque_limit, p.max_abs_torque, LimitKind::Torque),
+            (
+                &torque[..],
+                p.torque_limit,
+                p.max_abs_torque,
+                LimitKind::Torque,
+            ),
             (speed, p.speed_limit, p.max_abs_speed, LimitKind::Speed),
         ] {
             if peak > limit {

@@ -107,7 +107,10 @@ pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynam
         ("plan.torso_acceleration", plan.torso_acceleration.len()),
         ("plan.task.time", plan.task.time.len()),
         ("plan.task.support", plan.task.support.len()),
-        ("plan.task.support_polygon", plan.task.support_polygon.len()),
+        (
+            "plan.task.support_polygon_index",
+            plan.task.support_polygon_index.len(),
+        ),
         ("plan.task.left_sole", plan.task.left_sole.len()),
         ("plan.task.right_sole", plan.task.right_sole.len()),
     ] {
@@ -170,7 +173,7 @@ pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynam
         }
         let zmp = [-n_w.y / f_w.z, n_w.x / f_w.z];
         let m_z = n_w.z - (zmp[0] * f_w.y - zmp[1] * f_w.x);
-        let margin = margins.margin(&plan.task.support_polygon[i], &zmp);
+        let margin = margins.margin(plan.task.support_polygon(i), &zmp);
         if margin < out.min_margin {
             out.min_margin = margin;
             out.min_margin_time = time;

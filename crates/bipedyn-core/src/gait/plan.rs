@@ -258,10 +258,24 @@ pub struct TaskPlan {
     pub com_acceleration: Vec<[Real; 3]>,
     /// ZMP of the cart-table model.
     pub cart_zmp: Vec<Point2>,
-    /// Support polygon (convex hull of the feet on the ground, counter-clockwise) of each sample.
-    pub support_polygon: Vec<Vec<Point2>>,
+    /// The support polygons (convex hull of the feet on the ground, counter-clockwise), one per stretch of
+    /// samples over which the feet on the ground do not move, in order. [`TaskPlan::support_polygon`] gives
+    /// the one of a sample.
+    pub support_polygons: Vec<Vec<Point2>>,
+    /// For each sample, the index of its support polygon in `support_polygons`.
+    pub support_polygon_index: Vec<usize>,
     /// Height of the CoM above the floor used by the cart-table model (m).
     pub com_height: Real,
+}
+
+impl TaskPlan {
+    /// The support polygon of sample `i` (counter-clockwise; empty if `i` is out of range).
+    pub fn support_polygon(&self, i: usize) -> &[Point2] {
+        self.support_polygon_index
+            .get(i)
+            .and_then(|&k| self.support_polygons.get(k))
+            .map_or(&[], |p| p.as_slice())
+    }
 }
 
 /// Smooth 0 → 1 blend with zero velocity and acceleration at both ends (minimum jerk): `10s³ − 15s⁴ + 6s⁵`.
@@ -370,14 +384,13 @@ pub fn plan_task_space(
     plan.com_velocity.reserve_exact(n);
     plan.com_acceleration.reserve_exact(n);
     plan.cart_zmp.reserve_exact(n);
-    plan.support_polygon.reserve_exact(n);
+    plan.support_polygon_index.reserve_exact(n);
     let sway = params.lateral_sway;
     let zmp_of = |p: Point2| [p[0] + foot_centre, sway * p[1]];
     let mut zx = Vec::with_capacity(n);
     let mut zy = Vec::with_capacity(n);
     let mut last_corners: Option<(usize, [Point2; 8])> = None;
     let mut hull = [[0.0; 2]; 16];
-    let mut hull_len = 0;
     for i in 0..n {
         let t = i as Real * dt;
         // Which swing are we in (0 = before the first)?
@@ -485,10 +498,12 @@ pub fn plan_task_space(
         }
         // The feet on the ground move only at the phase switches: the hull is recomputed only then.
         if last_corners.as_ref() != Some(&(count, pts)) {
-            hull_len = convex_hull_fixed(&pts[..count], &mut hull);
+            let hull_len = convex_hull_fixed(&pts[..count], &mut hull);
             last_corners = Some((count, pts));
+            plan.support_polygons.push(hull[..hull_len].to_vec());
         }
-        plan.support_polygon.push(hull[..hull_len].to_vec());
+        plan.support_polygon_index
+            .push(plan.support_polygons.len() - 1);
         plan.time.push(t);
         plan.support.push(support);
         plan.left_sole

@@ -22,8 +22,9 @@ use crate::spatial::SE3;
 pub const NQ: usize = 11;
 /// Bound on the torso-correction iterations per sample.
 const MAX_COM_ITERATIONS: usize = 20;
-/// Weights of the quartic extrapolation `x(k) ≈ Σ_j w_j x(k − 1 − j)` (binomial, alternating signs).
-const EXTRAPOLATE: [Real; 5] = [5.0, -10.0, 10.0, -5.0, 1.0];
+/// Weights of the degree-7 extrapolation `x(k) ≈ Σ_j w_j x(k − 1 − j)` through the last eight samples
+/// (binomial, alternating signs).
+const EXTRAPOLATE: [Real; 8] = [8.0, -28.0, 56.0, -70.0, 56.0, -28.0, 8.0, -1.0];
 /// How closely the full model's CoM follows the preview-control CoM in the floor plane (m).
 ///
 /// The torso positions (hence the joint angles) are determined only to this tolerance, and the spline's second
@@ -334,8 +335,8 @@ fn plan_walk_by(biped: &Biped11Params, params: &WalkParams, fast_route: bool) ->
     let mut qs: Vec<[Real; NQ]> = Vec::with_capacity(n);
     let mut coms = Vec::with_capacity(n);
     let mut q_prev = q0;
-    // CoM-to-torso offsets of the last five samples (floor plane), newest first.
-    let mut offsets = [[c0.x, c0.y]; 5];
+    // CoM-to-torso offsets of the last eight samples (floor plane), newest first.
+    let mut offsets = [[c0.x, c0.y]; 8];
     let mut worst_track: Real = 0.0;
     // How the CoM moves per unit of torso motion with the feet held (2×2, `jac[r][c] = ∂com_r/∂p_c`; about the
     // share of the mass above the ankles on the diagonal), by central differences at the nominal posture, then
@@ -389,10 +390,11 @@ fn plan_walk_by(biped: &Biped11Params, params: &WalkParams, fast_route: bool) ->
     }
     for i in 0..n {
         let target = task.com[i];
-        // Warm start: the CoM-to-torso offset extrapolated by the quartic through the last five samples. At
-        // 200 Hz this lands within COM_TOLERANCE at one sample in five of the default 10-step walk, and one
-        // Newton step from there at nearly all the others (1.83 CoM evaluations per sample on average; the
-        // quintic and sextic do no better: the phases of the walk start with a jump in jerk).
+        // Warm start: the CoM-to-torso offset extrapolated through the last eight samples (degree 7). At 200 Hz
+        // this lands within COM_TOLERANCE at 63 % of the samples of the default 10-step walk, and one Newton
+        // step from there at nearly all the others: 1.42 CoM evaluations per sample on average, against 1.50
+        // for degree 5, 1.46 for degree 6, 1.55 for degree 8 (more amplified noise) and 1.83 for the quartic
+        // (the offsets of the swing's sextic lift are not smooth enough for it).
         let guess: [Real; 2] = core::array::from_fn(|k| {
             EXTRAPOLATE
                 .iter()
@@ -442,8 +444,18 @@ fn plan_walk_by(biped: &Biped11Params, params: &WalkParams, fast_route: bool) ->
         let t = SE3::new(rot, p);
         let (ex, ey) = (target[0] - com.x, target[1] - com.y);
         worst_track = worst_track.max(crate::math::sqrt(ex * ex + ey * ey));
+        // The offset at the exact solution p* rather than at p (they differ by (J − I) J⁻¹ e, up to about the
+        // tolerance, which the extrapolation would amplify a hundredfold): o(p*) = target − p* ≈ o(p) + e − J⁻¹ e.
+        let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
+        let step = [
+            (jac[1][1] * ex - jac[0][1] * ey) / det,
+            (jac[0][0] * ey - jac[1][0] * ex) / det,
+        ];
         offsets.rotate_right(1);
-        offsets[0] = [com.x - t.translation.x, com.y - t.translation.y];
+        offsets[0] = [
+            com.x - t.translation.x + ex - step[0],
+            com.y - t.translation.y + ey - step[1],
+        ];
         torso.push(t);
         qs.push(q);
         coms.push([com.x, com.y, com.z]);

@@ -2,7 +2,7 @@
 
 use std::hint::black_box;
 
-use bipedyn::gait::dynamics::plan;
+use bipedyn::gait::dynamics::{plan, plan_into, Walk};
 use bipedyn::gait::plan::WalkParams;
 use bipedyn::model::biped11::Biped11Params;
 use criterion::Criterion;
@@ -10,18 +10,25 @@ use criterion::Criterion;
 pub fn benches(c: &mut Criterion) {
     let biped = Biped11Params::default();
     // The defaults otherwise: 1.6 s of quiet standing at each end (the preview horizon) make it 2,880 samples,
-    // about 19k instructions per sample under callgrind (36k before the gait-speed work): the fixed-base RNEA
-    // 6.4k, the torso correction (leg IK by sines and cosines + CoM, 1.8 evaluations per sample, then the
-    // angles) 6.4k, the torque profile 1.3k, the task-space plan with the preview control 1.5k, the contact
-    // torques 0.9k, the splines 0.4k.
+    // about 17k instructions per sample under callgrind (36k before the speed work of session 2): the fixed-base
+    // RNEA 6.5k, the torso correction (leg IK by sines and cosines + CoM, 1.42 evaluations per sample, then
+    // the angles) 5k, the task-space plan with the preview control 1.3k, the contact torques 0.9k, the torque
+    // profile 0.85k, the splines 0.4k.
     let params = WalkParams {
         steps: 10,
         ..WalkParams::for_biped(&biped)
     };
     let mut g = c.benchmark_group("gait");
     g.sample_size(10);
+    // Fresh result storage every time: ~3.3 MB of new memory per plan, which the operating system maps and
+    // zeroes page by page (~640 page faults per plan on this VM, about 1.2 ms of the time).
     g.bench_function("plan_10_steps_200hz_with_zmp", |b| {
         b.iter(|| plan(black_box(&biped), black_box(&params)).unwrap())
+    });
+    // The same plan into one reused `Walk` (what a parameter sweep or an optimiser does).
+    let mut walk = Walk::default();
+    g.bench_function("plan_into_10_steps_200hz_with_zmp", |b| {
+        b.iter(|| plan_into(black_box(&biped), black_box(&params), &mut walk).unwrap())
     });
     g.finish();
 }

@@ -291,7 +291,7 @@ pub struct JointPeaks {
 }
 
 /// Torques and powers of every DOF over a motion, with peaks and limit violations.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Default)]
 pub struct TorqueProfile {
     /// Sample times (s).
     pub time: Vec<Real>,
@@ -414,7 +414,34 @@ pub fn summarize_profile(
     torque: Vec<Real>,
     speed: &[Real],
 ) -> Result<TorqueProfile> {
+    let mut out = TorqueProfile {
+        time,
+        nv: model.nv(),
+        torque,
+        ..TorqueProfile::default()
+    };
+    summarize_profile_into(model, &mut out, speed)?;
+    Ok(out)
+}
+
+/// [`summarize_profile`] of the samples already in `profile.time` and `profile.torque`: fills `nv`, `power`,
+/// `peaks` and `violations`, reusing their storage.
+pub fn summarize_profile_into(
+    model: &Model,
+    profile: &mut TorqueProfile,
+    speed: &[Real],
+) -> Result<()> {
     let nv = model.nv();
+    profile.nv = nv;
+    let TorqueProfile {
+        time,
+        torque,
+        power,
+        peaks,
+        violations,
+        ..
+    } = profile;
+    let (time, torque) = (&time[..], &torque[..]);
     let n = time.len();
     for (what, len) in [("torque", torque.len()), ("speed", speed.len())] {
         if len != n * nv {
@@ -425,15 +452,14 @@ pub fn summarize_profile(
             });
         }
     }
-    crate::error::check_finite("time", &time)?;
-    crate::error::check_finite("torque", &torque)?;
+    crate::error::check_finite("time", time)?;
+    crate::error::check_finite("torque", torque)?;
     crate::error::check_finite("speed", speed)?;
-    let mut power = vec![0.0; n * nv];
-    for i in 0..n * nv {
-        power[i] = torque[i] * speed[i];
-    }
-    let mut peaks = Vec::with_capacity(nv);
-    let mut violations = Vec::new();
+    power.clear();
+    power.extend(torque.iter().zip(speed).map(|(t, v)| t * v));
+    let power = &power[..];
+    peaks.clear();
+    violations.clear();
     for k in 0..nv {
         let mut p = JointPeaks {
             joint: dof_name(model, k),
@@ -479,7 +505,7 @@ pub fn summarize_profile(
         ] {
             if peak > limit {
                 let mut slot = None;
-                for (value, &t) in col(values).zip(&time) {
+                for (value, &t) in col(values).zip(time) {
                     if value.abs() > limit {
                         record_violation(&mut slot, &p.joint, k, kind, limit, value.abs(), t);
                     }
@@ -490,14 +516,7 @@ pub fn summarize_profile(
         p.rms_torque = crate::math::sqrt(p.rms_torque / (n.max(1) as Real));
         peaks.push(p);
     }
-    Ok(TorqueProfile {
-        time,
-        nv,
-        torque,
-        power,
-        peaks,
-        violations,
-    })
+    Ok(())
 }
 
 /// Column `k` of a row-major array with rows of `nv`.

@@ -313,6 +313,19 @@ pub fn plan_task_space(
     params: &WalkParams,
     com_height: Real,
 ) -> Result<TaskPlan> {
+    let mut plan = TaskPlan::default();
+    plan_task_space_into(biped, params, com_height, &mut plan)?;
+    Ok(plan)
+}
+
+/// [`plan_task_space`] into `plan`, reusing the storage of its vectors (every field is overwritten; on error
+/// the contents are unspecified).
+pub fn plan_task_space_into(
+    biped: &Biped11Params,
+    params: &WalkParams,
+    com_height: Real,
+    plan: &mut TaskPlan,
+) -> Result<()> {
     params.validate(biped)?;
     if !com_height.is_finite() || com_height <= 0.0 {
         return Err(Error::InvalidParameter {
@@ -369,12 +382,21 @@ pub fn plan_task_space(
     }
 
     let n = libm_ceil(params.duration() / dt) as usize + 1;
-    let mut plan = TaskPlan {
-        dt,
-        com_height,
-        footsteps: footsteps.clone(),
-        ..TaskPlan::default()
-    };
+    plan.dt = dt;
+    plan.com_height = com_height;
+    plan.footsteps.clear();
+    plan.footsteps.extend_from_slice(&footsteps);
+    plan.time.clear();
+    plan.support.clear();
+    plan.left_sole.clear();
+    plan.right_sole.clear();
+    plan.zmp_reference.clear();
+    plan.com.clear();
+    plan.com_velocity.clear();
+    plan.com_acceleration.clear();
+    plan.cart_zmp.clear();
+    plan.support_polygons.clear();
+    plan.support_polygon_index.clear();
     plan.time.reserve_exact(n);
     plan.support.reserve_exact(n);
     plan.left_sole.reserve_exact(n);
@@ -525,7 +547,7 @@ pub fn plan_task_space(
             .push([cx.com_acceleration[i], cy.com_acceleration[i], 0.0]);
         plan.cart_zmp.push([cx.zmp[i], cy.zmp[i]]);
     }
-    Ok(plan)
+    Ok(())
 }
 
 fn libm_ceil(x: Real) -> Real {

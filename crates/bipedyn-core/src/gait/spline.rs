@@ -31,6 +31,19 @@ pub fn cubic_spline_derivatives_columns<const K: usize>(
     y: &[[Real; K]],
     h: Real,
 ) -> Result<SplineDerivatives<K>> {
+    let (mut dy, mut m) = (Vec::new(), Vec::new());
+    cubic_spline_derivatives_columns_into(y, h, &mut dy, &mut m)?;
+    Ok((dy, m))
+}
+
+/// [`cubic_spline_derivatives_columns`] into `dy` (y') and `m` (y''), reusing their storage (resized to
+/// `y.len()`).
+pub fn cubic_spline_derivatives_columns_into<const K: usize>(
+    y: &[[Real; K]],
+    h: Real,
+    dy: &mut Vec<[Real; K]>,
+    m: &mut Vec<[Real; K]>,
+) -> Result<()> {
     if !h.is_finite() || h <= 0.0 {
         return Err(Error::InvalidParameter {
             name: alloc::string::String::from("spline spacing h"),
@@ -53,7 +66,8 @@ pub fn cubic_spline_derivatives_columns<const K: usize>(
     // substitution then overwrites in place.
     let m_inner = n - 2;
     let mut c = vec![0.0; m_inner];
-    let mut m = vec![[0.0; K]; n];
+    m.clear();
+    m.resize(n, [0.0; K]);
     for i in 0..m_inner {
         let denom = if i == 0 { 4.0 } else { 4.0 - c[i - 1] };
         c[i] = 1.0 / denom;
@@ -75,7 +89,8 @@ pub fn cubic_spline_derivatives_columns<const K: usize>(
             };
         }
     }
-    let mut dy = vec![[0.0; K]; n];
+    dy.clear();
+    dy.resize(n, [0.0; K]);
     for i in 0..n - 1 {
         for k in 0..K {
             dy[i][k] = (y[i + 1][k] - y[i][k]) / h - h * (2.0 * m[i][k] + m[i + 1][k]) / 6.0;
@@ -85,7 +100,7 @@ pub fn cubic_spline_derivatives_columns<const K: usize>(
         dy[n - 1][k] =
             (y[n - 1][k] - y[n - 2][k]) / h + h * (m[n - 2][k] + 2.0 * m[n - 1][k]) / 6.0;
     }
-    Ok((dy, m))
+    Ok(())
 }
 
 #[cfg(test)]

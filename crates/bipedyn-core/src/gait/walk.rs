@@ -7,8 +7,8 @@ use alloc::string::String;
 use alloc::vec::Vec;
 
 use super::com::TrigCom;
-use super::plan::{plan_task_space, TaskPlan, WalkParams};
-use super::spline::cubic_spline_derivatives_columns;
+use super::plan::{plan_task_space_into, TaskPlan, WalkParams};
+use super::spline::cubic_spline_derivatives_columns_into;
 use crate::algorithm::ik::leg::{FixedSoleOrientation, LegBranch};
 use crate::algorithm::ik::{LegIk, LegIkSolutions, LegSide, LegSolution};
 use crate::data::Data;
@@ -55,7 +55,7 @@ pub struct LimitViolation {
 }
 
 /// The planned walk.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Default)]
 pub struct WalkPlan {
     /// The task-space plan (footsteps, soles, ZMP reference, cart-table CoM, support polygons).
     pub task: TaskPlan,
@@ -294,12 +294,25 @@ impl FastRoute {
 /// position is corrected at each sample (quasi-Newton iterations with a Broyden-updated 2×2 Jacobian, at most 20, to [`COM_TOLERANCE`]) so that the full model's
 /// CoM lies on the preview-control CoM.
 pub fn plan_walk(biped: &Biped11Params, params: &WalkParams) -> Result<WalkPlan> {
-    plan_walk_by(biped, params, true)
+    let mut out = WalkPlan::default();
+    plan_walk_by(biped, params, true, &mut out)?;
+    Ok(out)
+}
+
+/// [`plan_walk`] into `out`, reusing the storage of its vectors (every field is overwritten; on error the
+/// contents are unspecified): planning again into the same `WalkPlan` allocates nothing large.
+pub fn plan_walk_into(biped: &Biped11Params, params: &WalkParams, out: &mut WalkPlan) -> Result<()> {
+    plan_walk_by(biped, params, true, out)
 }
 
 /// [`plan_walk`], by the fast route of the torso correction where it applies (`fast`) or by the reference
 /// route at every sample (for the tests that check the two against each other).
-fn plan_walk_by(biped: &Biped11Params, params: &WalkParams, fast_route: bool) -> Result<WalkPlan> {
+fn plan_walk_by(
+    biped: &Biped11Params,
+    params: &WalkParams,
+    fast_route: bool,
+    out: &mut WalkPlan,
+) -> Result<()> {
     params.validate(biped)?;
     let model = biped.build()?;
     let mut data = Data::new(&model);
@@ -328,12 +341,17 @@ fn plan_walk_by(biped: &Biped11Params, params: &WalkParams, fast_route: bool) ->
         &mut [usize::MAX; 2],
     )?;
     let c0 = torso0.act_point(&crate::center_of_mass(&model, &mut data, &q0)?);
-    let task = plan_task_space(biped, params, c0.z)?;
+    plan_task_space_into(biped, params, c0.z, &mut out.task)?;
+    let task = &out.task;
 
     let n = task.time.len();
-    let mut torso = Vec::with_capacity(n);
-    let mut qs: Vec<[Real; NQ]> = Vec::with_capacity(n);
-    let mut coms = Vec::with_capacity(n);
+    let (torso, qs, coms) = (&mut out.torso, &mut out.q, &mut out.com);
+    torso.clear();
+    torso.reserve(n);
+    qs.clear();
+    qs.reserve(n);
+    coms.clear();
+    coms.reserve(n);
     let mut q_prev = q0;
     // CoM-to-torso offsets of the last eight samples (floor plane), newest first.
     let mut offsets = [[c0.x, c0.y]; 8];
@@ -464,22 +482,17 @@ fn plan_walk_by(biped: &Biped11Params, params: &WalkParams, fast_route: bool) ->
 
     // Velocities and accelerations from C² cubic splines, per joint and per torso coordinate.
     let dt = task.dt;
-    let (qd, qdd) = cubic_spline_derivatives_columns(&qs, dt)?;
+    cubic_spline_derivatives_columns_into(qs, dt, &mut out.qd, &mut out.qdd)?;
     let position: Vec<[Real; 3]> = torso.iter().map(|t| t.translation.into()).collect();
-    let (tv, ta) = cubic_spline_derivatives_columns(&position, dt)?;
-    let limit_violations = limit_violations(&model, &task.time, &qs);
-    Ok(WalkPlan {
-        task,
-        torso,
-        torso_velocity: tv,
-        torso_acceleration: ta,
-        q: qs,
-        qd,
-        qdd,
-        com: coms,
-        limit_violations,
-        com_tracking_error: worst_track,
-    })
+    cubic_spline_derivatives_columns_into(
+        &position,
+        dt,
+        &mut out.torso_velocity,
+        &mut out.torso_acceleration,
+    )?;
+    out.limit_violations = limit_violations(&model, &task.time, qs);
+    out.com_tracking_error = worst_track;
+    Ok(())
 }
 
 /// Every interval where a joint is outside its range, with the worst excess.
@@ -644,7 +657,8 @@ mod tests {
             ..WalkParams::for_biped(&biped)
         };
         let fast = plan_walk(&biped, &params).unwrap();
-        let reference = plan_walk_by(&biped, &params, false).unwrap();
+        let mut reference = WalkPlan::default();
+        plan_walk_by(&biped, &params, false, &mut reference).unwrap();
         assert_eq!(fast.task, reference.task);
         assert_eq!(fast.q.len(), reference.q.len());
         let mut worst_q: Real = 0.0;

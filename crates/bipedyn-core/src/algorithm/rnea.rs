@@ -175,10 +175,16 @@ pub(crate) fn rnea_unchecked(
         data.dyn_v[i] = vi;
         data.dyn_a[i] = ai;
         let inertia = &model.inertias[i];
-        data.dyn_f[i] = if model.body_shape[i] == BodyShape::Massless {
-            Force::zero()
-        } else {
-            inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi))
+        data.dyn_f[i] = match model.body_shape[i] {
+            BodyShape::Massless => Force::zero(),
+            BodyShape::Diagonal => {
+                let d = inertia.inertia.diagonal();
+                inertia.mul_motion_diagonal(&d, &ai)
+                    + vi.cross_force(&inertia.mul_motion_diagonal(&d, &vi))
+            }
+            BodyShape::General => {
+                inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi))
+            }
         };
     }
     for &i in model.level_order.iter().rev() {

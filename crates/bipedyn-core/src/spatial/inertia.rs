@@ -125,6 +125,15 @@ impl Inertia {
         let ang = self.inertia * m.angular + self.com.cross(&lin);
         Force::new(lin, ang)
     }
+    /// [`Inertia::mul_motion`] for a rotational inertia known to be diagonal, `d` its diagonal (the same
+    /// result: the skipped products are by exact zeros).
+    #[inline(always)]
+    pub(crate) fn mul_motion_diagonal(&self, d: &Vector3, m: &Motion) -> Force {
+        let v_c = m.linear + m.angular.cross(&self.com);
+        let lin = v_c * self.mass;
+        let ang = m.angular.component_mul(d) + self.com.cross(&lin);
+        Force::new(lin, ang)
+    }
     /// The same body expressed in frame a, given `aMb` (this inertia is in frame b).
     pub fn transformed(&self, a_m_b: &SE3) -> Inertia {
         Inertia::new(

@@ -479,11 +479,11 @@ pub fn summarize_profile_into(
         // One simple pass per quantity over the joint's column (each keeps few values live, unlike one pass
         // doing all of them); the limit scans run only when the peak exceeds the limit.
         let col = |v| column(v, k, nv);
-        (p.max_abs_torque, p.torque_time) = peak_abs(col(&torque), &time);
-        (p.max_abs_speed, p.speed_time) = peak_abs(col(speed), &time);
-        (_, p.power_time) = peak_abs(col(&power), &time);
-        p.rms_torque = col(&torque).map(|x| x * x).sum::<Real>();
-        for pw in col(&power) {
+        (p.max_abs_torque, p.torque_time) = peak_abs(col(torque), time);
+        (p.max_abs_speed, p.speed_time) = peak_abs(col(speed), time);
+        (_, p.power_time) = peak_abs(col(power), time);
+        p.rms_torque = col(torque).map(|x| x * x).sum::<Real>();
+        for pw in col(power) {
             if pw > p.max_power {
                 p.max_power = pw;
             }
@@ -491,16 +491,11 @@ pub fn summarize_profile_into(
                 p.min_power = pw;
             }
         }
-        for ((before, pw), t) in col(&power).zip(col(&power).skip(1)).zip(time.windows(2)) {
+        for ((before, pw), t) in col(power).zip(col(power).skip(1)).zip(time.windows(2)) {
             p.positive_work += 0.5 * (before.max(0.0) + pw.max(0.0)) * (t[1] - t[0]);
         }
         for (values, limit, peak, kind) in [
-            (
-                &torque[..],
-                p.torque_limit,
-                p.max_abs_torque,
-                LimitKind::Torque,
-            ),
+            (torque, p.torque_limit, p.max_abs_torque, LimitKind::Torque),
             (speed, p.speed_limit, p.max_abs_speed, LimitKind::Speed),
         ] {
             if peak > limit {

@@ -353,6 +353,7 @@ mod tests {
     use crate::algorithm::jacobian::add_frame_wrench_torques;
     use crate::algorithm::reroot::add_free_flyer;
     use crate::algorithm::rnea::rnea;
+    use crate::gait::walk::plan_walk;
     use crate::math::sqrt;
     use crate::math::{cos, sin};
 

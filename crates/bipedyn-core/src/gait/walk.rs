@@ -301,7 +301,11 @@ pub fn plan_walk(biped: &Biped11Params, params: &WalkParams) -> Result<WalkPlan>
 
 /// [`plan_walk`] into `out`, reusing the storage of its vectors (every field is overwritten; on error the
 /// contents are unspecified): planning again into the same `WalkPlan` allocates nothing large.
-pub fn plan_walk_into(biped: &Biped11Params, params: &WalkParams, out: &mut WalkPlan) -> Result<()> {
+pub fn plan_walk_into(
+    biped: &Biped11Params,
+    params: &WalkParams,
+    out: &mut WalkPlan,
+) -> Result<()> {
     plan_walk_by(biped, params, true, out)
 }
 

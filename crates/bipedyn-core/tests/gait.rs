@@ -377,3 +377,23 @@ fn planned_com_is_the_full_model_com_on_the_cart_table_com() {
         }
     }
 }
+
+#[test]
+fn the_small_servo_robot_walks_too() {
+    // A 0.15 m leg: the warm start of the torso correction must not throw the torso out of reach at the start
+    // (regression: a degree-7 extrapolation over a history that begins with the nominal offset did).
+    use bipedyn_core::gait::dynamics::plan;
+    let biped = Biped11Params::servo_robot();
+    for steps in [1, 2, 4] {
+        let params = WalkParams {
+            steps,
+            ..WalkParams::for_biped(&biped)
+        };
+        let walk = plan(&biped, &params).unwrap();
+        assert!(
+            walk.dynamics.min_margin >= params.zmp_margin,
+            "{steps} steps"
+        );
+        assert!(walk.plan.com_tracking_error < 1e-9, "{steps} steps");
+    }
+}

@@ -22,9 +22,21 @@ use crate::spatial::SE3;
 pub const NQ: usize = 11;
 /// Bound on the torso-correction iterations per sample.
 const MAX_COM_ITERATIONS: usize = 20;
-/// Weights of the degree-7 extrapolation `x(k) ≈ Σ_j w_j x(k − 1 − j)` through the last eight samples
-/// (binomial, alternating signs).
-const EXTRAPOLATE: [Real; 8] = [8.0, -28.0, 56.0, -70.0, 56.0, -28.0, 8.0, -1.0];
+/// Weights of the polynomial extrapolation `x(k) ≈ Σ_j w_j x(k − 1 − j)` through the last `d + 1` samples,
+/// degree `d` = 0…7 (row d: binomial coefficients C(d + 1, j + 1) with alternating signs). The planner uses
+/// degree 7 once eight samples of the walk exist and lower degrees before: the history starts as copies of the
+/// nominal posture's offset, which differs from the first planned ones by up to a millimetre, and degree 7
+/// amplifies such a step 255-fold (enough to send a small robot's torso out of its legs' reach).
+const EXTRAPOLATE: [[Real; 8]; 8] = [
+    [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [2.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [3.0, -3.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [4.0, -6.0, 4.0, -1.0, 0.0, 0.0, 0.0, 0.0],
+    [5.0, -10.0, 10.0, -5.0, 1.0, 0.0, 0.0, 0.0],
+    [6.0, -15.0, 20.0, -15.0, 6.0, -1.0, 0.0, 0.0],
+    [7.0, -21.0, 35.0, -35.0, 21.0, -7.0, 1.0, 0.0],
+    [8.0, -28.0, 56.0, -70.0, 56.0, -28.0, 8.0, -1.0],
+];
 /// How closely the full model's CoM follows the preview-control CoM in the floor plane (m).
 ///
 /// The torso positions (hence the joint angles) are determined only to this tolerance, and the spline's second
@@ -417,8 +429,10 @@ fn plan_walk_by(
         // step from there at nearly all the others: 1.42 CoM evaluations per sample on average, against 1.50
         // for degree 5, 1.46 for degree 6, 1.55 for degree 8 (more amplified noise) and 1.83 for the quartic
         // (the offsets of the swing's sextic lift are not smooth enough for it).
+        // Degree min(i, 8) − 1 through the samples planned so far (sample 0: the nominal offset).
+        let weights = &EXTRAPOLATE[i.clamp(1, 8) - 1];
         let guess: [Real; 2] = core::array::from_fn(|k| {
-            EXTRAPOLATE
+            weights
                 .iter()
                 .zip(&offsets)
                 .map(|(c, o)| c * o[k])

@@ -58,18 +58,25 @@ fn place_joints<const FRAMES: bool>(model: &Model, data: &mut Data, q: &[Real]) 
     }
     for &i in &model.level_order {
         let j = &model.joints[i];
-        let (s, c) = (data.q_sin[j.idx_q], data.q_cos[j.idx_q]);
-        let parent = &data.joint_placements[j.parent];
-        let m = if j.about_z {
-            j.world_placement_about_z(parent, s, c)
-        } else {
-            j.world_placement(parent, &q[j.idx_q..j.idx_q + j.nq()], s, c)
-        };
+        let m = placed_joint(j, data, q);
         data.joint_placements[i] = m;
         if FRAMES {
             data.frame_placements[2 * i - 1] = m;
             data.frame_placements[2 * i] = m;
         }
+    }
+}
+
+/// Root-frame placement of joint `j` from its parent's in `data.joint_placements`, with its sine and cosine
+/// from `data.q_sin`, `data.q_cos` (the step of every root-to-leaves pass after [`sin_cos_slice`]).
+#[inline(always)]
+pub(crate) fn placed_joint(j: &crate::model::Joint, data: &Data, q: &[Real]) -> SE3 {
+    let (s, c) = (data.q_sin[j.idx_q], data.q_cos[j.idx_q]);
+    let parent = &data.joint_placements[j.parent];
+    if j.about_z {
+        j.world_placement_about_z(parent, s, c)
+    } else {
+        j.world_placement(parent, &q[j.idx_q..j.idx_q + j.nq()], s, c)
     }
 }
 

@@ -210,13 +210,7 @@ pub(crate) fn world_pass(model: &Model, data: &mut Data, q: &[Real]) {
     crate::math::sin_cos_slice(q, &mut data.q_sin, &mut data.q_cos);
     for &i in &model.level_order {
         let j = &model.joints[i];
-        let (s, c) = (data.q_sin[j.idx_q], data.q_cos[j.idx_q]);
-        let parent = &data.joint_placements[j.parent];
-        let m = if j.about_z {
-            j.world_placement_about_z(parent, s, c)
-        } else {
-            j.world_placement(parent, &q[j.idx_q..j.idx_q + j.nq()], s, c)
-        };
+        let m = super::kinematics::placed_joint(j, data, q);
         data.joint_placements[i] = m;
         if j.about_z {
             // D-H joints: the axis is the third column of the placement.

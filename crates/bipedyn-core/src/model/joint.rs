@@ -318,15 +318,6 @@ impl Joint {
             parent.rotation * self.placement.translation + parent.translation,
         )
     }
-
-    /// Local and root-frame placements of this joint given its parent's root-frame placement: the inner step of
-    /// forward kinematics, `⁰Hᵢ = ⁰H_parent · parentHᵢ(q)` (eq. 2), with the D-H fast paths.
-    /// `s, c = sin qj[0], cos qj[0]` (used by revolute joints only).
-    #[cfg(test)]
-    pub(crate) fn placements(&self, parent: &SE3, qj: &[Real], s: Real, c: Real) -> (SE3, SE3) {
-        let local = self.local_transform_sc(qj, s, c);
-        (local, self.world_placement(parent, qj, s, c))
-    }
 }
 
 /// The transform of a free-flyer configuration `[x, y, z, qx, qy, qz, qw]` (the quaternion is normalised).
@@ -407,7 +398,10 @@ mod tests {
                 );
                 for q in [-1.0, 0.2] {
                     let (s, c) = crate::math::sin_cos(q);
-                    let (local, world) = j.placements(&parent, &[q], s, c);
+                    let (local, world) = (
+                        j.local_transform_sc(&[q], s, c),
+                        j.world_placement(&parent, &[q], s, c),
+                    );
                     assert!(local.max_abs_diff(&j.local_transform(&[q])) < 1e-15);
                     assert!(world.max_abs_diff(&(parent * local)) < 1e-15);
                 }

@@ -1,6 +1,6 @@
 //! Scalar type, fixed-size aliases and the few scalar functions the crate needs.
 //!
-//! Transcendental functions go through nalgebra's [`ComplexField`](na::ComplexField), which uses the standard
+//! Transcendental functions go through nalgebra's [`na::ComplexField`], which uses the standard
 //! library when the `std` feature is on and `libm` otherwise, so the same code builds for microcontrollers —
 //! except the trigonometric functions and their inverses, which come from the `libm` crate on every target
 //! (a port of musl's, < 1 ulp, and faster here than glibc's: `sincos` ~80 instructions against ~130, `atan2`

@@ -26,7 +26,7 @@
 //!
 //! **Joint torques** follow from the floating-base equation of motion `M a + h = [0; τ] + Σ Jₖᵀ wₖ`:
 //! `τ = RNEA(q, v, a)[joints] − Σ (Jₖᵀ wₖ)[joints]` with `Jₖ` the Jacobian of sole k (the wrenches carried down
-//! the legs from the torso frame by [`add_contact_torques`]).
+//! the legs from the torso frame by `add_contact_torques`).
 
 use alloc::format;
 use alloc::vec::Vec;

@@ -236,7 +236,7 @@ impl PreviewController {
     /// The preview term `Σ_{j=1}^{N} G_p(j) p_ref(k + j)` of the control law for every sample `k` of a ZMP
     /// reference (held at its last value after its end), in O(1) per sample instead of O(N): with
     /// `V_k = Σ_{j=1}^{N−1} X_j p_ref(k + 1 + j)` the term is `G_p(1) p_ref(k + 1) + wᵀ V_k` (see
-    /// [`PreviewRecursion`]), and shifting the window by one sample gives the backward recursion
+    /// `PreviewRecursion`), and shifting the window by one sample gives the backward recursion
     /// `V_k = X_1 p_ref(k + 2) + A_cᵀ (V_{k+1} − X_{N−1} p_ref(k + 1 + N))` from `V_{n−1} = p_last Σ X_j`
     /// (every sample past the end sees the last value). `A_c` is stable, so rounding errors do not grow: the
     /// terms equal the direct sums to about 1e-15 relative (a unit test checks it).

@@ -301,7 +301,7 @@ impl FastRoute {
     }
 }
 
-/// Plans a walk of biped11 with parameters `biped` (see [`plan_task_space`] for the task-space part and the
+/// Plans a walk of biped11 with parameters `biped` (see [`plan_task_space`](super::plan::plan_task_space) for the task-space part and the
 /// module docs for the rest). The torso keeps the pelvis height and the torso pitch of `params`; its horizontal
 /// position is corrected at each sample (quasi-Newton iterations with a Broyden-updated 2×2 Jacobian, at most 20, to [`COM_TOLERANCE`]) so that the full model's
 /// CoM lies on the preview-control CoM.

@@ -61,7 +61,7 @@ impl JointKind {
 /// Position, velocity and torque (force) limits of a 1-DOF joint. Infinite values mean "no limit".
 ///
 /// serde: infinite values are written as `"inf"` / `"-inf"` and missing fields read as "no limit" (see
-/// [`serialization`](crate::serialization)).
+/// the `serialization` module, feature `serde`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default))]

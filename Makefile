@@ -27,6 +27,7 @@ test: lint rust-test nostd py-test
 lint:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps
 
 ## The sim crate's generated-code test needs sympy; BIPEDYN_REQUIRE_SYMPY makes it fail rather than skip.
 ## bipedyn-py is an extension module (no libpython to link a test binary against): pytest tests it.

@@ -1,6 +1,6 @@
 //! Python bindings of bipedyn: the extension module `bipedyn._native`, wrapped by the pure-Python package
 //! `bipedyn` (python/bipedyn). Python calls Rust for every number: these bindings convert numpy arrays in
-//! and out, map errors to the `bipedyn.BipedynError` hierarchy, and catch every panic ([`errors::guard`]).
+//! and out, map errors to the `bipedyn.BipedynError` hierarchy, and catch every panic (`errors::guard`).
 //!
 //! Built by maturin from the root `pyproject.toml` (`pip install .`) as an abi3 wheel (CPython ≥ 3.9). Not a
 //! default workspace member: a plain `cargo build` does not need Python.

@@ -21,7 +21,7 @@ py-install: $(PY)
 demo: py-install
 	$(PY) -m bipedyn demo --out $(OUT)
 
-## Every test: formatting, lints, Rust tests, the no_std build.
+## Every test: formatting, lints (clippy, rustdoc), Rust tests, the no_std build, pytest.
 test: lint rust-test nostd py-test
 
 lint:

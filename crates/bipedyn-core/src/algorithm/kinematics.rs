@@ -72,30 +72,18 @@ fn place_joints<const FRAMES: bool>(model: &Model, data: &mut Data, q: &[Real]) 
 #[inline(always)]
 pub(crate) fn placed_joint(j: &crate::model::Joint, data: &Data, q: &[Real]) -> SE3 {
     let (s, c) = (data.q_sin[j.idx_q], data.q_cos[j.idx_q]);
-    let parent = &data.joint_placements[j.parent];
-    if j.about_z {
-        j.world_placement_about_z(parent, s, c)
-    } else {
-        j.world_placement(parent, &q[j.idx_q..j.idx_q + j.nq()], s, c)
-    }
+    j.world_placement(&data.joint_placements[j.parent], q, s, c)
 }
 
 /// One joint's root-frame placement from its parent's, with its own sin/cos (for partial passes).
 #[inline(always)]
 fn update_joint(model: &Model, data: &mut Data, q: &[Real], i: usize) {
     let j = &model.joints[i];
-    let parent = &data.joint_placements[j.parent];
-    data.joint_placements[i] = if j.about_z {
-        let (s, c) = sin_cos(q[j.idx_q]);
-        j.world_placement_about_z(parent, s, c)
-    } else {
-        let qj = &q[j.idx_q..j.idx_q + j.nq()];
-        let (s, c) = match j.kind {
-            crate::model::JointKind::Revolute { .. } => sin_cos(qj[0]),
-            _ => (0.0, 1.0),
-        };
-        j.world_placement(parent, qj, s, c)
+    let (s, c) = match j.kind {
+        crate::model::JointKind::Revolute { .. } => sin_cos(q[j.idx_q]),
+        _ => (0.0, 1.0),
     };
+    data.joint_placements[i] = j.world_placement(&data.joint_placements[j.parent], q, s, c);
 }
 
 /// Joint placements along the support of `joint` only (what a single Jacobian needs).

@@ -282,14 +282,15 @@ pub(crate) fn signed_permutation(a: &Matrix3) -> Option<([usize; 3], [Real; 3])>
 }
 
 impl Joint {
-    /// Root-frame placement of this joint given its parent's: [`Joint::placements`] without the local part.
-    /// `s, c = sin qj[0], cos qj[0]` (used by revolute joints only).
+    /// Root-frame placement of this joint given its parent's, `⁰Hᵢ = ⁰H_parent · parentHᵢ(q)` (eq. 2), for the
+    /// whole configuration `q` (this joint's coordinates are read at `idx_q` only off the D-H fast path) and
+    /// `s, c = sin q[idx_q], cos q[idx_q]` (used by revolute joints only).
     #[inline(always)]
-    pub(crate) fn world_placement(&self, parent: &SE3, qj: &[Real], s: Real, c: Real) -> SE3 {
+    pub(crate) fn world_placement(&self, parent: &SE3, q: &[Real], s: Real, c: Real) -> SE3 {
         if self.about_z {
             self.world_placement_about_z(parent, s, c)
         } else {
-            parent * &self.local_transform_sc(qj, s, c)
+            parent * &self.local_transform_sc(&q[self.idx_q..self.idx_q + self.nq()], s, c)
         }
     }
 

@@ -327,9 +327,10 @@ pub fn plan(biped: &Biped11Params, params: &WalkParams) -> Result<Walk> {
 /// optimisation) into one `Walk` allocates almost nothing after the first. On error `walk` holds whatever was
 /// planned so far (unspecified) — and, for [`Error::Unstable`], the whole walk that failed the criterion.
 ///
-/// Measured on the project's machine (2-core VM), 10-step walk at 200 Hz: 4.4 ms planning again into the
-/// same `Walk`, against 5.6 ms for [`plan`], which gets fresh memory from the operating system every time
-/// (about 640 page faults per plan for its 3.3 MB of results).
+/// Measured on the project's machine (2-core VM), 10-step walk at 200 Hz (`cargo bench --bench bipedyn --
+/// gait/`, criterion medians of one run): 4.54 ms planning again into the same `Walk`, 4.89 ms for [`plan`],
+/// which needs 3.3 MB of fresh result memory every call — up to 6.7 ms when the allocator has just returned
+/// that memory to the system and it has to be faulted in again (about 640 page faults per plan).
 pub fn plan_into(biped: &Biped11Params, params: &WalkParams, walk: &mut Walk) -> Result<()> {
     plan_walk_into(biped, params, &mut walk.plan)?;
     walk_dynamics_into(biped, &walk.plan, &mut walk.dynamics)?;

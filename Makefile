@@ -29,11 +29,13 @@ lint:
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps
 
-## The sim crate's generated-code test needs sympy; BIPEDYN_REQUIRE_SYMPY makes it fail rather than skip.
+## The sim crate's generated-code test needs sympy: installed into the project's .venv (never into the system
+## Python, which may be "externally managed", PEP 668), and the test runs that interpreter (BIPEDYN_PYTHON).
+## BIPEDYN_REQUIRE_SYMPY makes it fail rather than skip.
 ## bipedyn-py is an extension module (no libpython to link a test binary against): pytest tests it.
-rust-test:
-	python3 -m pip install -q -r crates/bipedyn-sim/derive/requirements.txt
-	BIPEDYN_REQUIRE_SYMPY=1 $(CARGO) test --workspace --exclude bipedyn-py
+rust-test: $(PY)
+	$(PY) -m pip install -q -r crates/bipedyn-sim/derive/requirements.txt
+	BIPEDYN_PYTHON="$(abspath $(PY))" BIPEDYN_REQUIRE_SYMPY=1 $(CARGO) test --workspace --exclude bipedyn-py
 
 ## pytest (strict: warnings are errors); it also runs mypy.stubtest of the type stubs against the compiled
 ## module (python/tests/test_package.py) and the demo in --fast mode.

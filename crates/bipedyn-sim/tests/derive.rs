@@ -1,15 +1,18 @@
 //! The generated Rust code of the general biped must be what `derive/biped.py` produces now.
 //!
-//! Needs python3 with the sympy pinned in `crates/bipedyn-sim/derive/requirements.txt` (another version may
-//! print the same equations differently). Without it the test reports that it could not check and passes,
-//! unless `BIPEDYN_REQUIRE_SYMPY=1` is set (for CI).
+//! Needs a Python with the sympy pinned in `crates/bipedyn-sim/derive/requirements.txt` (another version may
+//! print the same equations differently): the interpreter named by `BIPEDYN_PYTHON` (`make rust-test` sets it
+//! to the project's `.venv/bin/python`, so that nothing is installed into the system Python), else `python3`
+//! on `PATH`. Without sympy the test reports that it could not check and passes, unless
+//! `BIPEDYN_REQUIRE_SYMPY=1` is set (for CI).
 
 use std::process::Command;
 
 #[test]
 fn generated_code_is_current() {
     let dir = env!("CARGO_MANIFEST_DIR");
-    let has_sympy = Command::new("python3")
+    let python = std::env::var("BIPEDYN_PYTHON").unwrap_or_else(|_| "python3".to_string());
+    let has_sympy = Command::new(&python)
         .args(["-c", "import sympy"])
         .status()
         .map(|s| s.success())
@@ -17,16 +20,16 @@ fn generated_code_is_current() {
     if !has_sympy {
         assert!(
             std::env::var("BIPEDYN_REQUIRE_SYMPY").is_err(),
-            "python3 with sympy is required (BIPEDYN_REQUIRE_SYMPY is set)"
+            "{python} with sympy is required (BIPEDYN_REQUIRE_SYMPY is set)"
         );
-        eprintln!("generated_code_is_current: python3 with sympy not found; NOT CHECKED");
+        eprintln!("generated_code_is_current: {python} with sympy not found; NOT CHECKED");
         return;
     }
-    let out = Command::new("python3")
+    let out = Command::new(&python)
         .current_dir(dir)
         .args(["derive/biped.py", "--check"])
         .output()
-        .expect("run derive/biped.py");
+        .unwrap_or_else(|e| panic!("cannot run {python} derive/biped.py: {e}"));
     let msg = format!(
         "{}{}",
         String::from_utf8_lossy(&out.stdout),

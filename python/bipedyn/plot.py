@@ -100,7 +100,7 @@ def _set_equal_3d(ax: Any, points: npt.NDArray[np.float64], margin: float = 0.12
     ax.set_box_aspect(tuple(float(x) for x in span))
 
 
-def _triad(ax: Any, pose: npt.NDArray[np.float64], length: float, label: Optional[str]) -> None:
+def _triad(ax: Any, pose: npt.NDArray[np.float64], length: float) -> None:
     o = pose[:3, 3]
     for k in range(3):
         d = pose[:3, k] * length
@@ -111,9 +111,34 @@ def _triad(ax: Any, pose: npt.NDArray[np.float64], length: float, label: Optiona
             color=_AXIS_COLOURS[k],
             linewidth=1.4,
         )
-    if label:
-        z = o + pose[:3, 2] * length * 1.15
-        ax.text(z[0], z[1], z[2], label, fontsize=7, color="tab:blue")
+
+
+def _joint_labels(ax: Any, joints: npt.NDArray[np.float64], world: npt.NDArray[np.float64], offset: float) -> None:
+    """Labels θ1…θn at the origins of the joints they name. Joints whose frames share an origin (a roll–pitch
+    hip, a pitch–roll ankle) get one label listing them all; each label is pushed ``offset`` away from the
+    model's middle, sideways (left-leg labels to the left, right-leg labels to the right), so that it sits
+    next to its joint and not on a neighbour's."""
+    origins = joints[1:, :3, 3]
+    centre = origins.mean(axis=0)
+    lateral, up = world[:3, 1], world[:3, 2]
+    groups: list[tuple[npt.NDArray[np.float64], list[int]]] = []
+    for j, o in enumerate(origins, start=1):
+        for g in groups:
+            if float(np.linalg.norm(g[0] - o)) < 1e-6 * max(1.0, offset):
+                g[1].append(j)
+                break
+        else:
+            groups.append((o, [j]))
+    for o, ids in groups:
+        side = float(np.dot(o - centre, lateral))
+        if abs(side) > 1e-9:
+            d = np.sign(side) * lateral
+        else:  # on the middle plane (the waist, a planar arm): above the joint
+            d = up
+        p = o + offset * d
+        ax.text(p[0], p[1], p[2], " ".join(f"θ{j}" for j in ids), fontsize=8, color="k",
+                ha="center", va="center", zorder=10,
+                bbox={"boxstyle": "round,pad=0.15", "facecolor": "white", "edgecolor": "0.6", "alpha": 0.8})
 
 
 def biped3d(
@@ -133,8 +158,9 @@ def biped3d(
     """The biped in 3-D at configuration ``q`` (default zeros) with the D-H frame of every joint — the
     paper's Fig. 2.
 
-    Links join successive joint origins; each joint's frame is drawn as an x (red), y (green), z (blue) triad,
-    the z axis (the joint axis of the modified D-H convention biped11 uses) labelled θ1…θ11. For a biped11
+    Links join successive joint origins; each joint's frame is drawn as an x (red), y (green), z (blue) triad
+    (a legend says so), z being the joint axis of the modified D-H convention biped11 uses; the labels θ1…θ11
+    sit at the joints they name. For a biped11
     model the feet are drawn as rectangles in their sole frames, the torso up to twice its centre-of-mass
     height, and the whole-body centre of mass (from :meth:`Model.com`) with its ground projection.
 
@@ -191,22 +217,21 @@ def biped3d(
         pts.append(top[None, :])
         com = world[:3, :3] @ model.com(qa) + world[:3, 3]
         ground = min(float(soles[0][2, 3]), float(soles[1][2, 3]))
-        a.scatter([com[0]], [com[1]], [com[2]], color="tab:purple", s=40, marker="o", depthshade=False,
-                  label="centre of mass")
+        a.scatter([com[0]], [com[1]], [com[2]], color="tab:purple", s=40, marker="o", depthshade=False)
         a.plot([com[0], com[0]], [com[1], com[1]], [com[2], ground], color="tab:purple", linestyle=":")
-        a.legend(loc="upper right", fontsize=8)
     allpts = np.vstack(pts)
     extent = float(np.max(allpts.max(axis=0) - allpts.min(axis=0))) or 1.0
     length = axis_length if axis_length is not None else 0.12 * extent
     if frames:
         for j in range(1, model.njoints):
-            _triad(a, joints[j], length, f"θ{j}" if labels else None)
+            _triad(a, joints[j], length)
+        if labels:
+            _joint_labels(a, joints, world, 0.09 * extent)
+    if ax is None or frames:
+        _biped3d_legend(a, frames=frames, feet=params is not None and "left_sole" in model.frame_names)
     _set_equal_3d(a, allpts if limits is None else np.asarray(limits, dtype=float), margin=0.12 if limits is None else 0.0)
     a.view_init(elev=float(view[0]), azim=float(view[1]))
-    a.set_xlabel("x forward (m)")
-    a.set_ylabel("y left (m)")
-    a.set_zlabel("z up (m)", labelpad=12)
-    a.tick_params(axis="z", pad=6)
+    _label_3d(a)
     if title:
         a.set_title(title)
     if ax is None:
@@ -214,6 +239,35 @@ def biped3d(
     if path is not None:
         save(fig, path)
     return fig
+
+
+def _biped3d_legend(a: Any, *, frames: bool, feet: bool) -> None:
+    """A legend for what :func:`biped3d` draws: links, the frame axes' colours, the feet and the CoM."""
+    from matplotlib.lines import Line2D
+
+    handles = [Line2D([], [], color="0.25", linewidth=3.0, label="links (joint to joint)")]
+    if frames:
+        handles += [Line2D([], [], color=c, linewidth=1.6, label=f"frame {n} axis" + (" = joint axis" if n == "z" else ""))
+                    for c, n in zip(_AXIS_COLOURS, "xyz")]
+    if feet:
+        handles += [Line2D([], [], color="tab:brown", linewidth=2.0, label="soles"),
+                    Line2D([], [], color="0.45", linewidth=6.0, alpha=0.6, label="torso"),
+                    Line2D([], [], color="tab:purple", marker="o", linestyle=":", label="centre of mass, ground projection")]
+    a.legend(handles=handles, loc="upper left", bbox_to_anchor=(0.0, 1.0), fontsize=7, framealpha=0.9)
+
+
+def _label_3d(a: Any) -> None:
+    """Axis names with units and tick labels that do not run into each other (few ticks, their minus signs
+    clear of the axis label)."""
+    from matplotlib.ticker import MaxNLocator
+
+    for axis in (a.xaxis, a.yaxis, a.zaxis):
+        axis.set_major_locator(MaxNLocator(nbins=4))
+    a.set_xlabel("x forward (m)", labelpad=6)
+    a.set_ylabel("y left (m)", labelpad=6)
+    a.set_zlabel("z up (m)", labelpad=14)
+    a.tick_params(axis="both", labelsize=8)
+    a.tick_params(axis="z", pad=8)
 
 
 def _axes2d(fig: Figure, ax: Optional[Axes]) -> Axes:
@@ -226,6 +280,19 @@ def _legged(sim: Simulation) -> bool:
     return "hip" in sim.point_names
 
 
+def _break_at_impacts(t: npt.NDArray[np.float64], *ys: npt.NDArray[np.float64]) -> list[npt.NDArray[np.float64]]:
+    """``t`` and each ``y`` with a NaN inserted between the two samples of every impact (recorded twice, at
+    the same time, before and after the jump), so that a line plot breaks there instead of drawing the jump
+    as a vertical line."""
+    t = np.asarray(t, dtype=float)
+    cut = np.flatnonzero(np.diff(t) == 0.0) + 1
+    return [np.insert(np.asarray(v, dtype=float), cut, np.nan) for v in (t, *ys)]
+
+
+# Time of the walkers, in the model's units: l = g = 1, so one time unit is √(l/g).
+_WALKER_TIME = "time (units of √(l/g))"
+
+
 def stance_swing(
     sim: Simulation,
     *,
@@ -233,24 +300,32 @@ def stance_swing(
     title: Optional[str] = "Stance and swing angles against time",
     path: Optional[PathLike] = None,
 ) -> Figure:
-    """The stance angle (q1 or θ) and the swing angle (q3 or φ) of a simulation against time — the paper's
-    Fig. 5 (slope) and Fig. 7 (flat ground); heel strikes as dotted lines. Angles in radians, as simulated:
-    both jump at every heel strike, where the legs swap roles."""
+    """The stance angle (q1 or θ) and the swing angle (q3 or φ, the swing leg relative to the stance leg) of
+    a simulation against time (units of √(l/g)) — the paper's Fig. 5 (slope) and Fig. 7 (flat ground).
+    Angles in radians, as simulated: both jump at every heel strike, where the legs swap roles; the lines
+    break there (dotted verticals mark the heel strikes) instead of joining the two sides of the jump."""
     fig = new_figure(8.0, 4.5, 100) if ax is None else _figure_of(ax)
     a = _axes2d(fig, ax)
     names = sim.state_names
-    a.plot(sim.t, sim.q[:, 0], color="tab:blue", linewidth=1.6, label=f"stance angle {names[0]}")
-    if sim.q.shape[1] > 1:
-        a.plot(sim.t, sim.q[:, 1], color="tab:orange", linewidth=1.6, label=f"swing angle {names[2]}")
+    legged = sim.q.shape[1] > 1
+    t, q1, *rest = _break_at_impacts(sim.t, sim.q[:, 0], *([sim.q[:, 1]] if legged else []))
+    stance = f"stance leg angle {names[0]}" if legged else f"wheel angle {names[0]}"
+    a.plot(t, q1, color="tab:blue", linewidth=1.6, label=stance)
+    if legged:
+        a.plot(t, rest[0], color="tab:orange", linewidth=1.6,
+               label=f"swing leg angle {names[2]}, relative to the stance leg")
     for k, ts in enumerate(sim.step_t):
         a.axvline(float(ts), color="0.6", linestyle=":", linewidth=0.8, label="heel strike" if k == 0 else None)
     a.axhline(0.0, color="0.3", linewidth=0.6)
-    a.set_xlabel("time")
+    a.set_xlabel(_WALKER_TIME)
     a.set_ylabel("angle (rad)")
-    a.legend(loc="upper right", fontsize=8)
+    a.set_xlim(float(sim.t[0]), float(sim.t[-1]))
+    # Above the plot, off the data.
+    a.legend(loc="lower left", bbox_to_anchor=(0.0, 1.01), ncol=3, fontsize=8, frameon=False,
+             borderaxespad=0.0)
     a.grid(alpha=0.3)
     if title:
-        a.set_title(title)
+        a.set_title(title, pad=22)
     if ax is None:
         fig.tight_layout()
     if path is not None:
@@ -311,32 +386,64 @@ def _draw_walker(a: Any, sim: Simulation, i: int, alpha: float = 1.0, masses: bo
     return artists
 
 
+def _cycle(sim: Simulation) -> tuple[int, int]:
+    """Sample range ``[i0, i1]`` of one step cycle: from just after a heel strike (the second one when there
+    are three, past any start-up) to just before the next; the whole simulation when it has fewer."""
+    t = np.asarray(sim.t)
+    strikes = [float(x) for x in sim.step_t]
+    if len(strikes) < 2:
+        return 0, len(t) - 1
+    k = 1 if len(strikes) >= 3 else 0
+    i0 = int(np.searchsorted(t, strikes[k], side="right"))
+    i1 = int(np.searchsorted(t, strikes[k + 1], side="left"))
+    i0 = min(i0, len(t) - 1)
+    i1 = max(min(i1, len(t) - 1), i0)
+    return i0, i1
+
+
 def walking_pattern(
     sim: Simulation,
     *,
-    frames: int = 16,
+    frames: int = 9,
     ax: Optional[Axes] = None,
     title: Optional[str] = "Walking pattern",
     path: Optional[PathLike] = None,
 ) -> Figure:
-    """The walker as stick figures at ``frames`` instants spread over the simulation, on its slope or flat
-    ground — the paper's Fig. 4 (slope) and Fig. 6 (flat ground). Each leg keeps its colour (blue, orange)
-    as the two swap stance and swing roles; the hip mass is black, the leg centres of mass are dots, the
-    path of the hip is dotted; later instants are drawn darker. All coordinates come from
-    ``Simulation.points`` (computed in Rust)."""
+    """The walker as stick figures at ``frames`` instants of one step cycle (heel strike to heel strike), on
+    its slope or flat ground — the paper's Fig. 4 (slope) and Fig. 6 (flat ground) — with the hip path and
+    the foot contacts of the whole simulation. Each leg keeps its colour (blue, orange) as the two swap
+    stance and swing roles; the hip mass is black, the leg centres of mass are dots; earlier instants are
+    drawn lighter (the legend gives their times). All coordinates come from ``Simulation.points`` (computed
+    in Rust); lengths in leg lengths, time in units of √(l/g)."""
+    from matplotlib.lines import Line2D
+
     fig = new_figure(10.0, 4.0, 100) if ax is None else _figure_of(ax)
     a = _axes2d(fig, ax)
-    n = len(sim.t)
-    idx = np.unique(np.linspace(0, n - 1, max(2, frames)).round().astype(int))
-    for k, i in enumerate(idx):
-        _draw_walker(a, sim, int(i), alpha=0.25 + 0.75 * k / max(1, len(idx) - 1), masses=True)
+    i0, i1 = _cycle(sim)
+    idx = np.unique(np.linspace(i0, i1, max(2, frames)).round().astype(int))
+    alphas = [0.2 + 0.8 * k / max(1, len(idx) - 1) for k in range(len(idx))]
+    for i, alpha in zip(idx, alphas):
+        _draw_walker(a, sim, int(i), alpha=alpha, masses=True)
     g = _ground(sim)
     a.plot(g[:, 0], g[:, 1], color="saddlebrown", linewidth=2.0)
+    handles: list[Any] = []
     if _legged(sim):
         a.plot(sim.points[:, 3, 0], sim.points[:, 3, 1], linestyle=":", color="k", linewidth=0.8)
+        c = sim.points[:, 0, :]
+        a.plot(c[:, 0], c[:, 1], "^", color="saddlebrown", markersize=5, linestyle="none")
+        handles += [Line2D([], [], color=_LEG_COLOURS[0], linewidth=2.2, label="leg 1"),
+                    Line2D([], [], color=_LEG_COLOURS[1], linewidth=2.2, label="leg 2"),
+                    Line2D([], [], color="k", marker="o", linestyle="none", label="hip mass"),
+                    Line2D([], [], color="k", linestyle=":", linewidth=0.8, label="hip path"),
+                    Line2D([], [], color="saddlebrown", marker="^", linestyle="none", label="stance contacts")]
+    t0, t1 = float(sim.t[idx[0]]), float(sim.t[idx[-1]])
+    handles += [Line2D([], [], color="0.2", alpha=alphas[0], linewidth=2.2, label=f"t = {t0:.2f} (light)"),
+                Line2D([], [], color="0.2", alpha=1.0, linewidth=2.2, label=f"t = {t1:.2f} √(l/g) (dark)")]
     a.set_aspect("equal")
-    a.set_xlabel("x (leg lengths)")
-    a.set_ylabel("y (leg lengths)")
+    a.set_xlabel("horizontal position x (leg lengths)")
+    a.set_ylabel("height (leg lengths)")
+    a.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False,
+             title=f"one step cycle, {len(idx)} instants", title_fontsize=8)
     if title:
         a.set_title(title)
     if ax is None:
@@ -490,7 +597,8 @@ def eigenvalues(
     path: Optional[PathLike] = None,
 ) -> Figure:
     """Eigenvalues (of a `Gait`, or any complex array) in the complex plane against the unit circle: inside
-    means stable. ``more`` adds further sets, ``labels`` names every set."""
+    means stable. ``more`` adds further sets, ``labels`` names every set. Eigenvalues closer than 1e-3 to
+    each other are drawn as one marker labelled with their multiplicity (``×2``)."""
     fig = new_figure(5.5, 5.5, 100) if ax is None else _figure_of(ax)
     a = _axes2d(fig, ax)
     t = np.linspace(0.0, 2.0 * np.pi, 361)
@@ -499,10 +607,31 @@ def eigenvalues(
     a.axvline(0.0, color="0.7", linewidth=0.6)
     sets = [values, *more]
     markers = ["o", "s", "^", "D", "v"]
+    colours = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple"]
     for k, v in enumerate(sets):
-        z = np.asarray(v.eigenvalues if hasattr(v, "eigenvalues") else v, dtype=complex)
+        z = np.asarray(v.eigenvalues if hasattr(v, "eigenvalues") else v, dtype=complex).ravel()
         lab = labels[k] if labels is not None and k < len(labels) else None
-        a.scatter(z.real, z.imag, s=40, marker=markers[k % len(markers)], label=lab, zorder=3)
+        colour = colours[k % len(colours)]
+        # Eigenvalues that coincide in the drawing (e.g. the zero eigenvalues of a stride map whose state has
+        # more components than its dynamics) are drawn once and marked with their multiplicity.
+        clusters: list[list[complex]] = []
+        for x in z:
+            for c in clusters:
+                if abs(c[0] - x) < 1e-3:
+                    c.append(complex(x))
+                    break
+            else:
+                clusters.append([complex(x)])
+        pts = np.array([c[0] for c in clusters])
+        # The first set filled, the others hollow and larger: a marker never hides another set's.
+        style: dict[str, Any] = ({"color": colour, "s": 40} if k == 0 else
+                                 {"facecolors": "none", "edgecolors": colour, "s": 40 + 50 * k, "linewidths": 1.6})
+        a.scatter(pts.real, pts.imag, marker=markers[k % len(markers)], zorder=3 + k,
+                  label=None if lab is None else f"{lab} ({len(z)} eigenvalues)", **style)
+        for c in clusters:
+            if len(c) > 1:
+                a.annotate(f"×{len(c)}", (c[0].real, c[0].imag), xytext=(7, 5 - 13 * k), textcoords="offset points",
+                           fontsize=9, color=colour, fontweight="bold")
     a.set_aspect("equal")
     a.set_xlim(-1.3, 1.3)
     a.set_ylim(-1.3, 1.3)

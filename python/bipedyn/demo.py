@@ -104,8 +104,9 @@ def bifurcations(out: Path, fast: bool, wrote: Callable[[Path], None]) -> None:
     """Beyond the paper: the simplest walker's period-doubling route to chaos (Garcia et al. 1998)."""
     _section("Bifurcation diagram: the simplest walker as the slope grows (Garcia et al. 1998)")
     w = SimplestWalker(gamma=0.009)
-    n = 25 if fast else 121
-    gammas = np.linspace(0.009, 0.0195, n)
+    # Coarse on the period-one branch, fine over the cascade (period doubling at 0.0151, chaos, the fall).
+    coarse, fine = (10, 60) if fast else (60, 600)
+    gammas = np.concatenate([np.linspace(0.009, 0.015, coarse, endpoint=False), np.linspace(0.015, 0.0195, fine)])
     diagram = w.bifurcation_diagram(gammas, transient=40 if fast else 300, record=16 if fast else 64,
                                     progress=not fast)
     branch = w.continuation(w.fixed_point().x, 0.0195, 15 if fast else 43, progress=not fast)
@@ -175,7 +176,7 @@ def walking(out: Path, fast: bool, wrote: Callable[[Path], None]) -> None:
     wrote(plot.save(plot.gait_torques(walk), out / "gait_torques.png"))
     # The GIF: three steps (the walk is periodic), every 16th sample at 200 Hz: 12.5 fps, real time.
     short = walk if fast else gait.plan(params=params.replace(steps=3))
-    wrote(plot.animate_walk(short, out / "gait_walk.gif", every=40 if fast else 16, dpi=50 if fast else 70))
+    wrote(plot.animate_walk(short, out / "gait_walk.gif", every=40 if fast else 16))
 
 
 def run(out: str = "out", fast: bool = False) -> List[Path]:

@@ -429,13 +429,15 @@ def walking_pattern(
     handles: list[Any] = []
     if _legged(sim):
         a.plot(sim.points[:, 3, 0], sim.points[:, 3, 1], linestyle=":", color="k", linewidth=0.8)
-        c = sim.points[:, 0, :]
+        t = np.asarray(sim.t)
+        starts = np.concatenate([[0], np.flatnonzero(np.diff(t) == 0.0) + 1])  # first sample of every step
+        c = sim.points[starts, 0, :]
         a.plot(c[:, 0], c[:, 1], "^", color="saddlebrown", markersize=5, linestyle="none")
         handles += [Line2D([], [], color=_LEG_COLOURS[0], linewidth=2.2, label="leg 1"),
                     Line2D([], [], color=_LEG_COLOURS[1], linewidth=2.2, label="leg 2"),
                     Line2D([], [], color="k", marker="o", linestyle="none", label="hip mass"),
                     Line2D([], [], color="k", linestyle=":", linewidth=0.8, label="hip path"),
-                    Line2D([], [], color="saddlebrown", marker="^", linestyle="none", label="stance contacts")]
+                    Line2D([], [], color="saddlebrown", marker="^", linestyle="none", label="contact at each heel strike")]
     t0, t1 = float(sim.t[idx[0]]), float(sim.t[idx[-1]])
     handles += [Line2D([], [], color="0.2", alpha=alphas[0], linewidth=2.2, label=f"t = {t0:.2f} (light)"),
                 Line2D([], [], color="0.2", alpha=1.0, linewidth=2.2, label=f"t = {t1:.2f} √(l/g) (dark)")]
@@ -485,7 +487,7 @@ def animate(
     g = _ground(sim)
     centre_idx = 3 if _legged(sim) else 1
     span_y = 1.9  # leg lengths shown vertically; the width follows the figure's aspect ratio
-    axes_box = (0.08, 0.1, 0.98, 0.9)
+    axes_box = (0.11, 0.15, 0.98, 0.9)
     fig.subplots_adjust(*axes_box[:2], axes_box[2], axes_box[3])
     half_w = 0.5 * span_y * (width * (axes_box[2] - axes_box[0])) / (height * (axes_box[3] - axes_box[1]))
 
@@ -498,7 +500,11 @@ def animate(
         a.set_xlim(float(c[0]) - half_w, float(c[0]) + half_w)
         a.set_ylim(float(c[1]) - 1.45, float(c[1]) - 1.45 + span_y)
         a.set_aspect("equal")
-        a.set_title(title or f"t = {float(sim.t[i]):6.2f}", fontsize=9)
+        a.set_xlabel("horizontal position x (leg lengths)", fontsize=8)
+        a.set_ylabel("height (leg lengths)", fontsize=8)
+        a.tick_params(labelsize=7)
+        clock = f"t = {float(sim.t[i]):6.2f} √(l/g)"
+        a.set_title(f"{title}   {clock}" if title else clock, fontsize=9)
         return []
 
     writer: Any = animation.PillowWriter(fps=fps) if suffix == ".gif" else animation.FFMpegWriter(fps=fps)
@@ -557,16 +563,24 @@ def bifurcation(
     title: Optional[str] = "Bifurcation diagram",
     path: Optional[PathLike] = None,
 ) -> Figure:
-    """The stance angle at heel strike against the slope (a `Diagram`: period 1, 2, 4 … then chaos), and,
-    with a `Branch` from `Walker.continuation`, the spectral radius of the period-one gait along the slope
-    (stable where below 1) with its bifurcations marked."""
+    """The stance angle at heel strike against the slope (a `Diagram`: period 1, 2, 4 … then chaos), the
+    slopes where the walker falls shaded red, and, with a `Branch` from `Walker.continuation`, the spectral
+    radius of the period-one gait along the slope (stable where below 1) with its bifurcations marked."""
     fig = new_figure(8.0, 6.5 if branch is not None else 4.5, 100)
     a = fig.add_subplot(2, 1, 1) if branch is not None else fig.add_subplot()
-    g = np.repeat(diagram.gamma, diagram.stance_angles.shape[1])
-    a.scatter(g, diagram.stance_angles.ravel(), s=8.0, color="k", marker=".", linewidths=0)
+    gamma = np.asarray(diagram.gamma, dtype=float)
+    g = np.repeat(gamma, diagram.stance_angles.shape[1])
+    a.scatter(g, diagram.stance_angles.ravel(), s=4.0, color="k", marker=".", linewidths=0,
+              label="stance angle at heel strike, after the transient")
+    fell = np.array([f is not None for f in diagram.fell], dtype=bool)
+    spans = _fall_spans(gamma, fell)
+    for k, (g0, g1) in enumerate(spans):
+        a.axvspan(g0, g1, color="tab:red", alpha=0.15, linewidth=0,
+                  label="the walker falls (no gait)" if k == 0 else None)
     a.set_ylabel("stance angle at heel strike (rad)")
     a.set_xlabel("slope γ (rad)")
     a.grid(alpha=0.3)
+    a.legend(loc="upper left", fontsize=8, markerscale=3)
     if title:
         a.set_title(title)
     if branch is not None:
@@ -577,14 +591,36 @@ def bifurcation(
             b.axvline(gb, color="0.5", linestyle=":", linewidth=1.0)
             b.annotate(kind.replace("_", " "), (gb, 1.0), xytext=(3, 6 + 10 * (k % 2)), textcoords="offset points",
                        fontsize=7)
+        for g0, g1 in spans:
+            b.axvspan(g0, g1, color="tab:red", alpha=0.15, linewidth=0)
         b.set_xlabel("slope γ (rad)")
-        b.set_ylabel("spectral radius max |λ|")
+        b.set_ylabel("spectral radius max |λ| (period-one gait)")
         b.grid(alpha=0.3)
         b.legend(loc="upper left", fontsize=8)
     fig.tight_layout()
     if path is not None:
         save(fig, path)
     return fig
+
+
+def _fall_spans(gamma: npt.NDArray[np.float64], fell: npt.NDArray[np.bool_]) -> list[tuple[float, float]]:
+    """The slope intervals of the columns where the walker fell: each run of falling columns, widened to
+    halfway to the neighbouring columns (the diagram's own resolution)."""
+    spans: list[tuple[float, float]] = []
+    n = len(gamma)
+    k = 0
+    while k < n:
+        if not fell[k]:
+            k += 1
+            continue
+        j = k
+        while j + 1 < n and fell[j + 1]:
+            j += 1
+        lo = 0.5 * (gamma[k - 1] + gamma[k]) if k > 0 else gamma[k]
+        hi = 0.5 * (gamma[j] + gamma[j + 1]) if j + 1 < n else gamma[j]
+        spans.append((float(lo), float(hi)))
+        k = j + 1
+    return spans
 
 
 def eigenvalues(
@@ -668,28 +704,48 @@ def _support_bands(a: Axes, walk: WalkResult) -> None:
             a.axvspan(float(t[i0]), float(t[i1]), color=_SUPPORT_COLOURS[code], alpha=0.6, linewidth=0)
 
 
-def _per_leg(walk: WalkResult, values: npt.NDArray[np.float64], ylabel: str, title: Optional[str]) -> Figure:
+# Sign conventions of biped11's joints (README, "Frames"), stated on the gait figures.
+_ANGLE_SIGNS = ("positive: hip pitch = extension, knee = flexion, ankle pitch = plantar flexion, "
+                "roll = adduction (both legs)")
+_TORQUE_SIGNS = ("the joint's torque on its distal link (away from the torso) about the joint axis, positive "
+                 "where it drives the joint's angle positive (" + _ANGLE_SIGNS.split(": ", 1)[1] + ")")
+
+
+def _per_leg(walk: WalkResult, values: npt.NDArray[np.float64], ylabel: str, title: Optional[str],
+             note: str) -> Figure:
     names = walk.joint_names
     fig = new_figure(10.0, 8.0, 100)
     groups = (("left leg", range(1, 6)), ("right leg", range(6, 11)), ("waist", range(0, 1)))
-    axes = [fig.add_subplot(3, 1, k + 1) for k in range(3)]
-    for a, (label, idx) in zip(axes, groups):
+    # The waist (one joint, constant in a straight walk) gets a thin panel.
+    grid = fig.add_gridspec(3, 1, height_ratios=(4, 4, 1.3))
+    axes = [fig.add_subplot(grid[k]) for k in range(3)]
+    for k, (a, (label, idx)) in enumerate(zip(axes, groups)):
         _support_bands(a, walk)
         for j in idx:
             a.plot(walk.t, values[:, j], linewidth=1.4, label=names[j].replace("left_", "").replace("right_", ""))
-        a.set_ylabel(ylabel)
+        a.set_ylabel(ylabel, fontsize=9)
         a.set_title(label, fontsize=9, loc="left")
         a.grid(alpha=0.3)
-        a.legend(loc="upper right", fontsize=7, ncol=5)
+        if k < 2:  # right of the axes, off the data (the same joints and colours for both legs)
+            a.legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), fontsize=8, frameon=False)
         a.set_xlim(float(walk.t[0]), float(walk.t[-1]))
         lo, hi = a.get_ylim()
         if hi - lo < 2.0:  # a joint that does not move (the waist): show rounding noise as the flat line it is
             mid = 0.5 * (lo + hi)
             a.set_ylim(mid - 1.0, mid + 1.0)
-    axes[-1].set_xlabel("time (s)  —  shaded: single support on the left foot (blue), on the right foot (orange)")
+        if k < 2:
+            a.tick_params(labelbottom=False)
+    from matplotlib.patches import Patch
+
+    axes[-1].legend(handles=[Patch(color=_SUPPORT_COLOURS[1], alpha=0.6, label="single support, left foot"),
+                             Patch(color=_SUPPORT_COLOURS[2], alpha=0.6, label="single support, right foot"),
+                             Patch(facecolor="white", edgecolor="0.6", label="double support")],
+                    loc="upper left", bbox_to_anchor=(1.005, 1.25), fontsize=7, frameon=False)
+    axes[-1].set_xlabel("time (s)")
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
+    fig.text(0.01, 0.005, note, fontsize=7.5, ha="left", va="bottom", wrap=True)
+    fig.tight_layout(rect=(0.0, 0.03, 1.0, 1.0))
     return fig
 
 
@@ -702,7 +758,7 @@ def gait_joint_angles(
     """Every joint angle of a planned walk (`bipedyn.gait.plan`) against time, in degrees: one panel for the
     left leg, one for the right, one for the waist — the paper's graphs of the joint angles against time.
     Single-support phases are shaded (left stance blue, right stance orange)."""
-    fig = _per_leg(walk, np.degrees(walk.q), "angle (deg)", title)
+    fig = _per_leg(walk, np.degrees(walk.q), "angle (deg)", title, "Joint angles: " + _ANGLE_SIGNS + ".")
     if path is not None:
         save(fig, path)
     return fig
@@ -715,7 +771,7 @@ def gait_torques(
     path: Optional[PathLike] = None,
 ) -> Figure:
     """The joint torques of a planned walk (N·m) against time, panels as in :func:`gait_joint_angles`."""
-    fig = _per_leg(walk, np.asarray(walk.torque), "torque (N·m)", title)
+    fig = _per_leg(walk, np.asarray(walk.torque), "torque (N·m)", title, "Joint torques: " + _TORQUE_SIGNS + ".")
     if path is not None:
         save(fig, path)
     return fig
@@ -785,15 +841,16 @@ def animate_walk(
     fps: Optional[float] = None,
     start: Optional[float] = None,
     stop: Optional[float] = None,
-    width: float = 5.0,
-    height: float = 5.0,
+    width: float = 9.0,
+    height: float = 9.0,
     dpi: int = 70,
     view: Sequence[float] = (14.0, -58.0),
 ) -> Path:
     """A 3-D animation of a planned walk (GIF through Pillow): biped11 drawn by :func:`biped3d` at every
     ``every``-th sample with its planned torso pose, over the footprints, the ZMP trace so far in red. ``fps``
     defaults to real time (``sample_rate / every``: 12.5 fps at 200 Hz). The animation runs from ``start`` to
-    ``stop`` (s; default: the quiet standing at both ends cut to 0.3 s). Returns the path."""
+    ``stop`` (s; default: the quiet standing at both ends cut to 0.3 s). The frames are ``width × height``
+    inches at ``dpi`` (default 630 × 630 pixels). Returns the path."""
     from matplotlib import animation
 
     from ._native import Model
@@ -818,9 +875,15 @@ def animate_walk(
                        [max(xs) + biped.foot_length + 0.05, half_y, height_top]])
     rects = [(_foot_rectangle(biped, f["x"], f["y"]), "tab:blue" if f["foot"] == "left" else "tab:orange")
              for f in walk.footsteps]
+    from matplotlib.lines import Line2D
+
+    handles = [Line2D([], [], color="tab:blue", linewidth=1.2, label="left footprints"),
+               Line2D([], [], color="tab:orange", linewidth=1.2, label="right footprints"),
+               Line2D([], [], color="tab:red", linewidth=1.2, label="ZMP so far (full model)"),
+               Line2D([], [], color="tab:purple", marker="o", linestyle=":", label="centre of mass")]
     fig = new_figure(width, height, dpi)
     a = fig.add_subplot(projection="3d")
-    fig.subplots_adjust(left=0.0, right=1.0, bottom=0.0, top=0.95)
+    fig.subplots_adjust(left=0.0, right=0.95, bottom=0.02, top=0.95)
 
     def frame(k: int) -> list[Any]:
         a.clear()
@@ -831,15 +894,12 @@ def animate_walk(
         a.plot(walk.zmp[: i + 1, 0], walk.zmp[: i + 1, 1], np.zeros(i + 1), color="tab:red", linewidth=1.0)
         biped3d(model, walk.q[i], ax=a, base=walk.torso[i], frames=False, labels=False, title=None,
                 view=view, limits=limits)
-        a.set_xlabel("")
-        a.set_ylabel("")
-        a.set_zlabel("")
-        a.tick_params(labelsize=6)
-        a.set_yticks([])
+        a.tick_params(labelsize=8)
         legend = a.get_legend()
         if legend is not None:
             legend.remove()
-        a.set_title(f"biped11 walking   t = {float(walk.t[i]):5.2f} s", fontsize=9)
+        a.legend(handles=handles, loc="upper left", fontsize=8, frameon=False)
+        a.set_title(f"biped11 walking   t = {float(walk.t[i]):5.2f} s", fontsize=11)
         return []
 
     anim = animation.FuncAnimation(fig, frame, frames=len(idx), blit=False)

@@ -202,7 +202,7 @@ def test_gait_animation(tmp_path: Path) -> None:
     from PIL import Image
 
     w = gait.plan(steps=1, sample_rate=50.0)
-    p = plot.animate_walk(w, tmp_path / "walk.gif", every=4, start=1.0, stop=4.0, dpi=40)
+    p = plot.animate_walk(w, tmp_path / "walk.gif", every=4, start=1.0, stop=4.0, width=5.0, height=5.0, dpi=40)
     with Image.open(p) as im:
         assert im.size == (200, 200)
         frames = len([t for t in w.t[::4] if 1.0 <= t <= 4.0])

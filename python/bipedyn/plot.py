@@ -1,7 +1,8 @@
 """Figures and animations (matplotlib, imported lazily: ``import bipedyn`` does not import matplotlib).
 
-Every function draws on a new :class:`matplotlib.figure.Figure` (with an Agg canvas, no pyplot state) or on the
-``ax`` given, returns the figure, and writes it to ``path`` when one is given. The numbers come from Rust
+Every function draws on a new figure (:func:`new_figure`: pyplot's when the program uses pyplot, so that it
+shows in Jupyter and with ``fig.show()``; else an Agg canvas with no pyplot state) or on the ``ax`` given,
+returns the figure, and writes it to ``path`` when one is given. The numbers come from Rust
 (forward kinematics, simulations, fixed points); these functions only turn them into drawing coordinates.
 
 * :func:`biped3d` — the 11-DOF biped in 3-D with its D-H frames (the paper's Fig. 2).
@@ -56,14 +57,34 @@ _AXIS_COLOURS = ("tab:red", "tab:green", "tab:blue")
 
 
 def new_figure(width: float = 8.0, height: float = 6.0, dpi: int = 100) -> Figure:
-    """A new figure with an Agg canvas (no GUI, no global pyplot state); ``width × height`` inches at
-    ``dpi``, so that it saves as a ``width·dpi × height·dpi`` pixel PNG."""
+    """A new figure of ``width × height`` inches at ``dpi`` (it saves as a ``width·dpi × height·dpi`` pixel
+    PNG).
+
+    When the program uses pyplot (``matplotlib.pyplot`` imported: Jupyter, IPython, a script with
+    ``plt.show()``), the figure is created by pyplot, so that it is displayed like any other (``fig.show()``,
+    ``plt.show()``, inline in a notebook). Otherwise it gets an Agg canvas and no global pyplot state
+    (headless scripts, the demo, servers: nothing accumulates)."""
+    import sys
+
+    if "matplotlib.pyplot" in sys.modules:
+        import matplotlib.pyplot as plt
+
+        return plt.figure(figsize=(width, height), dpi=dpi)
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(width, height), dpi=dpi)
     FigureCanvasAgg(fig)
     return fig
+
+
+def _release(fig: Figure) -> None:
+    """Closes a pyplot-managed figure that was only a drawing surface (an animation's), so that pyplot
+    does not display it or keep it."""
+    if getattr(fig.canvas, "manager", None) is not None:
+        import matplotlib.pyplot as plt
+
+        plt.close(fig)
 
 
 def save(fig: Figure, path: PathLike, dpi: Optional[int] = None) -> Path:
@@ -510,6 +531,7 @@ def animate(
     writer: Any = animation.PillowWriter(fps=fps) if suffix == ".gif" else animation.FFMpegWriter(fps=fps)
     anim = animation.FuncAnimation(fig, frame, frames=len(idx), blit=False)
     anim.save(str(p), writer=writer, dpi=dpi)
+    _release(fig)
     return p
 
 
@@ -906,4 +928,5 @@ def animate_walk(
     # Pillow takes a fractional rate (each frame lasts 1000 / fps ms); matplotlib's annotation says int.
     writer = animation.PillowWriter(fps=fps_)  # type: ignore[arg-type]
     anim.save(str(p), writer=writer, dpi=dpi)
+    _release(fig)
     return p

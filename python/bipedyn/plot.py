@@ -569,10 +569,16 @@ def joint_trajectories(
     a2.set_xlabel("time (s)")
     for a in (a1, a2):
         a.grid(alpha=0.3)
-    a1.legend(loc="upper left", fontsize=7, ncol=3)
+    # Right of the axes, off the data (the same joints and colours in both panels).
+    a1.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
     if title:
         a1.set_title(title)
-    fig.tight_layout()
+    note = ("Joint torques: the joint's torque on its child link (away from the root) about the joint axis, "
+            "positive where it drives the joint's angle positive.")
+    if any(n.startswith(("left_", "right_")) for n in names):  # biped11: its joints' positive directions
+        note = "Joint torques: " + _TORQUE_SIGNS + "."
+    fig.text(0.01, 0.005, note, fontsize=7.5, ha="left", va="bottom", wrap=True)
+    fig.tight_layout(rect=(0.0, 0.04, 1.0, 1.0))
     if path is not None:
         save(fig, path)
     return fig

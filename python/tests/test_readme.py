@@ -214,6 +214,19 @@ def _garcia_gait() -> str:
     return f"θ* = {x[0]:.10f}, θ̇* = {x[1]:.10f}".replace("-", "−")
 
 
+def _garcia_eigenvalues() -> str:
+    z = [e for e in bd.SimplestWalker(gamma=0.009).fixed_point().eigenvalues if e.imag > 0][0]
+    return f"we get {z.real:.7f} ± {z.imag:.7f}i".replace("-", "−")
+
+
+def _period_doubling() -> str:
+    w = bd.SimplestWalker(gamma=0.009)
+    b = w.continuation(w.fixed_point().x, 0.0195, 43)
+    kinds = [g for g, kind in b.bifurcations if kind == "period_doubling"]
+    assert kinds, b.bifurcations
+    return f"stability by period doubling at γ = {kinds[0]:.6f}"
+
+
 def _default_margin() -> str:
     return f"keeps the full-model ZMP {1000 * bd.gait.plan(steps=6).min_margin:.0f} mm inside"
 
@@ -222,6 +235,10 @@ def _zmp_difference() -> str:
     w = bd.gait.plan(steps=6)
     d = float(np.linalg.norm(np.asarray(w.zmp) - np.asarray(w.cart_zmp), axis=1).max())
     return f"within\n{int(np.ceil(100 * d))} cm of the cart-table ZMP"
+
+
+def _wrench_residual() -> str:
+    return f"needs to {bd.gait.plan(steps=4).wrench_residual:.1e} N (the 4-step walk)"
 
 
 def _fk_frames() -> str:
@@ -237,9 +254,12 @@ NUMBERS: List[tuple[Path, Callable[[], str], str]] = [
     (README, lambda: f"10 steps at 200 Hz ({_walk_samples(10)})", "samples of the 10-step benchmark walk"),
     (README, _default_margin, "ZMP margin of the default walk"),
     (README, _zmp_difference, "full-model vs cart-table ZMP"),
+    (README, _wrench_residual, "contact-wrench balance of the 4-step walk"),
     (README, _fk_frames, "frames of biped11"),
     (README, _servo_robot, "servo robot mass"),
     (SIM_README, _garcia_gait, "Garcia's long-period gait of the simplest walker"),
+    (SIM_README, _garcia_eigenvalues, "eigenvalues of Garcia's long-period gait"),
+    (SIM_README, _period_doubling, "period doubling of the simplest walker"),
     (SIM_README, _garcia_period, "Garcia's step period of the simplest walker at γ = 0.009"),
 ]
 

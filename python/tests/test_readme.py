@@ -118,7 +118,7 @@ def bipedyn_bin(tmp_path_factory: pytest.TempPathFactory) -> Path:
         cargo = shutil.which("cargo")
         assert cargo is not None, "cargo not found: needed to build the bipedyn program (or set BIPEDYN_BIN)"
         subprocess.run([cargo, "build", "--quiet", "--bin", "bipedyn"], cwd=ROOT, check=True)
-        target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+        target = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")  # relative: to the tree, as cargo reads it
         exe = target / "debug" / "bipedyn"
     folder = tmp_path_factory.mktemp("bin")
     (folder / "bipedyn").symlink_to(exe.resolve())

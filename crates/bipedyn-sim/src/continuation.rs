@@ -61,6 +61,23 @@ pub enum BifurcationKind {
     NeimarkSacker,
 }
 
+impl BifurcationKind {
+    /// The name used in output (CLI tables, JSON, Python): lower case, words joined by `_`.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            BifurcationKind::PeriodDoubling => "period_doubling",
+            BifurcationKind::Fold => "fold",
+            BifurcationKind::NeimarkSacker => "neimark_sacker",
+        }
+    }
+}
+
+impl core::fmt::Display for BifurcationKind {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// A located bifurcation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]

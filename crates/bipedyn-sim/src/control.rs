@@ -73,6 +73,7 @@ impl Controller for NoTorque {
 /// (test `powered_walker_default_gait_is_stable`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[cfg_attr(feature = "serde", serde(default))]
 pub struct HipPd {
     /// Proportional gain P (torque per rad).

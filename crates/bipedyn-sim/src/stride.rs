@@ -38,6 +38,25 @@ pub enum FallKind {
     RolledBack,
 }
 
+impl FallKind {
+    /// The name used in output (CLI tables, JSON, Python): lower case, words joined by `_`.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            FallKind::StanceLegHorizontal => "stance_leg_horizontal",
+            FallKind::SwingFootBelowGround => "swing_foot_below_ground",
+            FallKind::NoHeelStrike => "no_heel_strike",
+            FallKind::DoubleStanceStall => "double_stance_stall",
+            FallKind::RolledBack => "rolled_back",
+        }
+    }
+}
+
+impl core::fmt::Display for FallKind {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// Options of the stride map.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -409,6 +428,23 @@ pub enum Stability {
     Unstable,
     /// The largest |λ| is within the margin of 1 (a bifurcation point, or too inaccurate to tell).
     Marginal,
+}
+
+impl Stability {
+    /// The name used in output (CLI tables, JSON, Python): lower case, words joined by `_`.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Stability::Stable => "stable",
+            Stability::Unstable => "unstable",
+            Stability::Marginal => "marginal",
+        }
+    }
+}
+
+impl core::fmt::Display for Stability {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.as_str())
+    }
 }
 
 /// Eigenvalues of a small square matrix (real Schur form), sorted by decreasing modulus.

@@ -236,6 +236,22 @@ pub enum LimitKind {
     Speed,
 }
 
+impl LimitKind {
+    /// The name used in output (CLI tables, JSON, Python): lower case, words joined by `_`.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            LimitKind::Torque => "torque",
+            LimitKind::Speed => "speed",
+        }
+    }
+}
+
+impl core::fmt::Display for LimitKind {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// One joint exceeding one limit during the motion.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LimitViolation {

@@ -32,6 +32,23 @@ pub enum Support {
     Right,
 }
 
+impl Support {
+    /// The name used in output (CLI tables, JSON, Python): lower case, words joined by `_`.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Support::Double => "double",
+            Support::Left => "left",
+            Support::Right => "right",
+        }
+    }
+}
+
+impl core::fmt::Display for Support {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// Walking parameters. Lengths in metres, times in seconds, angles in radians.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]

@@ -71,6 +71,7 @@ pub const RIGHT_LEG: usize = 6;
 /// Mass properties of one segment at the zero pose, in torso-frame axes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Segment {
     /// Mass (kg).
     pub mass: Real,
@@ -93,6 +94,7 @@ impl Segment {
 /// Per-joint limits of one leg (applied to both legs) and of the waist.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Biped11Limits {
     /// Torso (waist) joint θ1.
     pub waist: JointLimits,
@@ -141,6 +143,7 @@ impl Biped11Limits {
 /// Every parameter of biped11. Lengths in metres, masses in kilograms.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Biped11Params {
     /// Preset name (used as the model name).
     pub name: String,

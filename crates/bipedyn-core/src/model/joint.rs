@@ -64,6 +64,7 @@ impl JointKind {
 /// the `serialization` module, feature `serde`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[cfg_attr(feature = "serde", serde(default))]
 pub struct JointLimits {
     /// Lowest position (rad or m).

@@ -35,6 +35,7 @@ use crate::walkers::{Contact, WalkMode, Walker};
 /// Parameters of the general biped (the paper's names). Units are consistent (the paper uses g = 1, l = 1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[cfg_attr(feature = "serde", serde(default))]
 #[allow(non_snake_case)]
 pub struct BipedParams {

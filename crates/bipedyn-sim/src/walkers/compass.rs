@@ -32,6 +32,7 @@ use crate::walkers::{Contact, WalkMode, Walker};
 /// Parameters of the compass gait.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[cfg_attr(feature = "serde", serde(default))]
 pub struct CompassParams {
     /// Hip mass m_h (≥ 0).

@@ -54,6 +54,22 @@ pub enum Contact {
     DoubleStance,
 }
 
+impl Contact {
+    /// The name used in output (CLI tables, JSON, Python): lower case, words joined by `_`.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Contact::SingleStance => "single_stance",
+            Contact::DoubleStance => "double_stance",
+        }
+    }
+}
+
+impl core::fmt::Display for Contact {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// Mode of a walker: contact state and controller phase (0 for passive walkers; for the hip PD state machine
 /// 0 = HipSwing, 1 = HipFree).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -22,6 +22,7 @@ use crate::walkers::{Contact, WalkMode, Walker};
 /// Parameters of the rimless wheel.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[cfg_attr(feature = "serde", serde(default))]
 pub struct RimlessParams {
     /// Number of spokes (≥ 3).

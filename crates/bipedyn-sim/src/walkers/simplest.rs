@@ -42,6 +42,7 @@ use crate::walkers::{Contact, WalkMode, Walker};
 /// Parameters of the simplest walker.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[cfg_attr(feature = "serde", serde(default))]
 pub struct SimplestParams {
     /// Ground slope γ (rad), |γ| < π/2. Default 0.009 (the paper's slope).

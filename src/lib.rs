@@ -8,3 +8,4 @@
 pub use bipedyn_core as core;
 pub use bipedyn_core::*;
 pub use bipedyn_sim as sim;
+pub mod io;

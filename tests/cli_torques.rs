@@ -69,6 +69,8 @@ fn torques_csv_matches_the_library() {
         "deg",
         "--output",
         output.to_str().unwrap(),
+        "-o",
+        "-",
     ]);
     assert!(
         out.status.success(),
@@ -88,7 +90,9 @@ fn torques_csv_matches_the_library() {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(header.len(), 23);
-    assert_eq!(header[4], "tau_left_knee");
+    assert_eq!(header[4], "tau_left_knee [N·m]");
+    assert_eq!(header[0], "time [s]");
+    assert_eq!(header[12], "power_waist [W]");
     for (s, line) in lines.enumerate() {
         let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
         for k in 0..11 {
@@ -123,15 +127,39 @@ fn single_support_and_limit_violations() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let summary = String::from_utf8_lossy(&out.stderr);
+    // The table on standard output: units in the header, speeds in the unit of the input.
+    let summary = String::from_utf8_lossy(&out.stdout);
     assert!(
         summary.contains("EXCEEDED") && summary.contains("speed"),
         "{summary}"
     );
     assert!(summary.contains("left sole fixed"));
-    // CSV on standard output.
+    assert!(summary.contains("|q̇| max [deg/s]") && summary.contains("|τ| max [N·m]"), "{summary}");
+    assert!(summary.contains("deg/s > limit 297.9"), "5.2 rad/s in deg/s: {summary}");
+    // CSV on standard output with --format csv; the outputs are written before the exit status 2.
+    let out = bipedyn(&[
+        "torques", "-i", input.to_str().unwrap(), "--unit", "deg", "--preset", "servo", "--support", "left",
+        "--fail-on-limits", "--format", "csv",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
     let csv = String::from_utf8_lossy(&out.stdout);
     assert_eq!(csv.lines().count(), 121);
+    // JSON names the limit kind in words, not as a Rust enum.
+    let out = bipedyn(&[
+        "torques", "-i", input.to_str().unwrap(), "--unit", "deg", "--preset", "servo", "--support", "left",
+        "--format", "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "no --fail-on-limits: exit 0");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let kinds: Vec<&str> = v["limit_violations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x["kind"].as_str().unwrap())
+        .collect();
+    assert!(kinds.contains(&"speed"), "{kinds:?}");
+    assert!(kinds.iter().all(|k| ["speed", "torque"].contains(k)), "{kinds:?}");
+    assert_eq!(v["within_limits"], false);
 }
 
 #[test]
@@ -147,4 +175,43 @@ fn bad_input_is_reported() {
     let input = tmp("short.csv", &text);
     let out = bipedyn(&["torques", "-i", input.to_str().unwrap(), "--unit", "deg"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("at least 4 samples"));
+    let input = tmp("inf.csv", "0,1,2,3,4,5,6,7,8,9,10,inf\n");
+    let out = bipedyn(&["torques", "-i", input.to_str().unwrap(), "--unit", "rad"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("column 12 (right_ankle_roll): inf is not finite"), "{err}");
+}
+
+#[test]
+fn torques_never_overwrites_its_input() {
+    let (text, _, _) = motion(20, 1.0, 10.0);
+    let input = tmp("w.csv", &text);
+    let out = bipedyn(&["torques", "-i", input.to_str().unwrap(), "--unit", "deg", "-o", input.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("also the input"));
+    assert_eq!(std::fs::read_to_string(&input).unwrap(), text, "the input is untouched");
+    // Through a hard link too.
+    let link = input.with_file_name("w-link.csv");
+    let _ = std::fs::remove_file(&link);
+    std::fs::hard_link(&input, &link).unwrap();
+    let out = bipedyn(&["torques", "-i", input.to_str().unwrap(), "--unit", "deg", "-o", link.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(std::fs::read_to_string(&input).unwrap(), text);
+}
+
+#[test]
+fn torques_reads_the_gait_csv() {
+    let dir = std::env::temp_dir().join(format!("bipedyn-cli-torques-gait-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let gait = dir.join("gait.csv");
+    let out = bipedyn(&["gait", "--steps", "1", "-o", gait.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let rows = std::fs::read_to_string(&gait).unwrap().lines().count() - 1;
+    let out = bipedyn(&["torques", "-i", gait.to_str().unwrap(), "--unit", "rad", "--format", "csv"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count() - 1, rows);
+    // The gait CSV says its angles are in rad.
+    let out = bipedyn(&["torques", "-i", gait.to_str().unwrap(), "--unit", "deg"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("is in rad"));
+    std::fs::remove_dir_all(&dir).ok();
 }

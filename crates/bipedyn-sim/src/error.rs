@@ -71,7 +71,7 @@ pub enum Error {
         what: &'static str,
     },
     /// The walker fell where a gait was needed (e.g. while computing a fixed point or a Jacobian).
-    #[error("the walker fell during {during}: {kind:?}")]
+    #[error("the walker fell during {during}: {kind}")]
     Fell {
         /// What was being computed.
         during: &'static str,

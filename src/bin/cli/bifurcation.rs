@@ -1,34 +1,28 @@
 //! `bipedyn bifurcation`: sweep the slope, follow the period-one gait (with its bifurcations) and record the
-//! attractor by long forward simulation (period 1, 2, 4, … or none), with a progress line.
-use super::CliResult;
+//! attractor by long forward simulation (period 1, 2, 4, … or none). The table lists the bifurcations and the
+//! regimes; the CSV is the diagram (one row per recorded heel strike); the JSON has the branch with its
+//! eigenvalues, the bifurcations and the diagram.
+use super::output::{num, progress, OutputArgs, Report, Table};
+use super::{CliResult, WalkerArgs, WalkerInfo, WalkerJob};
 use bipedyn::sim::continuation::{
     bifurcation_diagram, continue_in_slope, ContinuationOptions, DiagramOptions,
 };
 use bipedyn::sim::stride::{fixed_point, FixedPointOptions, StrideOptions};
-use bipedyn::sim::walkers::{BipedParams, PassiveBiped, SimplestParams, SimplestWalker, Walker};
-use std::io::Write;
-
-/// Which model to sweep.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Model {
-    /// The simplest walking model (Garcia et al. 1998).
-    Simplest,
-    /// The paper's general biped (slope-case parameters except γ).
-    Biped,
-}
+use bipedyn::sim::walkers::Walker;
+use std::fmt::Write as _;
 
 /// Arguments of `bipedyn bifurcation`.
 #[derive(clap::Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
-    /// Model.
-    #[arg(long, value_enum, default_value_t = Model::Simplest)]
-    pub model: Model,
-    /// First slope (rad).
-    #[arg(long, default_value_t = 0.009)]
-    pub gamma_start: f64,
-    /// Last slope (rad).
-    #[arg(long, default_value_t = 0.019)]
-    pub gamma_end: f64,
+    #[command(flatten)]
+    pub walker: WalkerArgs,
+    /// First slope (rad). Default: the walker's slope (--gamma, the parameter file, or its default).
+    #[arg(long, conflicts_with = "gamma")]
+    pub gamma_start: Option<f64>,
+    /// Last slope (rad). Default: the first slope + 0.01 rad.
+    #[arg(long)]
+    pub gamma_end: Option<f64>,
     /// Number of slopes.
     #[arg(long, default_value_t = 101)]
     pub points: usize,
@@ -41,127 +35,154 @@ pub struct Args {
     /// Integrator tolerance.
     #[arg(long, default_value_t = 1e-10)]
     pub tol: f64,
-    /// Write the diagram as CSV (gamma, period, fell, stance angle) — one row per recorded heel strike.
-    #[arg(long)]
-    pub csv: Option<std::path::PathBuf>,
-    /// Write a JSON summary (branch of period-one gaits with eigenvalues, bifurcations, periods).
-    #[arg(long)]
-    pub json: Option<std::path::PathBuf>,
+    #[command(flatten)]
+    pub out: OutputArgs,
 }
 
 /// Runs `bipedyn bifurcation`.
 pub fn run(a: &Args) -> CliResult {
-    let opts = StrideOptions::with_tol(a.tol);
-    match a.model {
-        Model::Simplest => go(
-            &SimplestWalker::new(SimplestParams {
-                gamma: a.gamma_start,
-            })?,
-            a,
-            &opts,
-        ),
-        Model::Biped => go(
-            &PassiveBiped::passive(BipedParams {
-                gamma: a.gamma_start,
-                ..BipedParams::default()
-            })?,
-            a,
-            &opts,
-        ),
+    a.out.check(&a.walker.inputs())?;
+    if a.points < 2 {
+        return Err(format!("--points {}: must be >= 2", a.points).into());
     }
+    a.walker.dispatch(Job(a))
 }
 
-fn go<W: Walker<N>, const N: usize>(w: &W, a: &Args, opts: &StrideOptions) -> CliResult {
-    if a.points < 2 {
-        return Err("--points must be >= 2".into());
-    }
-    let gait = fixed_point(w, &w.guess(), &FixedPointOptions::default(), opts)?;
-    eprintln!(
-        "period-one gait at γ = {}: {:?}",
-        a.gamma_start,
-        gait.x.as_slice()
-    );
-    let co = ContinuationOptions {
-        gamma_start: a.gamma_start,
-        gamma_end: a.gamma_end,
-        points: a.points,
-        stride: *opts,
-        ..ContinuationOptions::default()
-    };
-    let mut progress = |i: usize, n: usize| {
-        eprint!("\rcontinuation [{i:>4}/{n}]");
-        let _ = std::io::stderr().flush();
-    };
-    let branch = continue_in_slope(w, &gait.x, &co, &mut progress)?;
-    eprintln!();
-    for b in &branch.bifurcations {
-        println!("{:?} at γ = {:.8}", b.kind, b.gamma);
-    }
-    if let Some((g, why)) = &branch.lost {
-        println!("period-one branch lost at γ = {g:.6}: {why}");
-    }
-    let gammas: Vec<f64> = (0..a.points)
-        .map(|k| a.gamma_start + (a.gamma_end - a.gamma_start) * k as f64 / (a.points - 1) as f64)
-        .collect();
-    let d = DiagramOptions {
-        gammas,
-        transient: a.transient,
-        record: a.record,
-        stride: *opts,
-        ..DiagramOptions::default()
-    };
-    let mut progress = |i: usize, n: usize| {
-        eprint!("\rforward simulation [{i:>4}/{n}]");
-        let _ = std::io::stderr().flush();
-    };
-    let cols = bifurcation_diagram(w, &gait.x, &d, &mut progress)?;
-    eprintln!();
-    let mut last: Option<Option<usize>> = None;
-    for c in &cols {
-        let p = if c.fell.is_some() { None } else { c.period };
-        if last != Some(p) {
-            let what = match (c.fell, c.period) {
-                (Some(k), _) => format!("falls ({k:?})"),
-                (None, Some(p)) => format!("period {p}"),
-                (None, None) => "no period found (chaos or long period)".into(),
-            };
-            println!("from γ = {:.6}: {what}", c.gamma);
-            last = Some(p);
+struct Job<'a>(&'a Args);
+
+impl WalkerJob for Job<'_> {
+    fn run<W: Walker<N>, const N: usize>(self, w0: &W, info: WalkerInfo) -> CliResult {
+        let a = self.0;
+        let opts = StrideOptions::with_tol(a.tol);
+        let start = a.gamma_start.unwrap_or(w0.slope());
+        let end = a.gamma_end.unwrap_or(start + 0.01);
+        let w = w0.with_slope(start)?;
+        let gait = fixed_point(&w, &w.guess(), &FixedPointOptions::default(), &opts)?;
+        let co = ContinuationOptions {
+            gamma_start: start,
+            gamma_end: end,
+            points: a.points,
+            stride: opts,
+            ..ContinuationOptions::default()
+        };
+        let bar = progress(a.points, "continuation");
+        let mut tick = |i: usize, n: usize| {
+            bar.set_length(n as u64);
+            bar.set_position(i as u64);
+        };
+        let branch = continue_in_slope(&w, &gait.x, &co, &mut tick)?;
+        bar.finish_and_clear();
+        let gammas: Vec<f64> = (0..a.points)
+            .map(|k| start + (end - start) * k as f64 / (a.points - 1) as f64)
+            .collect();
+        let d = DiagramOptions {
+            gammas,
+            transient: a.transient,
+            record: a.record,
+            stride: opts,
+            ..DiagramOptions::default()
+        };
+        let bar = progress(a.points, "forward simulation");
+        let mut tick = |i: usize, n: usize| {
+            bar.set_length(n as u64);
+            bar.set_position(i as u64);
+        };
+        let cols = bifurcation_diagram(&w, &gait.x, &d, &mut tick)?;
+        bar.finish_and_clear();
+
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "model: {}, slope γ from {start} to {end} rad in {} points",
+            info.label, a.points
+        );
+        let _ = writeln!(s, "parameters used (γ swept):");
+        s.push_str(&info.table.text());
+        let _ = writeln!(
+            s,
+            "period-one gait at γ = {start} rad: {}",
+            gait.x
+                .iter()
+                .zip(w.state_names())
+                .map(|(v, n)| format!("{n} = {v:+.10}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        let mut bt = Table::new(["bifurcation", "γ [rad]"]);
+        for b in &branch.bifurcations {
+            bt.row([b.kind.as_str().to_string(), num(b.gamma, 8)]);
         }
-    }
-    if let Some(path) = &a.csv {
-        let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
-        writeln!(f, "gamma,period,fell,stance_angle")?;
+        if bt.rows.is_empty() {
+            let _ = writeln!(s, "no bifurcation of the period-one branch");
+        } else {
+            s.push_str(&bt.text());
+        }
+        if let Some((g, why)) = &branch.lost {
+            let _ = writeln!(s, "period-one branch lost at γ = {g:.6} rad: {why}");
+        }
+        let regime = |c: &bipedyn::sim::continuation::DiagramColumn| match (c.fell, c.period) {
+            (Some(k), _) => format!("falls ({k})"),
+            (None, Some(p)) => format!("period {p}"),
+            (None, None) => "no period found (chaos or long period)".into(),
+        };
+        let mut rt = Table::new(["from γ [rad]", "attractor"]);
+        let mut last: Option<String> = None;
+        for c in &cols {
+            let r = regime(c);
+            if last.as_ref() != Some(&r) {
+                rt.row([num(c.gamma, 6), r.clone()]);
+                last = Some(r);
+            }
+        }
+        s.push_str(&rt.text());
+
+        let mut csv = Table::new(["gamma [rad]", "period", "fell", "stance_angle [rad]"]);
         for c in &cols {
             let period = c.period.map(|p| p.to_string()).unwrap_or_default();
-            let fell = c.fell.map(|k| format!("{k:?}")).unwrap_or_default();
+            let fell = c.fell.map(|k| k.as_str().to_string()).unwrap_or_default();
             if c.stance_angles.is_empty() {
-                writeln!(f, "{},{period},{fell},", c.gamma)?;
+                csv.row([
+                    c.gamma.to_string(),
+                    period.clone(),
+                    fell.clone(),
+                    String::new(),
+                ]);
             }
-            for s in &c.stance_angles {
-                writeln!(f, "{},{period},{fell},{s}", c.gamma)?;
+            for x in &c.stance_angles {
+                csv.row([
+                    c.gamma.to_string(),
+                    period.clone(),
+                    fell.clone(),
+                    x.to_string(),
+                ]);
             }
         }
-        println!("diagram: {}", path.display());
-    }
-    if let Some(path) = &a.json {
-        let summary = serde_json::json!({
+        let json = serde_json::json!({
             "model": w.name(),
+            "description": info.label,
+            "model_parameters": info.params,
+            "gamma_start": start,
+            "gamma_end": end,
             "branch": branch.points.iter().map(|p| serde_json::json!({
                 "gamma": p.gamma,
                 "x": p.gait.x.as_slice(),
                 "eigenvalues": p.gait.eigenvalues.iter().map(|z| [z.re, z.im]).collect::<Vec<_>>(),
-                "stability": format!("{:?}", p.gait.stability),
+                "stability": p.gait.stability.as_str(),
                 "step_period": p.gait.period_time,
             })).collect::<Vec<_>>(),
-            "bifurcations": branch.bifurcations,
+            "bifurcations": branch.bifurcations.iter().map(|b| serde_json::json!({
+                "gamma": b.gamma, "kind": b.kind.as_str(),
+            })).collect::<Vec<_>>(),
             "branch_lost": branch.lost.as_ref().map(|(g, why)| serde_json::json!({"gamma": g, "reason": why})),
             "diagram": cols.iter().map(|c| serde_json::json!({
-                "gamma": c.gamma, "period": c.period, "fell": c.fell.map(|k| format!("{k:?}")), "stance_angles": c.stance_angles,
+                "gamma": c.gamma, "period": c.period, "fell": c.fell.map(|k| k.as_str()),
+                "stance_angles": c.stance_angles,
             })).collect::<Vec<_>>(),
         });
-        std::fs::write(path, serde_json::to_string_pretty(&summary)?)?;
-        println!("summary: {}", path.display());
+        a.out.emit(&Report {
+            table: s,
+            json,
+            csv,
+        })
     }
-    Ok(())
 }

@@ -1,32 +1,39 @@
 //! `bipedyn gait`: plan a walk of biped11 (footsteps, ZMP preview control, joint trajectories, full-model ZMP
-//! check, servo torques) and write it as CSV and JSON.
+//! check, servo torques). `table`: the summary (ZMP margin, joint-range and servo peaks); `csv`: the samples
+//! (time, support, torso, CoM, ZMP, soles, joint angles and torques, units in the header; `bipedyn torques`
+//! reads it); `json`: the summary with the parameters, footsteps and servo peaks.
 
-use std::io::Write;
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use bipedyn::gait::dynamics::plan;
 use bipedyn::gait::plan::{Support, WalkParams};
 use bipedyn::model::biped11::JOINT_NAMES;
 
-use super::{CliResult, ModelArgs};
+use super::output::{OutputArgs, Report, Table};
+use super::{CliResult, ExitCode, ModelArgs};
 
 /// Arguments of `bipedyn gait`.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
-    /// Walking parameters (TOML or JSON); any field left out keeps its default for the chosen biped.
+    /// Walking parameters (TOML or JSON); any field left out keeps its default for the chosen biped, unknown
+    /// fields are errors.
     #[arg(long = "walk")]
     pub walk: Option<PathBuf>,
     /// Number of steps (overrides the parameter file).
     #[arg(long)]
     pub steps: Option<usize>,
-    /// Output folder for gait.csv and gait.json.
-    #[arg(long, default_value = "out")]
-    pub out: PathBuf,
     /// Print the default walking parameters of the chosen biped as TOML and exit.
     #[arg(long)]
     pub print_defaults: bool,
+    /// Exit with status 2 if a joint exceeds a servo torque or speed limit (after writing the outputs).
+    #[arg(long)]
+    pub fail_on_limits: bool,
     #[command(flatten)]
     pub model: ModelArgs,
+    #[command(flatten)]
+    pub out: OutputArgs,
 }
 
 /// Reads walking parameters over the defaults: unknown fields are errors.
@@ -69,11 +76,13 @@ fn read_params(
 
 /// Runs `bipedyn gait`.
 pub fn run(a: &Args) -> CliResult {
+    let mut inputs = a.model.inputs();
+    inputs.extend(a.walk.as_deref());
+    a.out.check(&inputs)?;
     let biped = a.model.params()?;
     let defaults = WalkParams::for_biped(&biped);
     if a.print_defaults {
-        print!("{}", toml::to_string(&defaults)?);
-        return Ok(());
+        return super::output::stdout(toml::to_string(&defaults)?.as_bytes());
     }
     let mut params = match &a.walk {
         Some(p) => read_params(&defaults, p)?,
@@ -84,40 +93,38 @@ pub fn run(a: &Args) -> CliResult {
     }
     let walk = plan(&biped, &params)?;
     let (p, d) = (&walk.plan, &walk.dynamics);
-    std::fs::create_dir_all(&a.out)?;
-    let csv_path = a.out.join("gait.csv");
-    let mut w = std::io::BufWriter::new(std::fs::File::create(&csv_path)?);
-    let mut header = vec![
-        "t".to_string(),
-        "support".into(),
-        "torso_x".into(),
-        "torso_y".into(),
-        "torso_z".into(),
-        "com_x".into(),
-        "com_y".into(),
-        "com_z".into(),
-        "zmp_x".into(),
-        "zmp_y".into(),
-        "zmp_ref_x".into(),
-        "zmp_ref_y".into(),
-        "zmp_margin".into(),
-        "left_sole_x".into(),
-        "left_sole_y".into(),
-        "left_sole_z".into(),
-        "right_sole_x".into(),
-        "right_sole_y".into(),
-        "right_sole_z".into(),
-    ];
-    header.extend(JOINT_NAMES.iter().map(|n| format!("q_{n}")));
-    header.extend(JOINT_NAMES.iter().map(|n| format!("tau_{n}")));
-    writeln!(w, "{}", header.join(","))?;
+    let mut header: Vec<String> = [
+        "t [s]",
+        "support",
+        "torso_x [m]",
+        "torso_y [m]",
+        "torso_z [m]",
+        "com_x [m]",
+        "com_y [m]",
+        "com_z [m]",
+        "zmp_x [m]",
+        "zmp_y [m]",
+        "zmp_ref_x [m]",
+        "zmp_ref_y [m]",
+        "zmp_margin [m]",
+        "left_sole_x [m]",
+        "left_sole_y [m]",
+        "left_sole_z [m]",
+        "right_sole_x [m]",
+        "right_sole_y [m]",
+        "right_sole_z [m]",
+    ]
+    .map(String::from)
+    .to_vec();
+    header.extend(JOINT_NAMES.iter().map(|n| format!("q_{n} [rad]")));
+    header.extend(JOINT_NAMES.iter().map(|n| format!("tau_{n} [N·m]")));
+    let mut csv = Table::new(header);
     for i in 0..p.q.len() {
-        let support = match p.task.support[i] {
-            Support::Double => "double",
-            Support::Left => "left",
-            Support::Right => "right",
-        };
-        let mut row = vec![format!("{:.6}", p.task.time[i]), support.to_string()];
+        let support: Support = p.task.support[i];
+        let mut row = vec![
+            format!("{:.6}", p.task.time[i]),
+            support.as_str().to_string(),
+        ];
         let t = p.torso[i].translation;
         let (l, r) = (
             p.task.left_sole[i].translation,
@@ -146,10 +153,9 @@ pub fn run(a: &Args) -> CliResult {
         }
         row.extend(p.q[i].iter().map(|x| format!("{x:.9}")));
         row.extend(d.torque[i].iter().map(|x| format!("{x:.6}")));
-        writeln!(w, "{}", row.join(","))?;
+        csv.rows.push(row);
     }
-    w.flush()?;
-    let summary = serde_json::json!({
+    let mut json = serde_json::json!({
         "biped": biped.name,
         "params": params,
         "samples": p.q.len(),
@@ -162,28 +168,14 @@ pub fn run(a: &Args) -> CliResult {
         "com_tracking_error_m": p.com_tracking_error,
         "contact_wrench_residual": d.wrench_residual,
         "joint_limit_violations": p.limit_violations,
-        "servo": d.profile.peaks.iter().map(|k| serde_json::json!({
-            "joint": k.joint,
-            "max_abs_torque_nm": k.max_abs_torque,
-            "torque_time_s": k.torque_time,
-            "torque_limit_nm": k.torque_limit,
-            "max_abs_speed_rad_s": k.max_abs_speed,
-            "speed_limit_rad_s": k.speed_limit,
-            "positive_work_j": k.positive_work,
-        })).collect::<Vec<_>>(),
-        "servo_limit_violations": d.profile.violations.iter().map(|v| serde_json::json!({
-            "joint": v.joint,
-            "kind": format!("{:?}", v.kind),
-            "limit": v.limit,
-            "peak": v.peak,
-            "peak_time_s": v.peak_time,
-            "first_time_s": v.first_time,
-            "last_time_s": v.last_time,
-        })).collect::<Vec<_>>(),
     });
-    let json_path = a.out.join("gait.json");
-    std::fs::write(&json_path, serde_json::to_string_pretty(&summary)?)?;
-    println!(
+    let servo = super::torques::peaks_json(&d.profile);
+    json["servo"] = servo["peaks"].clone();
+    json["servo_limit_violations"] = servo["limit_violations"].clone();
+    json["servo_within_limits"] = servo["within_limits"].clone();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
         "{}: {} steps, {} samples over {:.2} s; smallest ZMP margin {:.1} mm at t = {:.2} s (required {:.1} mm)",
         biped.name,
         params.steps,
@@ -194,21 +186,41 @@ pub fn run(a: &Args) -> CliResult {
         1e3 * params.zmp_margin
     );
     if !p.limit_violations.is_empty() {
-        println!("joint-range violations:");
+        let _ = writeln!(s, "joint-range violations:");
+        let mut vt = Table::new([
+            "joint",
+            "from [s]",
+            "to [s]",
+            "worst [°]",
+            "outside by [°]",
+            "min [°]",
+            "max [°]",
+        ]);
         for v in &p.limit_violations {
-            println!(
-                "  {:<18} {:.2}–{:.2} s, worst {:.2}° ({:.2}° outside [{:.1}°, {:.1}°])",
-                v.joint,
-                v.start,
-                v.end,
-                v.worst_value.to_degrees(),
-                v.by.to_degrees(),
-                v.min.to_degrees(),
-                v.max.to_degrees()
-            );
+            vt.row([
+                v.joint.clone(),
+                format!("{:.2}", v.start),
+                format!("{:.2}", v.end),
+                format!("{:.2}", v.worst_value.to_degrees()),
+                format!("{:.2}", v.by.to_degrees()),
+                format!("{:.1}", v.min.to_degrees()),
+                format!("{:.1}", v.max.to_degrees()),
+            ]);
         }
+        s.push_str(&vt.text());
     }
-    print!("{}", d.profile.summary());
-    println!("wrote {} and {}", csv_path.display(), json_path.display());
+    let _ = writeln!(s, "servo torques and speeds:");
+    s.push_str(&super::torques::peaks_text(
+        &d.profile,
+        bipedyn::io::AngleUnit::Radian,
+    ));
+    a.out.emit(&Report {
+        table: s,
+        json,
+        csv,
+    })?;
+    if a.fail_on_limits && !d.profile.within_limits() {
+        return Err(Box::new(ExitCode(2)));
+    }
     Ok(())
 }

@@ -4,29 +4,26 @@
 //! Input CSV: one row per sample, `time, θ1, …, θ11` (seconds, then the joint angles in the paper's order,
 //! in `--unit`); a header row is allowed (skipped when its first field is not a number); `#` starts a
 //! comment line. Velocities and accelerations come from a not-a-knot cubic spline through each angle, so at
-//! least 4 rows are needed. Output CSV: `time, tau_<joint> × 11 (N·m), power_<joint> × 11 (W)`.
+//! least 4 rows are needed. The gait CSV of `bipedyn gait` (named columns `t`, `q_<joint>`, `support`) is read as
+//! well (see [`bipedyn::io`]). Output: `table` the peaks against the limits, `csv` the samples
+//! (`time [s], tau_<joint> [N·m] × 11, power_<joint> [W] × 11`), `json` peaks, violations and samples.
 //!
 //! `--support torso` (default) computes the torques with the torso fixed, as the paper does; `--support
 //! left|right` fixes that sole flat on level ground (the model re-rooted at the sole), the single-support
 //! case; torques are then still reported in the paper's joint order and sign.
-
-use std::io::Write;
 
 use bipedyn::math::Vector3;
 use bipedyn::model::biped11::{JOINT_NAMES, LEFT_SOLE, RIGHT_SOLE};
 use bipedyn::model::STANDARD_GRAVITY;
 use bipedyn::{reroot, torque_profile, Data, JointTrajectory};
 
-use super::{CliResult, ModelArgs};
+use bipedyn::algorithm::torque_profile::{LimitKind, TorqueProfile};
+use bipedyn::io::AngleUnit;
 
-/// Unit of the joint angles in the input.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Unit {
-    /// Degrees.
-    Deg,
-    /// Radians.
-    Rad,
-}
+use super::output::{num, OutputArgs, Report, Table};
+use super::{CliResult, ExitCode, ModelArgs};
+
+pub use super::fk::Unit;
 
 /// Which body is fixed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -41,78 +38,132 @@ pub enum Support {
 
 /// Arguments of `bipedyn torques`.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
-    /// Joint trajectory CSV: `time, θ1 … θ11` per row.
+    /// Joint trajectory CSV: `time, θ1 … θ11` per row, or the gait CSV of `bipedyn gait`.
     #[arg(long, short)]
     pub input: std::path::PathBuf,
-    /// Where to write the torque/power CSV (default: standard output, with the summary on standard error).
-    #[arg(long, short)]
-    pub output: Option<std::path::PathBuf>,
-    /// Unit of the angles in the input (required: say which).
+    /// Unit of the angles in the input (required: say which); speeds are reported in it per second.
     #[arg(long, value_enum)]
     pub unit: Unit,
     /// Which body is held fixed.
     #[arg(long, value_enum, default_value_t = Support::Torso)]
     pub support: Support,
-    /// Exit with status 2 if a joint exceeds a torque or speed limit.
+    /// Exit with status 2 if a joint exceeds a torque or speed limit (after writing the outputs).
     #[arg(long)]
     pub fail_on_limits: bool,
     #[command(flatten)]
     pub model: ModelArgs,
+    #[command(flatten)]
+    pub out: OutputArgs,
 }
 
-/// Reads `time, 11 angles` rows.
+/// Reads the trajectory file.
 fn read_trajectory(a: &Args) -> Result<(Vec<f64>, Vec<f64>), Box<dyn std::error::Error>> {
     let file = std::fs::File::open(&a.input).map_err(|e| format!("{}: {e}", a.input.display()))?;
-    let mut rdr = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .comment(Some(b'#'))
-        .trim(csv::Trim::All)
-        .flexible(true)
-        .from_reader(file);
-    let (mut time, mut q) = (Vec::new(), Vec::new());
-    for (line, rec) in rdr.records().enumerate() {
-        let rec = rec.map_err(|e| format!("{}: {e}", a.input.display()))?;
-        if rec.iter().all(|f| f.is_empty()) {
-            continue;
+    let t = bipedyn::io::read_trajectory(std::io::BufReader::new(file), a.unit.angle())
+        .map_err(|e| format!("{}: {e}", a.input.display()))?;
+    Ok((t.time, t.q))
+}
+
+/// The peaks of a torque profile against the limits, as a table with units (speeds in `unit` per second),
+/// followed by a line per exceeded limit.
+pub fn peaks_text(prof: &TorqueProfile, unit: AngleUnit) -> String {
+    let u = unit.as_str();
+    let lim = |x: f64| {
+        if x.is_finite() {
+            format!("{x:.4}")
+        } else {
+            "none".into()
         }
-        let first = rec.get(0).unwrap_or("");
-        if line == 0 && first.parse::<f64>().is_err() {
-            continue; // header
-        }
-        if rec.len() != 12 {
-            return Err(format!(
-                "{} row {}: expected 12 columns (time and 11 joint angles), found {}",
-                a.input.display(),
-                line + 1,
-                rec.len()
-            )
-            .into());
-        }
-        for (k, f) in rec.iter().enumerate() {
-            let x: f64 = f.parse().map_err(|_| {
-                format!(
-                    "{} row {} column {}: '{f}' is not a number",
-                    a.input.display(),
-                    line + 1,
-                    k + 1
-                )
-            })?;
-            if k == 0 {
-                time.push(x);
-            } else {
-                q.push(match a.unit {
-                    Unit::Deg => x.to_radians(),
-                    Unit::Rad => x,
-                });
-            }
-        }
+    };
+    let mut t = Table::new([
+        "joint".to_string(),
+        "|τ| max [N·m]".into(),
+        "at [s]".into(),
+        "τ limit [N·m]".into(),
+        format!("|q̇| max [{u}/s]"),
+        "at [s]".into(),
+        format!("q̇ limit [{u}/s]"),
+        "|P| max [W]".into(),
+    ]);
+    for p in &prof.peaks {
+        t.row([
+            p.joint.clone(),
+            num(p.max_abs_torque, 4),
+            num(p.torque_time, 3),
+            lim(p.torque_limit),
+            num(unit.from_radians(p.max_abs_speed), 4),
+            num(p.speed_time, 3),
+            lim(unit.from_radians(p.speed_limit)),
+            num(p.max_power.max(-p.min_power), 4),
+        ]);
     }
-    Ok((time, q))
+    let mut s = t.text();
+    if prof.violations.is_empty() {
+        s.push_str("all joints within their torque and speed limits\n");
+    }
+    for v in &prof.violations {
+        let (peak, limit, what) = match v.kind {
+            LimitKind::Torque => (v.peak, v.limit, "N·m".to_string()),
+            LimitKind::Speed => (
+                unit.from_radians(v.peak),
+                unit.from_radians(v.limit),
+                format!("{u}/s"),
+            ),
+        };
+        s.push_str(&format!(
+            "EXCEEDED: {} {} {peak:.4} {what} > limit {limit:.4} {what} (peak at t = {:.3} s; above the limit \
+             from {:.3} s to {:.3} s, {} samples)\n",
+            v.joint, v.kind, v.peak_time, v.first_time, v.last_time, v.samples
+        ));
+    }
+    s
+}
+
+/// The peaks and violations as JSON (speeds in rad/s).
+pub fn peaks_json(prof: &TorqueProfile) -> serde_json::Value {
+    serde_json::json!({
+        "peaks": prof.peaks.iter().map(|k| serde_json::json!({
+            "joint": k.joint,
+            "max_abs_torque_nm": k.max_abs_torque,
+            "torque_time_s": k.torque_time,
+            "rms_torque_nm": k.rms_torque,
+            "torque_limit_nm": finite_or_null(k.torque_limit),
+            "max_abs_speed_rad_s": k.max_abs_speed,
+            "speed_time_s": k.speed_time,
+            "speed_limit_rad_s": finite_or_null(k.speed_limit),
+            "max_power_w": k.max_power,
+            "min_power_w": k.min_power,
+            "positive_work_j": k.positive_work,
+        })).collect::<Vec<_>>(),
+        "limit_violations": prof.violations.iter().map(|v| serde_json::json!({
+            "joint": v.joint,
+            "kind": v.kind.as_str(),
+            "limit": v.limit,
+            "peak": v.peak,
+            "peak_time_s": v.peak_time,
+            "first_time_s": v.first_time,
+            "last_time_s": v.last_time,
+            "samples": v.samples,
+        })).collect::<Vec<_>>(),
+        "within_limits": prof.within_limits(),
+    })
+}
+
+fn finite_or_null(x: f64) -> serde_json::Value {
+    if x.is_finite() {
+        x.into()
+    } else {
+        serde_json::Value::Null
+    }
 }
 
 /// Runs `bipedyn torques`.
 pub fn run(a: &Args) -> CliResult {
+    let mut inputs = a.model.inputs();
+    inputs.push(&a.input);
+    a.out.check(&inputs)?;
     let model = a.model.params()?.build()?;
     let (time, q) = read_trajectory(a)?;
     let n = time.len();
@@ -169,42 +220,45 @@ pub fn run(a: &Args) -> CliResult {
         }
         prof.violations.sort_by_key(|v| v.dof);
     }
-    // CSV out.
-    let mut out: Box<dyn Write> = match &a.output {
-        Some(p) => Box::new(std::io::BufWriter::new(
-            std::fs::File::create(p).map_err(|e| format!("{}: {e}", p.display()))?,
-        )),
-        None => Box::new(std::io::BufWriter::new(std::io::stdout())),
+    let unit = a.unit.angle();
+    let support = match a.support {
+        Support::Torso => "torso",
+        Support::Left => "left sole",
+        Support::Right => "right sole",
     };
-    let mut header = vec![String::from("time")];
-    header.extend(JOINT_NAMES.iter().map(|j| format!("tau_{j}")));
-    header.extend(JOINT_NAMES.iter().map(|j| format!("power_{j}")));
-    writeln!(out, "{}", header.join(","))?;
+    let mut header = vec![String::from("time [s]")];
+    header.extend(JOINT_NAMES.iter().map(|j| format!("tau_{j} [N·m]")));
+    header.extend(JOINT_NAMES.iter().map(|j| format!("power_{j} [W]")));
+    let mut csv = Table::new(header);
     for s in 0..n {
         let mut row = vec![format!("{}", prof.time[s])];
         row.extend(prof.torque_at(s).iter().map(|x| format!("{x:.9e}")));
         row.extend(prof.power_at(s).iter().map(|x| format!("{x:.9e}")));
-        writeln!(out, "{}", row.join(","))?;
+        csv.rows.push(row);
     }
-    out.flush()?;
-    let summary = format!(
-        "model {}, {} samples, {} fixed\n{}",
+    let table = format!(
+        "model {}, {} samples, {support} fixed\n{}",
         model.name(),
         n,
-        match a.support {
-            Support::Torso => "torso",
-            Support::Left => "left sole",
-            Support::Right => "right sole",
-        },
-        prof.summary()
+        peaks_text(&prof, unit)
     );
-    if a.output.is_some() {
-        print!("{summary}");
-    } else {
-        eprint!("{summary}");
-    }
+    let mut json = peaks_json(&prof);
+    json["model"] = model.name().into();
+    json["fixed"] = support.into();
+    json["samples"] = n.into();
+    json["time_s"] = prof.time.clone().into();
+    json["joints"] = JOINT_NAMES.to_vec().into();
+    json["torque_nm"] = (0..n)
+        .map(|s| prof.torque_at(s).to_vec())
+        .collect::<Vec<_>>()
+        .into();
+    json["power_w"] = (0..n)
+        .map(|s| prof.power_at(s).to_vec())
+        .collect::<Vec<_>>()
+        .into();
+    a.out.emit(&Report { table, json, csv })?;
     if a.fail_on_limits && !prof.within_limits() {
-        std::process::exit(2);
+        return Err(Box::new(ExitCode(2)));
     }
     Ok(())
 }

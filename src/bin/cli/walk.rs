@@ -1,58 +1,22 @@
-//! `bipedyn walk`: find a gait of a walking model, print it with its stability, simulate N steps, write CSV
-//! and a JSON summary.
-use super::CliResult;
-use bipedyn::sim::control::HipPd;
+//! `bipedyn walk`: find a gait of a walking model, report it with its stability, and simulate N steps. The
+//! table shows the parameters used, the gait, the eigenvalues and the steps; the CSV is the simulated
+//! trajectory (one row per integrator step); the JSON has everything but the trajectory.
+use super::output::{num, OutputArgs, Report, Table};
+use super::{state_unit, CliResult, WalkerArgs, WalkerInfo, WalkerJob};
+use bipedyn::sim::control::{HIP_FREE, HIP_SWING};
 use bipedyn::sim::hybrid::Output;
 use bipedyn::sim::math::SVec;
 use bipedyn::sim::ode::Method;
-use bipedyn::sim::stride::{
-    fixed_point, walk, FixedPointOptions, Gait, JacobianMethod, StrideOptions, Walk,
-};
-use bipedyn::sim::walkers::{
-    BipedParams, CompassGait, CompassParams, PassiveBiped, PoweredBiped, RimlessParams,
-    RimlessWheel, SimplestParams, SimplestWalker, Walker,
-};
-use std::io::Write;
-
-/// Which walking model.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Model {
-    /// The paper's general biped (default: the paper's slope case).
-    Biped,
-    /// The simplest walking model (Garcia et al. 1998).
-    Simplest,
-    /// The compass gait (Goswami et al. 1998).
-    Compass,
-    /// The rimless wheel.
-    Rimless,
-}
+use bipedyn::sim::stride::{fixed_point, walk, FixedPointOptions, JacobianMethod, StrideOptions};
+use bipedyn::sim::walkers::Walker;
+use std::fmt::Write as _;
 
 /// Arguments of `bipedyn walk`.
 #[derive(clap::Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
-    /// Walking model.
-    #[arg(long, value_enum, default_value_t = Model::Biped)]
-    pub model: Model,
-    /// The paper's flat-ground powered walker (general biped, M = 1, m = 0.5, I = 0.02, c = 0.5, r = 0.2,
-    /// γ = 0) driven by the hip PD state machine.
-    #[arg(long)]
-    pub flat: bool,
-    /// Model parameters as a JSON or TOML file (fields of the model's parameter struct; missing fields keep
-    /// their defaults).
-    #[arg(long)]
-    pub params: Option<std::path::PathBuf>,
-    /// Override the slope γ (rad).
-    #[arg(long)]
-    pub gamma: Option<f64>,
-    /// Hip PD proportional gain P (with --flat).
-    #[arg(long)]
-    pub kp: Option<f64>,
-    /// Hip PD derivative gain D (with --flat).
-    #[arg(long)]
-    pub kd: Option<f64>,
-    /// Hip PD reference swing angle q3_ref (with --flat).
-    #[arg(long)]
-    pub q3_ref: Option<f64>,
+    #[command(flatten)]
+    pub walker: WalkerArgs,
     /// Initial guess of the state after heel strike, comma separated (default: the model's guess).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub guess: Option<Vec<f64>>,
@@ -71,12 +35,8 @@ pub struct Args {
     /// Stride Jacobian for the stability analysis.
     #[arg(long, value_enum, default_value_t = Jacobian::Variational)]
     pub jacobian: Jacobian,
-    /// Write the simulated trajectory (one row per integrator step) as CSV.
-    #[arg(long)]
-    pub csv: Option<std::path::PathBuf>,
-    /// Write a JSON summary (parameters, gait, eigenvalues, steps).
-    #[arg(long)]
-    pub json: Option<std::path::PathBuf>,
+    #[command(flatten)]
+    pub out: OutputArgs,
 }
 
 /// Integrator choice.
@@ -97,214 +57,166 @@ pub enum Jacobian {
     Fd,
 }
 
-fn read_params<T: serde::de::DeserializeOwned + Default>(
-    path: &Option<std::path::PathBuf>,
-) -> Result<T, Box<dyn std::error::Error>> {
-    let Some(p) = path else {
-        return Ok(T::default());
-    };
-    let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
-    if p.extension().and_then(|e| e.to_str()) == Some("toml") {
-        Ok(toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?)
-    } else {
-        Ok(serde_json::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?)
-    }
-}
-
 /// Runs `bipedyn walk`.
 pub fn run(a: &Args) -> CliResult {
-    let mut opts = StrideOptions::with_tol(a.tol);
-    opts.ode.method = match a.integrator {
-        Integrator::Dop853 => Method::Dop853,
-        Integrator::Dopri5 => Method::Dopri5,
-    };
-    if a.flat {
-        let mut p: BipedParams = if a.params.is_some() {
-            read_params(&a.params)?
-        } else {
-            BipedParams::flat_ground()
-        };
-        if let Some(g) = a.gamma {
-            p.gamma = g;
-        }
-        let d = HipPd::default();
-        let c = HipPd {
-            p: a.kp.unwrap_or(d.p),
-            d: a.kd.unwrap_or(d.d),
-            q3_ref: a.q3_ref.unwrap_or(d.q3_ref),
-        };
-        let w = PoweredBiped::new(p, c)?;
-        let extra = serde_json::json!({ "params": p, "controller": c });
-        return go(&w, a, &opts, extra);
-    }
-    match a.model {
-        Model::Biped => {
-            let mut p: BipedParams = read_params(&a.params)?;
-            if let Some(g) = a.gamma {
-                p.gamma = g;
-            }
-            go(
-                &PassiveBiped::passive(p)?,
-                a,
-                &opts,
-                serde_json::json!({ "params": p }),
-            )
-        }
-        Model::Simplest => {
-            let mut p: SimplestParams = read_params(&a.params)?;
-            if let Some(g) = a.gamma {
-                p.gamma = g;
-            }
-            go(
-                &SimplestWalker::new(p)?,
-                a,
-                &opts,
-                serde_json::json!({ "params": p }),
-            )
-        }
-        Model::Compass => {
-            let mut p: CompassParams = read_params(&a.params)?;
-            if let Some(g) = a.gamma {
-                p.gamma = g;
-            }
-            go(
-                &CompassGait::new(p)?,
-                a,
-                &opts,
-                serde_json::json!({ "params": p }),
-            )
-        }
-        Model::Rimless => {
-            let mut p: RimlessParams = read_params(&a.params)?;
-            if let Some(g) = a.gamma {
-                p.gamma = g;
-            }
-            go(
-                &RimlessWheel::new(p)?,
-                a,
-                &opts,
-                serde_json::json!({ "params": p }),
-            )
-        }
+    a.out.check(&a.walker.inputs())?;
+    a.walker.dispatch(Job(a))
+}
+
+struct Job<'a>(&'a Args);
+
+/// Name of a controller phase.
+pub fn phase_name(powered: bool, phase: u8) -> &'static str {
+    match (powered, phase) {
+        (false, _) => "passive",
+        (true, HIP_SWING) => "hip_swing",
+        (true, HIP_FREE) => "hip_free",
+        (true, _) => "unknown",
     }
 }
 
-fn go<W: Walker<N>, const N: usize>(
-    w: &W,
-    a: &Args,
-    opts: &StrideOptions,
-    extra: serde_json::Value,
-) -> CliResult {
-    let guess = match &a.guess {
-        Some(v) if v.len() == N => SVec::<N>::from_column_slice(v),
-        Some(v) => {
-            return Err(format!(
-                "--guess needs {N} values ({:?}), got {}",
-                w.state_names(),
-                v.len()
-            )
-            .into())
+impl WalkerJob for Job<'_> {
+    fn run<W: Walker<N>, const N: usize>(self, w: &W, info: WalkerInfo) -> CliResult {
+        let a = self.0;
+        let mut opts = StrideOptions::with_tol(a.tol);
+        opts.ode.method = match a.integrator {
+            Integrator::Dop853 => Method::Dop853,
+            Integrator::Dopri5 => Method::Dopri5,
+        };
+        let guess = match &a.guess {
+            Some(v) if v.len() == N => SVec::<N>::from_column_slice(v),
+            Some(v) => {
+                return Err(format!(
+                    "--guess needs {N} values ({}), got {}",
+                    w.state_names().join(", "),
+                    v.len()
+                )
+                .into())
+            }
+            None => w.guess(),
+        };
+        let fo = FixedPointOptions {
+            period: a.period,
+            jacobian: match a.jacobian {
+                Jacobian::Variational => JacobianMethod::Auto,
+                Jacobian::Fd => JacobianMethod::CentralDifference { h: 1e-5 },
+            },
+            ..FixedPointOptions::default()
+        };
+        let g = fixed_point(w, &guess, &fo, &opts)?;
+        let sim = walk(w, &g.x, a.steps, Output::Steps, &opts)?;
+        let tu = info.time_unit;
+        let names = w.state_names();
+
+        // Table.
+        let mut s = String::new();
+        let _ = writeln!(s, "model: {} (slope γ = {} rad)", info.label, w.slope());
+        let _ = writeln!(s, "parameters used:");
+        s.push_str(&info.table.text());
+        let _ = writeln!(
+            s,
+            "period-{} gait found in {} Newton iterations (residual {:.1e}); state just after heel strike:",
+            g.period, g.iterations, g.residual
+        );
+        let mut st = Table::new(["state", "value", "unit"]);
+        for (n, v) in names.iter().zip(g.x.iter()) {
+            st.row([n.to_string(), format!("{v:+.12}"), state_unit(n, tu)]);
         }
-        None => w.guess(),
-    };
-    let fo = FixedPointOptions {
-        period: a.period,
-        jacobian: match a.jacobian {
-            Jacobian::Variational => JacobianMethod::Auto,
-            Jacobian::Fd => JacobianMethod::CentralDifference { h: 1e-5 },
-        },
-        ..FixedPointOptions::default()
-    };
-    let gait = fixed_point(w, &guess, &fo, opts)?;
-    print_gait(w, &gait);
-    let sim = walk(w, &gait.x, a.steps, Output::Steps, opts)?;
-    println!(
-        "simulated {} of {} steps in {:.4} time units{}",
-        sim.steps.len(),
-        a.steps,
-        sim.trajectory.t_final,
-        sim.fall
-            .map(|f| format!("; fell: {:?} at t = {:.4} into the step", f.kind, f.t))
-            .unwrap_or_default()
-    );
-    if let Some(path) = &a.csv {
-        write_csv(w, &sim, path)?;
-        println!("trajectory: {}", path.display());
-    }
-    if let Some(path) = &a.json {
-        let summary = serde_json::json!({
+        s.push_str(&st.text());
+        let _ = writeln!(s, "eigenvalues of the stride Jacobian:");
+        let mut et = Table::new(["Re λ [1]", "Im λ [1]", "|λ| [1]"]);
+        for z in &g.eigenvalues {
+            et.row([
+                format!("{:+.10}", z.re),
+                format!("{:+.10}", z.im),
+                num(z.norm(), 10),
+            ]);
+        }
+        s.push_str(&et.text());
+        let _ = writeln!(
+            s,
+            "stability: {} (spectral radius {:.6})",
+            g.stability, g.spectral_radius
+        );
+        let _ = writeln!(
+            s,
+            "step period {:.10} {tu}, step length {:.10} (length unit of the parameters)",
+            g.period_time / g.period as f64,
+            g.period_length / g.period as f64
+        );
+        let _ = writeln!(
+            s,
+            "simulated {} of {} steps in {:.4} {tu}{}",
+            sim.steps.len(),
+            a.steps,
+            sim.trajectory.t_final,
+            sim.fall
+                .map(|f| format!("; fell ({}) at t = {:.4} {tu} into the step", f.kind, f.t))
+                .unwrap_or_default()
+        );
+        let mut steps = Table::new([
+            "step".to_string(),
+            format!("t_strike [{tu}]"),
+            format!("step_time [{tu}]"),
+            "step_length [l]".into(),
+        ]);
+        for (k, r) in sim.steps.iter().enumerate() {
+            steps.row([
+                (k + 1).to_string(),
+                num(r.t_strike, 6),
+                num(r.step_time, 6),
+                num(r.step_length, 6),
+            ]);
+        }
+        s.push_str(&steps.text());
+
+        // CSV: the trajectory.
+        let mut header = vec![format!("t [{tu}]"), "contact".into(), "phase".into()];
+        header.extend(names.iter().map(|n| format!("{n} [{}]", state_unit(n, tu))));
+        let mut csv = Table::new(header);
+        let tr = &sim.trajectory;
+        for ((t, x), m) in tr.t.iter().zip(&tr.x).zip(&tr.mode) {
+            let mut row = vec![
+                t.to_string(),
+                m.contact.as_str().to_string(),
+                phase_name(info.powered, m.phase).to_string(),
+            ];
+            row.extend(x.iter().map(|v| v.to_string()));
+            csv.rows.push(row);
+        }
+
+        let json = serde_json::json!({
             "model": w.name(),
-            "model_parameters": extra,
-            "state_names": w.state_names().to_vec(),
+            "description": info.label,
+            "model_parameters": info.params,
+            "time_unit": tu,
+            "state_names": names.to_vec(),
+            "state_units": names.iter().map(|n| state_unit(n, tu)).collect::<Vec<_>>(),
             "gait": {
-                "x": gait.x.as_slice(),
-                "period": gait.period,
-                "residual": gait.residual,
-                "iterations": gait.iterations,
-                "eigenvalues": gait.eigenvalues.iter().map(|z| [z.re, z.im]).collect::<Vec<_>>(),
-                "spectral_radius": gait.spectral_radius,
-                "stability": format!("{:?}", gait.stability),
-                "step_period": gait.period_time / gait.period as f64,
-                "step_length": gait.period_length / gait.period as f64,
-                "jacobian": (0..N).map(|i| (0..N).map(|j| gait.jacobian[(i, j)]).collect::<Vec<_>>()).collect::<Vec<_>>(),
+                "x": g.x.as_slice(),
+                "period": g.period,
+                "residual": g.residual,
+                "iterations": g.iterations,
+                "eigenvalues": g.eigenvalues.iter().map(|z| [z.re, z.im]).collect::<Vec<_>>(),
+                "spectral_radius": g.spectral_radius,
+                "stability": g.stability.as_str(),
+                "step_period": g.period_time / g.period as f64,
+                "step_length": g.period_length / g.period as f64,
+                "jacobian": (0..N).map(|i| (0..N).map(|j| g.jacobian[(i, j)]).collect::<Vec<_>>()).collect::<Vec<_>>(),
             },
             "simulation": {
                 "steps_requested": a.steps,
                 "steps_completed": sim.steps.len(),
-                "fall": sim.fall.map(|f| format!("{:?}", f.kind)),
+                "fall": sim.fall.map(|f| f.kind.as_str()),
                 "step_times": sim.steps.iter().map(|s| s.step_time).collect::<Vec<_>>(),
                 "step_lengths": sim.steps.iter().map(|s| s.step_length).collect::<Vec<_>>(),
                 "rhs_evaluations": sim.trajectory.stats.rhs_evals,
             },
         });
-        std::fs::write(path, serde_json::to_string_pretty(&summary)?)?;
-        println!("summary: {}", path.display());
+        a.out.emit(&Report {
+            table: s,
+            json,
+            csv,
+        })
     }
-    Ok(())
-}
-
-fn print_gait<W: Walker<N>, const N: usize>(w: &W, g: &Gait<N>) {
-    println!("model: {} (slope {} rad)", w.name(), w.slope());
-    println!(
-        "period-{} gait found in {} Newton iterations (residual {:.1e})",
-        g.period, g.iterations, g.residual
-    );
-    for (name, v) in w.state_names().iter().zip(g.x.iter()) {
-        println!("  {name:>10} = {v:+.12}");
-    }
-    println!("eigenvalues of the stride Jacobian:");
-    for z in &g.eigenvalues {
-        println!("  {:+.10} {:+.10}i   |λ| = {:.10}", z.re, z.im, z.norm());
-    }
-    println!(
-        "stability: {:?} (spectral radius {:.6})",
-        g.stability, g.spectral_radius
-    );
-    println!(
-        "step period {:.10}, step length {:.10}",
-        g.period_time / g.period as f64,
-        g.period_length / g.period as f64
-    );
-}
-
-fn write_csv<W: Walker<N>, const N: usize>(
-    w: &W,
-    sim: &Walk<N>,
-    path: &std::path::Path,
-) -> CliResult {
-    let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
-    write!(f, "t,contact,phase")?;
-    for n in w.state_names() {
-        write!(f, ",{n}")?;
-    }
-    writeln!(f)?;
-    let tr = &sim.trajectory;
-    for ((t, x), m) in tr.t.iter().zip(&tr.x).zip(&tr.mode) {
-        write!(f, "{t},{:?},{}", m.contact, m.phase)?;
-        for v in x.iter() {
-            write!(f, ",{v}")?;
-        }
-        writeln!(f)?;
-    }
-    Ok(())
 }

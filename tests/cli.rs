@@ -82,8 +82,10 @@ fn gait_writes_csv_and_json_and_refuses_bad_parameters() {
         "gait",
         "--walk",
         walk.to_str().unwrap(),
-        "--out",
-        dir.to_str().unwrap(),
+        "-o",
+        dir.join("gait.csv").to_str().unwrap(),
+        "-o",
+        dir.join("gait.json").to_str().unwrap(),
     ]);
     assert!(
         out.status.success(),
@@ -100,15 +102,41 @@ fn gait_writes_csv_and_json_and_refuses_bad_parameters() {
     let csv = std::fs::read_to_string(dir.join("gait.csv")).unwrap();
     let rows = csv.lines().count() - 1;
     assert_eq!(rows as u64, json["samples"].as_u64().unwrap());
-    assert_eq!(csv.lines().next().unwrap().split(',').count(), 19 + 22);
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert_eq!(header.len(), 19 + 22);
+    assert_eq!(header[..2], ["t [s]", "support"]);
+    assert!(header.contains(&"q_left_knee [rad]") && header.contains(&"tau_left_knee [N·m]"));
+    let supports: std::collections::BTreeSet<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap())
+        .collect();
+    assert!(
+        supports.is_subset(&["double", "left", "right"].into()),
+        "{supports:?}"
+    );
+    // The walk file is an input: refused as an output, and left as it was.
+    let before = std::fs::read(&walk).unwrap();
+    let out = bipedyn(&[
+        "gait",
+        "--walk",
+        walk.to_str().unwrap(),
+        "-o",
+        walk.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("also the input"));
+    assert_eq!(std::fs::read(&walk).unwrap(), before);
     // A step longer than the legs reach, an unknown parameter: errors naming them.
     std::fs::write(&walk, "step_length = 3.0\n").unwrap();
     let out = bipedyn(&[
         "gait",
         "--walk",
         walk.to_str().unwrap(),
-        "--out",
-        dir.to_str().unwrap(),
+        "-o",
+        dir.join("gait.csv").to_str().unwrap(),
+        "-o",
+        dir.join("gait.json").to_str().unwrap(),
     ]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("step_length"));
@@ -117,11 +145,13 @@ fn gait_writes_csv_and_json_and_refuses_bad_parameters() {
         "gait",
         "--walk",
         walk.to_str().unwrap(),
-        "--out",
-        dir.to_str().unwrap(),
+        "-o",
+        dir.join("gait.csv").to_str().unwrap(),
+        "-o",
+        dir.join("gait.json").to_str().unwrap(),
     ]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("unknown parameter 'stride'"));
-    let out = bipedyn(&["gait", "--steps", "0", "--out", dir.to_str().unwrap()]);
+    let out = bipedyn(&["gait", "--steps", "0"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("steps"));
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -134,20 +134,45 @@ fn single_support_and_limit_violations() {
         "{summary}"
     );
     assert!(summary.contains("left sole fixed"));
-    assert!(summary.contains("|q̇| max [deg/s]") && summary.contains("|τ| max [N·m]"), "{summary}");
-    assert!(summary.contains("deg/s > limit 297.9"), "5.2 rad/s in deg/s: {summary}");
+    assert!(
+        summary.contains("|q̇| max [deg/s]") && summary.contains("|τ| max [N·m]"),
+        "{summary}"
+    );
+    assert!(
+        summary.contains("deg/s > limit 297.9"),
+        "5.2 rad/s in deg/s: {summary}"
+    );
     // CSV on standard output with --format csv; the outputs are written before the exit status 2.
     let out = bipedyn(&[
-        "torques", "-i", input.to_str().unwrap(), "--unit", "deg", "--preset", "servo", "--support", "left",
-        "--fail-on-limits", "--format", "csv",
+        "torques",
+        "-i",
+        input.to_str().unwrap(),
+        "--unit",
+        "deg",
+        "--preset",
+        "servo",
+        "--support",
+        "left",
+        "--fail-on-limits",
+        "--format",
+        "csv",
     ]);
     assert_eq!(out.status.code(), Some(2));
     let csv = String::from_utf8_lossy(&out.stdout);
     assert_eq!(csv.lines().count(), 121);
     // JSON names the limit kind in words, not as a Rust enum.
     let out = bipedyn(&[
-        "torques", "-i", input.to_str().unwrap(), "--unit", "deg", "--preset", "servo", "--support", "left",
-        "--format", "json",
+        "torques",
+        "-i",
+        input.to_str().unwrap(),
+        "--unit",
+        "deg",
+        "--preset",
+        "servo",
+        "--support",
+        "left",
+        "--format",
+        "json",
     ]);
     assert_eq!(out.status.code(), Some(0), "no --fail-on-limits: exit 0");
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -158,7 +183,10 @@ fn single_support_and_limit_violations() {
         .map(|x| x["kind"].as_str().unwrap())
         .collect();
     assert!(kinds.contains(&"speed"), "{kinds:?}");
-    assert!(kinds.iter().all(|k| ["speed", "torque"].contains(k)), "{kinds:?}");
+    assert!(
+        kinds.iter().all(|k| ["speed", "torque"].contains(k)),
+        "{kinds:?}"
+    );
     assert_eq!(v["within_limits"], false);
 }
 
@@ -178,22 +206,45 @@ fn bad_input_is_reported() {
     let input = tmp("inf.csv", "0,1,2,3,4,5,6,7,8,9,10,inf\n");
     let out = bipedyn(&["torques", "-i", input.to_str().unwrap(), "--unit", "rad"]);
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("column 12 (right_ankle_roll): inf is not finite"), "{err}");
+    assert!(
+        err.contains("column 12 (right_ankle_roll): inf is not finite"),
+        "{err}"
+    );
 }
 
 #[test]
 fn torques_never_overwrites_its_input() {
     let (text, _, _) = motion(20, 1.0, 10.0);
     let input = tmp("w.csv", &text);
-    let out = bipedyn(&["torques", "-i", input.to_str().unwrap(), "--unit", "deg", "-o", input.to_str().unwrap()]);
+    let out = bipedyn(&[
+        "torques",
+        "-i",
+        input.to_str().unwrap(),
+        "--unit",
+        "deg",
+        "-o",
+        input.to_str().unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("also the input"));
-    assert_eq!(std::fs::read_to_string(&input).unwrap(), text, "the input is untouched");
+    assert_eq!(
+        std::fs::read_to_string(&input).unwrap(),
+        text,
+        "the input is untouched"
+    );
     // Through a hard link too.
     let link = input.with_file_name("w-link.csv");
     let _ = std::fs::remove_file(&link);
     std::fs::hard_link(&input, &link).unwrap();
-    let out = bipedyn(&["torques", "-i", input.to_str().unwrap(), "--unit", "deg", "-o", link.to_str().unwrap()]);
+    let out = bipedyn(&[
+        "torques",
+        "-i",
+        input.to_str().unwrap(),
+        "--unit",
+        "deg",
+        "-o",
+        link.to_str().unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(1));
     assert_eq!(std::fs::read_to_string(&input).unwrap(), text);
 }
@@ -204,11 +255,30 @@ fn torques_reads_the_gait_csv() {
     std::fs::create_dir_all(&dir).unwrap();
     let gait = dir.join("gait.csv");
     let out = bipedyn(&["gait", "--steps", "1", "-o", gait.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let rows = std::fs::read_to_string(&gait).unwrap().lines().count() - 1;
-    let out = bipedyn(&["torques", "-i", gait.to_str().unwrap(), "--unit", "rad", "--format", "csv"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count() - 1, rows);
+    let out = bipedyn(&[
+        "torques",
+        "-i",
+        gait.to_str().unwrap(),
+        "--unit",
+        "rad",
+        "--format",
+        "csv",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        String::from_utf8_lossy(&out.stdout).lines().count() - 1,
+        rows
+    );
     // The gait CSV says its angles are in rad.
     let out = bipedyn(&["torques", "-i", gait.to_str().unwrap(), "--unit", "deg"]);
     assert_eq!(out.status.code(), Some(1));

@@ -95,6 +95,14 @@ fn gait_writes_csv_and_json_and_refuses_bad_parameters() {
     let json: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.join("gait.json")).unwrap()).unwrap();
     assert_eq!(json["params"]["steps"], 1);
+    // Human names, not Rust Debug names ("Left").
+    for f in json["footsteps"].as_array().unwrap() {
+        assert!(
+            ["left", "right"].contains(&f["foot"].as_str().unwrap()),
+            "{f}"
+        );
+    }
+    assert_eq!(json["servo"][3]["joint"], "left_knee");
     assert!(
         json["zmp_min_margin_m"].as_f64().unwrap()
             >= json["zmp_required_margin_m"].as_f64().unwrap()

@@ -23,6 +23,7 @@ use crate::spatial::SE3;
 /// Which feet carry the robot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Support {
     /// Both feet on the ground.
     Double,

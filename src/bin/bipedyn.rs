@@ -17,7 +17,7 @@ use clap::{Parser, Subcommand};
 the full summary, csv the data rows. Without --format, standard output gets table and each -o FILE the format \
 its extension names (.json, .csv; any other: table). Files are written all together or not at all, never over an \
 input. Notes and progress bars (on a terminal only) go to standard error; --quiet silences them.\n\n\
-Exit status: 0 success, 1 error, 2 limits exceeded (--fail-on-limits), 130 interrupted (Ctrl-C), \
+Exit status: 0 success, 1 error, 2 usage error or limits exceeded (--fail-on-limits), 130 interrupted (Ctrl-C), \
 141 standard output closed (e.g. piped into head)."
 )]
 struct Cli {

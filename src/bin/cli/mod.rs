@@ -211,6 +211,8 @@ pub struct WalkerInfo {
     pub table: Table,
     /// Unit of time of the model's equations.
     pub time_unit: &'static str,
+    /// Unit of length of the model's parameters.
+    pub length_unit: &'static str,
     /// Whether the walker is powered by the hip PD state machine (phases 0 = hip_swing, 1 = hip_free).
     pub powered: bool,
 }
@@ -339,6 +341,7 @@ impl WalkerArgs {
                 params: serde_json::json!({"params": p, "controller": c}),
                 table,
                 time_unit: gu(p.g),
+                length_unit: "l",
                 powered: true,
             };
             return job.run(&w, info);
@@ -352,6 +355,7 @@ impl WalkerArgs {
                     params: serde_json::json!({ "params": p }),
                     table: params_table(&serde_json::to_value(p)?, angle),
                     time_unit: gu(p.g),
+                    length_unit: "l",
                     powered: false,
                 };
                 job.run(&PassiveBiped::passive(p)?, info)
@@ -365,6 +369,7 @@ impl WalkerArgs {
                     params: serde_json::json!({ "params": p }),
                     table: params_table(&serde_json::to_value(p)?, angle),
                     time_unit: "√(l/g)",
+                    length_unit: "l",
                     powered: false,
                 };
                 job.run(&SimplestWalker::new(p)?, info)
@@ -401,6 +406,7 @@ impl WalkerArgs {
                     params: serde_json::json!({ "params": p }),
                     table: params_table(&serde_json::to_value(p)?, si),
                     time_unit: "s",
+                    length_unit: "m",
                     powered: false,
                 };
                 job.run(&CompassGait::new(p)?, info)
@@ -419,6 +425,7 @@ impl WalkerArgs {
                     params: serde_json::json!({ "params": p }),
                     table: params_table(&serde_json::to_value(p)?, angle),
                     time_unit: gu(p.g),
+                    length_unit: "l",
                     powered: false,
                 };
                 job.run(&RimlessWheel::new(p)?, info)

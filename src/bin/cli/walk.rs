@@ -105,7 +105,7 @@ impl WalkerJob for Job<'_> {
         };
         let g = fixed_point(w, &guess, &fo, &opts)?;
         let sim = walk(w, &g.x, a.steps, Output::Steps, &opts)?;
-        let tu = info.time_unit;
+        let (tu, lu) = (info.time_unit, info.length_unit);
         let names = w.state_names();
 
         // Table.
@@ -140,7 +140,7 @@ impl WalkerJob for Job<'_> {
         );
         let _ = writeln!(
             s,
-            "step period {:.10} {tu}, step length {:.10} (length unit of the parameters)",
+            "step period {:.10} {tu}, step length {:.10} {lu}",
             g.period_time / g.period as f64,
             g.period_length / g.period as f64
         );
@@ -158,7 +158,7 @@ impl WalkerJob for Job<'_> {
             "step".to_string(),
             format!("t_strike [{tu}]"),
             format!("step_time [{tu}]"),
-            "step_length [l]".into(),
+            format!("step_length [{lu}]"),
         ]);
         for (k, r) in sim.steps.iter().enumerate() {
             steps.row([
@@ -190,6 +190,7 @@ impl WalkerJob for Job<'_> {
             "description": info.label,
             "model_parameters": info.params,
             "time_unit": tu,
+            "length_unit": lu,
             "state_names": names.to_vec(),
             "state_units": names.iter().map(|n| state_unit(n, tu)).collect::<Vec<_>>(),
             "gait": {

@@ -106,6 +106,9 @@ fn options_that_do_not_apply_are_errors() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(err(&o).contains("cannot be used with"), "{}", err(&o));
+    let o = run(&["export-urdf", "--preset", "servo", "--height", "1.6"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(err(&o).contains("human preset only"), "{}", err(&o));
     let o = run(&["bifurcation", "--gamma", "0.01", "--gamma-start", "0.01"]);
     assert_eq!(o.status.code(), Some(2));
 }

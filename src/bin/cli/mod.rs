@@ -11,7 +11,7 @@ pub mod walk;
 
 use std::path::{Path, PathBuf};
 
-use bipedyn::model::biped11::Biped11Params;
+use bipedyn::model::biped11::{Biped11Params, HUMAN_HEIGHT, HUMAN_MASS};
 use bipedyn::sim::control::HipPd;
 use bipedyn::sim::walkers::{
     BipedParams, CompassGait, CompassParams, PassiveBiped, PoweredBiped, RimlessParams,
@@ -86,12 +86,12 @@ pub struct ModelArgs {
     /// Parameter preset.
     #[arg(long, value_enum, default_value_t = Preset::Human, conflicts_with = "params")]
     pub preset: Preset,
-    /// Body height in metres (human preset).
-    #[arg(long, default_value_t = 1.75, conflicts_with = "params")]
-    pub height: f64,
-    /// Body mass in kilograms (human preset).
-    #[arg(long, default_value_t = 70.0, conflicts_with = "params")]
-    pub mass: f64,
+    /// Body height in metres (human preset) [default: 1.75].
+    #[arg(long, conflicts_with = "params")]
+    pub height: Option<f64>,
+    /// Body mass in kilograms (human preset) [default: 70].
+    #[arg(long, conflicts_with = "params")]
+    pub mass: Option<f64>,
     /// A JSON or TOML file with every biped11 parameter (instead of --preset); unknown fields are errors.
     #[arg(long)]
     pub params: Option<PathBuf>,
@@ -109,8 +109,16 @@ impl ModelArgs {
             return Ok(p);
         }
         Ok(match self.preset {
-            Preset::Human => Biped11Params::try_human(self.height, self.mass)?,
-            Preset::Servo => Biped11Params::servo_robot(),
+            Preset::Human => Biped11Params::try_human(
+                self.height.unwrap_or(HUMAN_HEIGHT),
+                self.mass.unwrap_or(HUMAN_MASS),
+            )?,
+            Preset::Servo => {
+                if self.height.is_some() || self.mass.is_some() {
+                    return Err("--height and --mass apply to the human preset only".into());
+                }
+                Biped11Params::servo_robot()
+            }
         })
     }
 }

@@ -185,10 +185,15 @@ pub struct Biped11Params {
     pub limits: Biped11Limits,
 }
 
+/// Body height of the default human (m).
+pub const HUMAN_HEIGHT: Real = 1.75;
+/// Body mass of the default human (kg).
+pub const HUMAN_MASS: Real = 70.0;
+
 impl Default for Biped11Params {
-    /// A human of 1.75 m and 70 kg ([`Biped11Params::human`]).
+    /// A human of [`HUMAN_HEIGHT`] = 1.75 m and [`HUMAN_MASS`] = 70 kg ([`Biped11Params::human`]).
     fn default() -> Self {
-        Self::human(1.75, 70.0)
+        Self::human(HUMAN_HEIGHT, HUMAN_MASS)
     }
 }
 

@@ -135,17 +135,12 @@ def _prefix(upto: Block) -> str:
 # `bipedyn torques` reading the gait CSV with its per-sample support column is the physics branch's change
 # (issue 10 item 1/7). Until it is merged the block fails with "expected 12 columns ... found 41"; strict, so
 # that the merge turns this into a failure ("XPASS(strict)") and the marker is removed then.
-_NEEDS_GAIT_CSV_TORQUES = pytest.mark.xfail(
-    strict=True, reason="bipedyn torques reading gait.csv with its support column: the physics branch")
-
-
 def _block_params() -> List[Any]:
     out = []
     for b in BLOCKS:
         if b.lang not in ("python", "sh"):
             continue
-        marks = [_NEEDS_GAIT_CSV_TORQUES] if "bipedyn torques -i walk/gait.csv" in b.code else []
-        out.append(pytest.param(b, id=b.id, marks=marks))
+        out.append(pytest.param(b, id=b.id))
     return out
 
 

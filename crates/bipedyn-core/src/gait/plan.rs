@@ -23,6 +23,7 @@ use crate::spatial::SE3;
 /// Which feet carry the robot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Support {
     /// Both feet on the ground.
     Double,
@@ -30,6 +31,23 @@ pub enum Support {
     Left,
     /// Only the right foot (the left one swings).
     Right,
+}
+
+impl Support {
+    /// The name used in output (CLI tables, JSON, Python): lower case, words joined by `_`.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Support::Double => "double",
+            Support::Left => "left",
+            Support::Right => "right",
+        }
+    }
+}
+
+impl core::fmt::Display for Support {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.as_str())
+    }
 }
 
 /// Walking parameters. Lengths in metres, times in seconds, angles in radians.

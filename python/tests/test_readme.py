@@ -132,9 +132,6 @@ def _prefix(upto: Block) -> str:
     return "\n".join(code)
 
 
-# `bipedyn torques` reading the gait CSV with its per-sample support column is the physics branch's change
-# (issue 10 item 1/7). Until it is merged the block fails with "expected 12 columns ... found 41"; strict, so
-# that the merge turns this into a failure ("XPASS(strict)") and the marker is removed then.
 def _block_params() -> List[Any]:
     out = []
     for b in BLOCKS:

@@ -175,10 +175,7 @@ pub fn walk_dynamics_into(
         );
         // The wrench the torso's support must supply (torso frame, about its origin): the torso link's own
         // `I₀ a₀` (at rest, accelerating by −g′) plus what its children's joints transmit.
-        let mut base = fixed.inertias()[0].mul_motion(&Motion::new(-apparent, Vector3::zeros()));
-        for &c in &root_children {
-            base += data.local_placements[c].act_force(&data.dyn_f[c]);
-        }
+        let base = root_wrench(&fixed, &data, &root_children, &apparent);
         let tau = &data.tau;
         let f_w = r * base.linear;
         let n_w = r * base.angular + t.translation.cross(&f_w);
@@ -207,32 +204,7 @@ pub fn walk_dynamics_into(
             sole_pos(&plan.task.right_sole[i]),
         );
         let (cl, cr) = ([ol.x + foot_centre, ol.y], [or.x + foot_centre, or.y]);
-        let alpha = match plan.task.support[i] {
-            Support::Left => 1.0,
-            Support::Right => 0.0,
-            Support::Double => {
-                let (dx, dy) = (cl[0] - cr[0], cl[1] - cr[1]);
-                let len2 = dx * dx + dy * dy;
-                if len2 > 0.0 {
-                    (((zmp[0] - cr[0]) * dx + (zmp[1] - cr[1]) * dy) / len2).clamp(0.0, 1.0)
-                } else {
-                    0.5
-                }
-            }
-        };
-        let mix = [
-            alpha * cl[0] + (1.0 - alpha) * cr[0],
-            alpha * cl[1] + (1.0 - alpha) * cr[1],
-        ];
-        let d = [zmp[0] - mix[0], zmp[1] - mix[1]];
-        // Each foot's wrench: force `share·f` at its centre of pressure `p` plus the vertical moment
-        // `share·m_z`; about the world origin that is `(f, p × f + share m_z e_z)`.
-        let world_wrench = |share: Real, c: &Point2| {
-            let f = f_w * share;
-            let p = Vector3::new(c[0] + d[0], c[1] + d[1], 0.0);
-            Force::new(f, p.cross(&f) + Vector3::new(0.0, 0.0, share * m_z))
-        };
-        let (w0l, w0r) = (world_wrench(alpha, &cl), world_wrench(1.0 - alpha, &cr));
+        let (alpha, w0l, w0r) = distribute_load(plan.task.support[i], &f_w, &zmp, m_z, &cl, &cr);
         // Reported about the sole origins (world axes).
         let about = |w: &Force, o: &Vector3| {
             let n = w.angular - o.cross(&w.linear);
@@ -277,12 +249,76 @@ pub fn walk_dynamics_into(
     Ok(())
 }
 
+/// The wrench the root link's support must supply for the motion the RNEA has just computed in `data`
+/// (root frame, about its origin): the root link's own `I₀ (−g)` (the root at rest under gravity `gravity`,
+/// root axes) plus the wrenches its child joints (`root_children`) transmit.
+pub(crate) fn root_wrench(
+    model: &Model,
+    data: &Data,
+    root_children: &[JointIndex],
+    gravity: &Vector3,
+) -> Force {
+    let mut base = model.inertias()[0].mul_motion(&Motion::new(-gravity, Vector3::zeros()));
+    for &c in root_children {
+        base += data.local_placements[c].act_force(&data.dyn_f[c]);
+    }
+    base
+}
+
+/// The load distribution of the module docs, in a frame whose plane `z = 0` is the floor: the ground force
+/// `f` with its centre of pressure `zmp` and vertical moment `m_z` about it, split between the left and right
+/// feet with sole centres `cl` and `cr`. Single support puts everything on the stance foot; double support
+/// splits by `α_left`, the projection of the ZMP on the segment `cr → cl` clamped to [0, 1], each foot's
+/// centre of pressure its sole centre shifted by `d = zmp − (α cl + (1 − α) cr)`. Returns `α_left` and the
+/// two feet's wrenches about the frame origin (they sum to the total wrench exactly).
+pub(crate) fn distribute_load(
+    support: Support,
+    f: &Vector3,
+    zmp: &Point2,
+    m_z: Real,
+    cl: &Point2,
+    cr: &Point2,
+) -> (Real, Force, Force) {
+    let alpha = match support {
+        Support::Left => 1.0,
+        Support::Right => 0.0,
+        Support::Double => {
+            let (dx, dy) = (cl[0] - cr[0], cl[1] - cr[1]);
+            let len2 = dx * dx + dy * dy;
+            if len2 > 0.0 {
+                (((zmp[0] - cr[0]) * dx + (zmp[1] - cr[1]) * dy) / len2).clamp(0.0, 1.0)
+            } else {
+                0.5
+            }
+        }
+    };
+    let mix = [
+        alpha * cl[0] + (1.0 - alpha) * cr[0],
+        alpha * cl[1] + (1.0 - alpha) * cr[1],
+    ];
+    let d = [zmp[0] - mix[0], zmp[1] - mix[1]];
+    // Each foot's wrench: force `share·f` at its centre of pressure `p` plus the vertical moment
+    // `share·m_z`; about the origin that is `(f, p × f + share m_z e_z)`.
+    let wrench = |share: Real, c: &Point2| {
+        let fs = f * share;
+        let p = Vector3::new(c[0] + d[0], c[1] + d[1], 0.0);
+        Force::new(fs, p.cross(&fs) + Vector3::new(0.0, 0.0, share * m_z))
+    };
+    (alpha, wrench(alpha, cl), wrench(1.0 - alpha, cr))
+}
+
 /// Adds `Jᵀ w` to `gen` for a wrench `w` (about the root origin, root axes) acting on the body of `joint`,
 /// from the joint-local placements that the RNEA has just stored in `data.local_placements`: the wrench is
 /// carried down the support chain (`w_i = ⁱX*_{λ(i)} w_{λ(i)}`, one force transform per joint) and projected
 /// on each joint's motion subspace (`τ_i = S_iᵀ w_i`). Equal to [`crate::algorithm::jacobian::add_frame_wrench_torques`]
 /// for the same wrench (the unit test checks it) without recomputing the kinematics of the support.
-fn add_contact_torques(model: &Model, data: &Data, joint: JointIndex, w: &Force, gen: &mut [Real]) {
+pub(crate) fn add_contact_torques(
+    model: &Model,
+    data: &Data,
+    joint: JointIndex,
+    w: &Force,
+    gen: &mut [Real],
+) {
     let mut wi = *w;
     for &i in &model.supports[joint] {
         if i == 0 {

@@ -7,6 +7,7 @@ pub mod plan;
 pub mod preview;
 pub mod spline;
 pub mod support;
+pub mod supported;
 pub mod walk;
 
 use crate::error::Result;

@@ -72,7 +72,9 @@ impl Stance {
 /// Joint torques of the biped `biped` along `trajectory` (biped11 coordinates, the paper's order) with the
 /// given support at each sample (`support.len()` = number of samples); see the module docs. Errors if the
 /// sizes do not match, if a double-support sample does not have both soles flat on one level floor, or if
-/// the ground would have to pull the robot down ([`Error::Unstable`]).
+/// the ground would have to pull the robot down in double support ([`Error::Unstable`]: the load cannot be
+/// shared). In single support the stance sole is held fixed whatever the force: a negative
+/// [`SupportedTorqueProfile::vertical_force`] says the foot would lift off.
 pub fn supported_torque_profile(
     biped: &Biped11Params,
     trajectory: &JointTrajectory,
@@ -122,20 +124,19 @@ pub fn supported_torque_profile(
         tau.copy_from_slice(st.data.tau.as_slice());
         let ground = root_wrench(&st.model, &st.data, &st.root_children, &gravity);
         let (f, m) = (ground.linear, ground.angular);
-        let time = trajectory.time()[s];
-        if f.z.is_nan() || f.z <= 0.0 {
-            return Err(Error::Unstable {
-                time,
-                reason: format!(
-                    "the ground would have to pull the robot down (vertical force {:.3} N)",
-                    f.z
-                ),
-            });
-        }
         let alpha = match support[s] {
             Support::Left => 1.0,
             Support::Right => 0.0,
             Support::Double => {
+                if f.z.is_nan() || f.z <= 0.0 {
+                    return Err(Error::Unstable {
+                        time: trajectory.time()[s],
+                        reason: format!(
+                            "the ground would have to pull the robot down (vertical force {:.3} N)",
+                            f.z
+                        ),
+                    });
+                }
                 let sole = frame_placement(&st.model, &mut kin, &q, right_sole)?;
                 let (p, r) = (sole.translation, sole.rotation);
                 let tilt = crate::math::sqrt(r[(0, 2)] * r[(0, 2)] + r[(1, 2)] * r[(1, 2)]);

@@ -121,8 +121,10 @@ def bifurcations(out: Path, fast: bool, wrote: Callable[[Path], None]) -> None:
 
 
 def torques(out: Path, fast: bool, wrote: Callable[[Path], None]) -> None:
-    """The 11-DOF biped squatting: joint angles from the closed-form leg IK, torques by RNEA (eq. 25)."""
-    _section("The 11-DOF biped squatting: leg IK, joint torques (eq. 25) and the eq. 26 approximation")
+    """The 11-DOF biped squatting on both soles: joint angles from the closed-form leg IK, torques by RNEA
+    (eq. 25) standing on the ground (double support), and the eq. 26 approximation (torso fixed, as in the
+    paper)."""
+    _section("The 11-DOF biped squatting on both soles: leg IK, joint torques (eq. 25) and the eq. 26 approximation")
     m = Model.biped11()
     legs = (LegIk(m, "left"), LegIk(m, "right"))
     t = np.linspace(0.0, 2.0, 41 if fast else 201)
@@ -136,16 +138,24 @@ def torques(out: Path, fast: bool, wrote: Callable[[Path], None]) -> None:
             sol = [s for s in leg.solve(0.0, target) if s.within_limits][0]
             qk = leg.write_q(qk, 0.0, sol)
         q[k] = qk
-    profile = m.torque_profile(t, q)
+    # The squat stands on both soles, flat on the floor: the legs carry the body (double support, the load
+    # shared by the gait planner's distribution).
+    profile = m.torque_profile(t, q, support="double")
+    hanging = m.torque_profile(t, q)
     report = m.eq26_deviation(t, q)
-    rows = [[profile.dof_names[k], f"{profile.max_abs_torque[k]:.2f}", f"{profile.max_abs_speed[k]:.2f}"]
-            for k in range(m.nv) if profile.max_abs_torque[k] > 1e-9]
-    print(_table(["joint", "max |torque| (N m)", "max |speed| (rad/s)"], rows))
-    print(f"eq. 26 (Coriolis terms dropped) vs exact: largest torque error {report.overall_max_abs_error:.3e} N m "
-          f"({100 * report.overall_relative_error:.2f} % of the largest torque)")
+    print("support: both soles on level ground (double support); for comparison the torso held fixed, "
+          "legs in the air (the paper's eq. 25 on the fixed-base model)")
+    rows = [[profile.dof_names[k], f"{profile.max_abs_torque[k]:.2f}", f"{hanging.max_abs_torque[k]:.2f}",
+             f"{profile.max_abs_speed[k]:.2f}"]
+            for k in range(m.nv) if max(profile.max_abs_torque[k], hanging.max_abs_torque[k]) > 1e-9]
+    print(_table(["joint", "max |torque| on both soles (N m)", "max |torque| torso fixed (N m)",
+                  "max |speed| (rad/s)"], rows))
+    print(f"eq. 26 (Coriolis terms dropped) vs exact, torso fixed as in the paper: largest torque error "
+          f"{report.overall_max_abs_error:.3e} N m ({100 * report.overall_relative_error:.2f} % of the largest torque)")
     left = [m.dof_names.index(n) for n in ("left_hip_pitch", "left_knee", "left_ankle_pitch")]
     wrote(plot.save(plot.joint_trajectories(profile, q, joints=left,
-                                            title="biped11 squat, left leg (the right mirrors it): angles and torques"),
+                                            title="biped11 squat standing on both soles (double support), "
+                                                  "left leg (the right mirrors it)"),
                     out / "biped11_squat_torques.png"))
 
 
@@ -172,7 +182,9 @@ def walking(out: Path, fast: bool, wrote: Callable[[Path], None]) -> None:
     print(_table(["joint", "range (deg)", "max |torque| (N m)", "max |speed| (rad/s)"], rows))
     wrote(plot.save(plot.gait_joint_angles(walk), out / "gait_joint_angles.png"))
     wrote(plot.save(plot.gait_zmp(walk), out / "gait_zmp.png"))
-    wrote(plot.save(plot.gait_torques(walk), out / "gait_torques.png"))
+    wrote(plot.save(plot.gait_torques(walk, title="biped11 walking: joint torques standing on the stance sole "
+                                                 "(single support) or both soles (double support)"),
+                    out / "gait_torques.png"))
     # The GIF: three steps (the walk is periodic), every 16th sample at 200 Hz: 12.5 fps, real time.
     short = walk if fast else gait.plan(params=params.replace(steps=3))
     wrote(plot.animate_walk(short, out / "gait_walk.gif", every=40 if fast else 16, dpi=50 if fast else 70))

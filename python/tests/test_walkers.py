@@ -231,6 +231,15 @@ def test_with_slope_and_options(slope: bd.Biped) -> None:
     assert np.abs(rk.stride(g.x) - g.x).max() < 1e-5  # RK4 at h = 0.01 agrees with DOP853 to its order
 
 
+def test_paper_gains_with_the_paper_sign_walk_the_flat_ground() -> None:
+    # Issue 10 item 2: positive gains stabilise (with the old sign this walker fell at t ≈ 2.11).
+    w = bd.Biped.paper_flat_ground(controller=bd.HipPD(p=0.1, d=0.5, q3_ref=0.0))
+    g = w.fixed_point()
+    assert g.x[0] == pytest.approx(0.165057141585, abs=1e-8)
+    assert max(abs(z) for z in g.eigenvalues) < 1.0
+    assert bd.HipPD().p == -0.2 and bd.HipPD().d == -0.4
+
+
 def test_hip_pd_and_python_callable_controller_agree() -> None:
     p, d, ref = 0.2, 0.4, -10.0  # the reference is never crossed: the machine stays in HipSwing
     pd = bd.Biped.paper_flat_ground(controller=bd.HipPD(p=p, d=d, q3_ref=ref))
@@ -238,7 +247,8 @@ def test_hip_pd_and_python_callable_controller_agree() -> None:
 
     def law(t: float, x: np.ndarray) -> float:
         calls.append(t)
-        return -p * (x[2] - ref) - d * x[1]
+        # The generalised force of q3: −T_h, T_h = −p (q3 − q3_ref) − d u1 the paper's law and sign.
+        return p * (x[2] - ref) + d * x[1]
 
     py = bd.Biped.paper_flat_ground(controller=law)
     x0 = np.array([0.19, -0.23, 0.38, -0.1])

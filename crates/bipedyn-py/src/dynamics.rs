@@ -2,6 +2,8 @@
 //! ABA, the paper's eq. 26 approximation, torque profiles along a trajectory.
 
 use bipedyn_core::algorithm::torque_profile::LimitKind;
+use bipedyn_core::gait::plan::Support;
+use bipedyn_core::gait::supported::supported_torque_profile;
 use bipedyn_core::{JointTrajectory, Model};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
@@ -60,7 +62,8 @@ pub(crate) fn trajectory(
 /// ``max_abs_torque``, ``torque_time``, ``rms_torque``, ``max_abs_speed``, ``speed_time``, ``max_power``,
 /// ``min_power``, ``power_time``, ``positive_work``, ``torque_limit``, ``speed_limit``; ``dof_names``; and
 /// ``violations``, a list of dicts (``joint``, ``dof``, ``kind`` = "torque" or "speed", ``limit``, ``peak``,
-/// ``peak_time``, ``first_time``, ``last_time``, ``samples``).
+/// ``peak_time``, ``first_time``, ``last_time``, ``samples``); ``support`` (per sample: "torso", "left",
+/// "right", "double") and ``left_load`` (N,).
 #[pyclass(frozen, get_all, name = "TorqueProfile", module = "bipedyn._native")]
 pub struct PyTorqueProfile {
     /// Sample times (s), shape (N,).
@@ -95,6 +98,11 @@ pub struct PyTorqueProfile {
     speed_limit: Py<PyArray1<f64>>,
     /// Limits exceeded (list of dicts, see the class docs).
     violations: Py<PyAny>,
+    /// What carries the robot at each sample: "torso" (held fixed, legs in the air), "left", "right" or
+    /// "double" (soles flat on level ground), length N.
+    support: Vec<String>,
+    /// Fraction of the ground force on the left foot per sample, shape (N,) (NaN with the torso fixed).
+    left_load: Py<PyArray1<f64>>,
 }
 
 #[pymethods]
@@ -144,6 +152,7 @@ impl PyEq26Report {
 pub(crate) fn profile_to_py(
     py: Python<'_>,
     p: &bipedyn_core::algorithm::torque_profile::TorqueProfile,
+    support: Option<(&[Support], &[f64])>,
 ) -> PyResult<PyTorqueProfile> {
     let n = p.time.len();
     let nv = p.nv;
@@ -191,7 +200,55 @@ pub(crate) fn profile_to_py(
         torque_limit: a1(col(pk, |x| x.torque_limit)),
         speed_limit: a1(col(pk, |x| x.speed_limit)),
         violations: violations.into_any().unbind(),
+        support: match support {
+            Some((s, _)) => s.iter().map(|&x| String::from(support_name(x))).collect(),
+            None => vec![String::from("torso"); n],
+        },
+        left_load: match support {
+            Some((_, load)) => arr1(py, load).unbind(),
+            None => arr1(py, &vec![f64::NAN; n]).unbind(),
+        },
     })
+}
+
+/// The name of a support in Python ("left", "right", "double").
+pub(crate) fn support_name(s: Support) -> &'static str {
+    match s {
+        Support::Left => "left",
+        Support::Right => "right",
+        Support::Double => "double",
+    }
+}
+
+/// A support from Python: "left", "right" or "double".
+fn support_from_str(name: &str) -> PyResult<Support> {
+    match name {
+        "left" => Ok(Support::Left),
+        "right" => Ok(Support::Right),
+        "double" => Ok(Support::Double),
+        _ => Err(invalid_choice("support", name, "'left', 'right', 'double'")),
+    }
+}
+
+/// The `support` argument: one name for every sample or a sequence of N names.
+fn supports(ob: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<Support>> {
+    if let Ok(name) = ob.extract::<String>() {
+        return Ok(vec![support_from_str(&name)?; n]);
+    }
+    let names: Vec<String> = ob.extract().map_err(|_| {
+        crate::errors::err(
+            crate::errors::Kind::InvalidParameter,
+            "support must be 'left', 'right', 'double' or a sequence of them, one per sample",
+        )
+    })?;
+    if names.len() != n {
+        return Err(crate::errors::size_mismatch(
+            "support",
+            &format!("{n} names (one per time sample)"),
+            &format!("{}", names.len()),
+        ));
+    }
+    names.iter().map(|s| support_from_str(s)).collect()
 }
 
 fn col<T>(v: &[T], f: impl Fn(&T) -> f64) -> Vec<f64> {
@@ -445,9 +502,13 @@ impl PyModel {
     }
 
     /// Joint torques and powers along a trajectory (exact inverse dynamics, eq. 25), their peaks and the
-    /// torque and speed limits of the model that are exceeded. Arguments as in `eq26_deviation`. Returns a
+    /// torque and speed limits of the model that are exceeded. Arguments as in `eq26_deviation`, and
+    /// ``support``: None holds the torso fixed (the legs in the air, the paper's eq. 25); "left", "right" or
+    /// "double" (or a sequence of those, one per sample) stands the biped11 on that sole or on both, flat
+    /// on level ground (`bipedyn::gait::supported`: the model re-rooted at the sole; in double support the
+    /// gait planner's load distribution) — only for a model built from `Biped11Params`. Returns a
     /// `TorqueProfile`.
-    #[pyo3(signature = (t, q, v=None, a=None))]
+    #[pyo3(signature = (t, q, v=None, a=None, support=None))]
     fn torque_profile(
         &self,
         py: Python<'_>,
@@ -455,11 +516,24 @@ impl PyModel {
         q: &Bound<'_, PyAny>,
         v: Option<&Bound<'_, PyAny>>,
         a: Option<&Bound<'_, PyAny>>,
+        support: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyTorqueProfile> {
         guard(|| {
             let traj = trajectory(&self.model, t, q, v, a)?;
-            let p = bipedyn_core::torque_profile(&self.model, &mut self.data(), &traj).py()?;
-            profile_to_py(py, &p)
+            let Some(support) = support else {
+                let p = bipedyn_core::torque_profile(&self.model, &mut self.data(), &traj).py()?;
+                return profile_to_py(py, &p, None);
+            };
+            let stance = supports(support, traj.len())?;
+            let Some(params) = &self.params else {
+                return Err(crate::errors::err(
+                    crate::errors::Kind::InvalidParameter,
+                    "support needs the biped11 sole frames and foot geometry: a model built from \
+                     Biped11Params (Model.biped11 or Biped11Params.build)",
+                ));
+            };
+            let r = supported_torque_profile(params, &traj, &stance).py()?;
+            profile_to_py(py, &r.profile, Some((&r.support, &r.left_load)))
         })
     }
 

@@ -399,7 +399,10 @@ fn convert(py: Python<'_>, w: Walk, p: PyWalkParams) -> PyResult<PyWalkResult> {
         left_wrench: table(py, &d.left_wrench),
         right_wrench: table(py, &d.right_wrench),
         wrench_residual: d.wrench_residual,
-        servo: Py::new(py, profile_to_py(py, &d.profile)?)?,
+        servo: Py::new(
+            py,
+            profile_to_py(py, &d.profile, Some((&task.support, &d.left_load)))?,
+        )?,
         limit_violations: violations.unbind(),
         com_tracking_error: k.com_tracking_error,
         params: Py::new(py, p)?,

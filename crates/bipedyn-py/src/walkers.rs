@@ -128,11 +128,14 @@ fn stability_name(s: Stability) -> &'static str {
 // ---------------------------------------------------------------------------------------------------------
 // Controllers.
 
-/// The paper's hip state machine (section VI.D): in HipSwing (entered at every heel strike) the hip torque is
-/// ``T = −p (q3 − q3_ref) − d u1``; once the swing angle falls through ``q3_ref`` the machine is HipFree (no
-/// torque) until the next heel strike. The paper gives no gains; the defaults ``p = 0.2``, ``d = 0.4``,
-/// ``q3_ref = −0.4`` (from a gain scan in bipedyn-sim) give a stable period-one gait of the flat-ground
-/// walker.
+/// The paper's hip state machine (section VI.D): in HipSwing (entered at every heel strike) the paper's hip
+/// torque is ``T_h = −p (q3 − q3_ref) − d u1`` in the paper's sign convention (the Cornell walker equations:
+/// ``T_h`` enters the swing-leg equation as ``−T_h``, so positive gains stabilise, e.g.
+/// ``HipPD(p=0.1, d=0.5, q3_ref=0)``); once the swing angle falls through ``q3_ref`` the machine is HipFree
+/// (no torque) until the next heel strike. ``torque`` returns the generalised force of q3, ``−T_h`` (the
+/// convention of callable controllers). The paper gives no gains; the defaults ``p = −0.2``, ``d = −0.4``,
+/// ``q3_ref = −0.4`` (from a gain scan in bipedyn-sim) give the most stable period-one gait found of the
+/// flat-ground walker.
 #[pyclass(frozen, eq, name = "HipPD", module = "bipedyn._native")]
 #[derive(Clone, Copy, PartialEq)]
 pub struct PyHipPd(pub HipPd);
@@ -140,7 +143,7 @@ pub struct PyHipPd(pub HipPd);
 #[pymethods]
 impl PyHipPd {
     #[new]
-    #[pyo3(signature = (*, p=0.2, d=0.4, q3_ref=-0.4))]
+    #[pyo3(signature = (*, p=-0.2, d=-0.4, q3_ref=-0.4))]
     fn new(p: f64, d: f64, q3_ref: f64) -> PyResult<Self> {
         guard(|| {
             let c = HipPd { p, d, q3_ref };
@@ -163,7 +166,8 @@ impl PyHipPd {
     fn q3_ref(&self) -> f64 {
         self.0.q3_ref
     }
-    /// The hip torque in ``phase`` (0 = HipSwing, 1 = HipFree) at state ``x`` = (q1, u1, q3, u3).
+    /// The generalised force of q3 (``−T_h``, the paper's torque with bipedyn's sign) in ``phase``
+    /// (0 = HipSwing, 1 = HipFree) at state ``x`` = (q1, u1, q3, u3).
     fn torque(&self, phase: u8, x: &Bound<'_, PyAny>) -> PyResult<f64> {
         guard(|| {
             let x = convert::vec_n(x, "x", 4)?;

@@ -63,21 +63,33 @@ impl Controller for NoTorque {
 }
 
 /// The paper's hip state machine (section VI.D): in **HipSwing** (phase 0, entered at every heel strike) the
-/// torque is `T = −P (q3 − q3_ref) − D u1` — the law exactly as the paper writes it, with the damping acting on
-/// the stance-leg rate `u1`; once the swing leg has passed the reference angle (`q3` falls through `q3_ref`) the
+/// paper's hip torque is
+///
+/// `T_h = −P (q3 − q3_ref) − D u1`
+///
+/// — the law exactly as the paper writes it, in the paper's sign convention, with the damping acting on the
+/// stance-leg rate `u1`; once the swing leg has passed the reference angle (`q3` falls through `q3_ref`) the
 /// machine enters **HipFree** (phase 1) and applies no torque until the next heel strike.
 ///
-/// The paper gives neither gains nor the reference; the defaults `P = 0.2`, `D = 0.4`, `q3_ref = −0.4` (ours,
-/// from a scan of gains) give a stable period-one gait of the paper's flat-ground walker
-/// ([`BipedParams::flat_ground`]): `q1* ≈ 0.188`, step time ≈ 2.58, step length ≈ 0.45, spectral radius ≈ 0.51
-/// (test `powered_walker_default_gait_is_stable`).
+/// **Sign convention.** The paper follows the Cornell walker equations (Garcia et al.), where the hip torque
+/// enters the swing-leg equation as `−T_h`: `T_h` acts on the swing leg with the opposite sign of `q3`.
+/// [`Controller::torque`] returns the generalised force of `q3` (positive drives `q3` up), so this
+/// controller returns `−T_h = P (q3 − q3_ref) + D u1`. With that convention positive gains give the
+/// flat-ground gait: `HipPd { p: 0.1, d: 0.5, q3_ref: 0.0 }` walks [`BipedParams::flat_ground`] with
+/// `q1* ≈ 0.165`, step time ≈ 2.525, spectral radius ≈ 0.71 (test `paper_gains_with_the_paper_sign_walk`).
+///
+/// The paper gives neither gains nor the reference; the defaults `P = −0.2`, `D = −0.4`, `q3_ref = −0.4`
+/// (ours, from a scan of gains; the reference behind the stance leg, so the swing leg is pushed forward until
+/// it passes −0.4) give the most stable period-one gait we found of the paper's flat-ground walker:
+/// `q1* ≈ 0.188`, step time ≈ 2.58, step length ≈ 0.45, spectral radius ≈ 0.51 (test
+/// `powered_walker_default_gait_is_stable`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default))]
 pub struct HipPd {
-    /// Proportional gain P (torque per rad).
+    /// Proportional gain P of the paper's law (torque per rad, paper's sign convention).
     pub p: f64,
-    /// Derivative gain D (torque per rad/s of u1).
+    /// Derivative gain D of the paper's law (torque per rad/s of u1, paper's sign convention).
     pub d: f64,
     /// Reference swing angle q3_ref (rad); negative = swing leg ahead of the stance leg.
     pub q3_ref: f64,
@@ -86,8 +98,8 @@ pub struct HipPd {
 impl Default for HipPd {
     fn default() -> Self {
         Self {
-            p: 0.2,
-            d: 0.4,
+            p: -0.2,
+            d: -0.4,
             q3_ref: -0.4,
         }
     }
@@ -102,14 +114,15 @@ impl Controller for HipPd {
     #[inline]
     fn torque(&self, phase: u8, x: &SVec<4>, _t: f64, _p: &BipedParams) -> f64 {
         if phase == HIP_SWING {
-            -self.p * (x[2] - self.q3_ref) - self.d * x[1]
+            // The generalised force of q3 is −T_h (see the type's docs).
+            self.p * (x[2] - self.q3_ref) + self.d * x[1]
         } else {
             0.0
         }
     }
     fn torque_gradient(&self, phase: u8, _x: &SVec<4>, _t: f64, _p: &BipedParams) -> SVec<4> {
         if phase == HIP_SWING {
-            SVec::<4>::new(0.0, -self.d, -self.p, 0.0)
+            SVec::<4>::new(0.0, self.d, self.p, 0.0)
         } else {
             SVec::<4>::zeros()
         }

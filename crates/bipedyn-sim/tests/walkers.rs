@@ -489,6 +489,9 @@ fn powered_walker_default_gait_is_stable() {
     .unwrap();
     assert_eq!(g.stability, Stability::Stable, "{:?}", g.eigenvalues);
     assert!(g.period_length > 0.3 && g.period_time > 1.0, "{g:?}");
+    // The same gait as before the paper's sign convention (defaults negated with it).
+    assert!((g.x[0] - 0.188227006102).abs() < 1e-8, "{:?}", g.x);
+    assert!((g.period_time - 2.5805000511).abs() < 1e-7, "{g:?}");
     // the state machine switches once per step: HipSwing → HipFree → heel strike
     let w = walk(&pw, &g.x, 3, Output::None, &StrideOptions::default()).unwrap();
     let names: Vec<&str> = w
@@ -513,8 +516,37 @@ fn the_paper_pd_law_is_what_the_controller_computes() {
     let bp = BipedParams::flat_ground();
     let x = SVec::<4>::new(0.1, -0.4, 0.2, -1.0);
     use bipedyn_sim::control::Controller;
-    assert_eq!(c.torque(0, &x, 0.0, &bp), -2.0 * (0.2 + 0.3) - 0.5 * -0.4);
+    // The paper's T_h = −P (q3 − q3_ref) − D u1; the generalised force of q3 is −T_h (Cornell convention).
+    let t_h = -2.0 * (0.2 + 0.3) - 0.5 * -0.4;
+    assert_eq!(c.torque(0, &x, 0.0, &bp), -t_h);
     assert_eq!(c.torque(1, &x, 0.0, &bp), 0.0);
+}
+
+#[test]
+fn paper_gains_with_the_paper_sign_walk() {
+    // Issue 10 item 2: positive gains stabilise in the paper's convention (with the old sign these fell,
+    // the swing foot below the ground at t ≈ 2.11).
+    let pw = PoweredBiped::new(
+        BipedParams::flat_ground(),
+        HipPd {
+            p: 0.1,
+            d: 0.5,
+            q3_ref: 0.0,
+        },
+    )
+    .unwrap();
+    let g = fixed_point(
+        &pw,
+        &pw.guess(),
+        &FixedPointOptions::default(),
+        &StrideOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(g.stability, Stability::Stable, "{:?}", g.eigenvalues);
+    assert!((g.x[0] - 0.165057141585).abs() < 1e-8, "{:?}", g.x);
+    assert!((g.period_time - 2.5254831546).abs() < 1e-7, "{g:?}");
+    let w = walk(&pw, &g.x, 5, Output::None, &StrideOptions::default()).unwrap();
+    assert!(w.fall.is_none() && w.steps.len() == 5, "{:?}", w.fall);
 }
 
 #[test]

@@ -44,10 +44,11 @@ pub struct Args {
     /// Override the slope γ (rad).
     #[arg(long)]
     pub gamma: Option<f64>,
-    /// Hip PD proportional gain P (with --flat).
+    /// Hip PD proportional gain P of the paper's law T_h = −P (q3 − q3_ref) − D u1, paper's sign (with
+    /// --flat; default −0.2).
     #[arg(long)]
     pub kp: Option<f64>,
-    /// Hip PD derivative gain D (with --flat).
+    /// Hip PD derivative gain D of the paper's law (with --flat; default −0.4).
     #[arg(long)]
     pub kd: Option<f64>,
     /// Hip PD reference swing angle q3_ref (with --flat).

@@ -141,7 +141,7 @@ pub fn supported_torque_profile(
                 let (p, r) = (sole.translation, sole.rotation);
                 let tilt = crate::math::sqrt(r[(0, 2)] * r[(0, 2)] + r[(1, 2)] * r[(1, 2)]);
                 for (what, value) in [("height", p.z), ("tilt", tilt)] {
-                    if !(value.abs() <= GROUND_TOLERANCE) {
+                    if value.is_nan() || value.abs() > GROUND_TOLERANCE {
                         return Err(Error::InvalidParameter {
                             name: format!(
                                 "support[{s}] (right sole {what} over the left sole's floor)"

@@ -91,9 +91,10 @@ fn task_plan_footsteps_and_cart_zmp_inside_the_support_polygon() {
         }
     }
     assert!((peak - params.step_height).abs() < 1e-4, "{peak}");
-    // The CoM ends between the feet, at rest.
+    // The CoM ends between the ankles, at rest, as it started (issue 10 item 3: it used to end over the
+    // foot centres).
     let c = plan.com[n - 1];
-    let mid_x = last.position[0] + 0.5 * biped.foot_length - biped.heel_to_ankle;
+    let mid_x = last.position[0];
     assert!((c[0] - mid_x).abs() < 0.01 && c[1].abs() < 0.01, "{c:?}");
     assert!(plan.com_velocity[n - 1][0].abs() < 0.02);
 }
@@ -395,5 +396,54 @@ fn the_small_servo_robot_walks_too() {
             "{steps} steps"
         );
         assert!(walk.plan.com_tracking_error < 1e-9, "{steps} steps");
+    }
+}
+
+#[test]
+fn the_walk_ends_in_the_quiet_standing_posture_it_started_from() {
+    // Issue 10 item 3: the walk started with the CoM and ZMP over the ankles and ended over the foot centres
+    // (+22 N·m of ankle torque per leg at the end against 0 at the start). The end matches the start to the
+    // preview controller's settling over the final quiet standing (human: 3e-4 rad, 0.2 mm, 0.13 N·m;
+    // servo robot: 2e-7 rad).
+    use bipedyn_core::gait::dynamics::plan;
+    for biped in [Biped11Params::default(), Biped11Params::servo_robot()] {
+        let params = WalkParams::for_biped(&biped);
+        let walk = plan(&biped, &params).unwrap();
+        let (p, d) = (&walk.plan, &walk.dynamics);
+        let n = p.q.len();
+        for k in 0..11 {
+            assert!(
+                (p.q[0][k] - p.q[n - 1][k]).abs() < 1e-3,
+                "{}: joint {k}: {} at the start, {} at the end",
+                biped.name,
+                p.q[0][k],
+                p.q[n - 1][k]
+            );
+            assert!(
+                (d.torque[0][k] - d.torque[n - 1][k]).abs() < 0.5,
+                "{}: joint {k} torque {} at the start, {} at the end",
+                biped.name,
+                d.torque[0][k],
+                d.torque[n - 1][k]
+            );
+        }
+        // The ZMP relative to the midpoint of the ankles.
+        let mid = |i: usize| {
+            let (l, r) = (
+                p.task.left_sole[i].translation,
+                p.task.right_sole[i].translation,
+            );
+            [0.5 * (l.x + r.x), 0.5 * (l.y + r.y)]
+        };
+        let (m0, m1) = (mid(0), mid(n - 1));
+        for k in 0..2 {
+            let (a, b) = (d.zmp[0][k] - m0[k], d.zmp[n - 1][k] - m1[k]);
+            assert!(
+                (a - b).abs() < 1e-3,
+                "{}: zmp {k}: {a} at the start, {b} at the end",
+                biped.name
+            );
+        }
+        assert!(p.task.support[0] == Support::Double && p.task.support[n - 1] == Support::Double);
     }
 }

@@ -4,7 +4,7 @@
 //! The walk (section VI.A of the paper): a starting phase from the upright double-support pose (quiet standing,
 //! then the ZMP moves over the left foot), the first step with the right leg, steady steps with the support switched between the
 //! feet, a final step that brings the feet side by side, and a closing double support. Every step ends in double
-//! support; the walk ends with the ZMP moving back between the feet and quiet standing. Footprints are `step_length` apart along x: the right foot lands at x = L, the left at 2L, …, the
+//! support; the walk ends with the ZMP moving back between the ankles and quiet standing in the posture it started from. Footprints are `step_length` apart along x: the right foot lands at x = L, the left at 2L, …, the
 //! n-th swing at nL, and the closing swing beside it.
 //!
 //! World frame: x forward, y left, z up, origin on the floor midway between the initial feet.
@@ -439,8 +439,9 @@ pub fn plan_task_space_into(
                 }
             }
             if k > n_swings {
-                // Closing phase: the ZMP moves from the last stance foot back between the feet, then quiet
-                // standing.
+                // Closing phase: the ZMP moves from the last stance foot back between the ankles, then quiet
+                // standing — where the walk started (the same posture: the CoM over the ankles, no ankle
+                // torque).
                 support = Support::Double;
                 let s = min_jerk((t - t_last) / shift);
                 let last = footsteps[2 + n_swings - 1];
@@ -448,7 +449,7 @@ pub fn plan_task_space_into(
                     Support::Left => zmp_of(right),
                     _ => zmp_of(left),
                 };
-                let mid = [0.5 * (left[0] + right[0]) + foot_centre, 0.0];
+                let mid = [0.5 * (left[0] + right[0]), 0.5 * (left[1] + right[1])];
                 zmp = [
                     from[0] + (mid[0] - from[0]) * s,
                     from[1] + (mid[1] - from[1]) * s,

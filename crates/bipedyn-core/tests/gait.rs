@@ -447,3 +447,33 @@ fn the_walk_ends_in_the_quiet_standing_posture_it_started_from() {
         assert!(p.task.support[0] == Support::Double && p.task.support[n - 1] == Support::Double);
     }
 }
+
+#[test]
+fn servo_preset_default_walk_is_within_its_servos() {
+    // Issue 10 item 4: with the generic scaling (0.39 s steps, pelvis at 92 % of the leg) the knee reached
+    // 9.35 rad/s against the servos' 5.2 rad/s.
+    use bipedyn_core::gait::dynamics::plan;
+    let servo = Biped11Params::servo_robot();
+    for steps in [4, 6] {
+        let params = WalkParams {
+            steps,
+            ..WalkParams::for_biped(&servo)
+        };
+        let walk = plan(&servo, &params).unwrap();
+        let prof = &walk.dynamics.profile;
+        assert!(prof.within_limits(), "{steps} steps: {}", prof.summary());
+        for p in &prof.peaks {
+            assert!(p.torque_limit == 1.5 && p.speed_limit == 5.2, "{}", p.joint);
+            assert!(
+                p.max_abs_speed < 0.9 * p.speed_limit,
+                "{}: {}",
+                p.joint,
+                p.max_abs_speed
+            );
+        }
+        assert!(walk.plan.limit_violations.is_empty());
+    }
+    // The README's 1.4 kg.
+    let m = servo.build().unwrap();
+    assert!((m.total_mass() - 1.4).abs() < 1e-12, "{}", m.total_mass());
+}

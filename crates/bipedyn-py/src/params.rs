@@ -485,7 +485,7 @@ impl PyBiped11Params {
         guard(|| Ok(Self(Biped11Params::try_human(height, mass).py()?)))
     }
 
-    /// A 0.33 m, 1.5 kg hobby-servo biped in the style of the paper's acrylic robot (1.5 N·m, 5.2 rad/s
+    /// A 0.33 m, 1.4 kg hobby-servo biped in the style of the paper's acrylic robot (1.5 N·m, 5.2 rad/s
     /// servos).
     #[staticmethod]
     fn servo_robot() -> PyResult<Self> {

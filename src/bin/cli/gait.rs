@@ -25,6 +25,9 @@ pub struct Args {
     /// Print the default walking parameters of the chosen biped as TOML and exit.
     #[arg(long)]
     pub print_defaults: bool,
+    /// Exit with status 2 if a joint exceeds a servo torque or speed limit (the files are still written).
+    #[arg(long)]
+    pub fail_on_limits: bool,
     #[command(flatten)]
     pub model: ModelArgs,
 }
@@ -210,5 +213,8 @@ pub fn run(a: &Args) -> CliResult {
     }
     print!("{}", d.profile.summary());
     println!("wrote {} and {}", csv_path.display(), json_path.display());
+    if a.fail_on_limits && !d.profile.within_limits() {
+        std::process::exit(2);
+    }
     Ok(())
 }

@@ -69,14 +69,27 @@ impl WalkParams {
     /// 0.9 s · √(l / 0.8 m), double support 20 %, pelvis at 92 % of the straight-leg height, full lateral sway,
     /// upright torso, 6 steps, 200 Hz, settling as long as the preview horizon (1.6 s), 5 mm ZMP margin (scaled
     /// down with the leg on small robots).
+    ///
+    /// The servo robot preset ([`Biped11Params::servo_robot`], recognised by its name
+    /// [`SERVO_ROBOT_NAME`](crate::model::biped11::SERVO_ROBOT_NAME)) walks slower and lower than that
+    /// scaling: step period 0.55 s and pelvis at 0.155 m (0.83 l above the ankle). The scaled 0.39 s period
+    /// with the pelvis at 92 % of the leg swings the knee at 9.3 rad/s (the legs come close to straight as
+    /// the wide hips sway), beyond its 5.2 rad/s servos; with these the peaks are 4.4 rad/s (hip pitch) and
+    /// 0.63 N·m (hip roll) against 5.2 rad/s and 1.5 N·m (test `servo_preset_default_walk_is_within_its_servos`).
     pub fn for_biped(biped: &Biped11Params) -> Self {
         let leg = biped.l4 + biped.l5;
+        let (step_period, pelvis_height) = if biped.name == crate::model::biped11::SERVO_ROBOT_NAME
+        {
+            (0.55, biped.ankle_height + 0.125)
+        } else {
+            (0.9 * sqrt(leg / 0.8), biped.ankle_height + 0.92 * leg)
+        };
         Self {
             step_length: 0.3 * leg,
             step_height: 0.06 * leg,
-            step_period: 0.9 * sqrt(leg / 0.8),
+            step_period,
             double_support_fraction: 0.2,
-            pelvis_height: biped.ankle_height + 0.92 * leg,
+            pelvis_height,
             lateral_sway: 1.0,
             torso_pitch: 0.0,
             steps: 6,

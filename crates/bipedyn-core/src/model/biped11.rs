@@ -59,6 +59,10 @@ pub const JOINT_NAMES: [&str; 11] = [
     "right_ankle_roll",
 ];
 
+/// Name of the servo robot preset ([`Biped11Params::servo_robot`]); the walking defaults
+/// ([`crate::gait::plan::WalkParams::for_biped`]) recognise it.
+pub const SERVO_ROBOT_NAME: &str = "biped11-servo";
+
 /// Name of the left sole frame.
 pub const LEFT_SOLE: &str = "left_sole";
 /// Name of the right sole frame.
@@ -297,7 +301,8 @@ impl Biped11Params {
         }
     }
 
-    /// A small hobby-servo biped of about 0.33 m and 1.5 kg, in the style of the paper's acrylic robot with one
+    /// A small hobby-servo biped of about 0.33 m and 1.4 kg (1.400 kg: torso 0.60, pelvis 0.06, each leg
+    /// 0.37), in the style of the paper's acrylic robot with one
     /// servo per joint (illustrative numbers, not a particular product). Servo limits: 1.5 N·m (a "15 kg·cm"
     /// servo) and 5.2 rad/s (0.20 s per 60°).
     pub fn servo_robot() -> Self {
@@ -312,7 +317,7 @@ impl Biped11Params {
         };
         let (l4, l5, ah) = (0.075, 0.075, 0.030);
         Self {
-            name: String::from("biped11-servo"),
+            name: String::from(SERVO_ROBOT_NAME),
             l2: 0.037,
             l4,
             l5,

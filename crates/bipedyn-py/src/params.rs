@@ -402,19 +402,24 @@ fn segment_field(p: &mut Biped11Params, k: usize) -> &mut Segment {
 ///
 /// The constructor starts from ``Biped11Params.human(1.75, 70.0)`` and replaces the fields given as keywords:
 /// ``name`` (str); the lengths ``l2`` (left hip offset, Table 1 a₁), ``l4``, ``l5`` (left thigh, shank),
-/// ``l7``, ``l9``, ``l10`` (the right leg's), ``ankle_height``, ``foot_length``, ``foot_width``,
+/// ``l7``, ``l9``, ``l10`` (the right leg's: each follows its left counterpart unless given too, so the legs
+/// stay symmetric unless asked), ``ankle_height``, ``foot_length``, ``foot_width``,
 /// ``heel_to_ankle`` (float); the segments ``torso``, ``pelvis``, ``hip_link``, ``thigh``, ``shank``,
 /// ``ankle_link``, ``foot`` (`Segment`); ``limits`` (`Biped11Limits`). The result is validated: a bad value
-/// raises `InvalidParameter` naming the field, an unknown keyword raises `TypeError`.
+/// raises `InvalidParameter` naming the field, an unknown keyword raises `TypeError`. A set that differs
+/// from the one it started from gets its own name, ``<preset name>-custom``, unless ``name`` is given.
 #[pyclass(frozen, eq, name = "Biped11Params", module = "bipedyn._native")]
 #[derive(Clone, PartialEq)]
 pub struct PyBiped11Params(pub Biped11Params);
 
 impl PyBiped11Params {
     fn apply(mut p: Biped11Params, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let base = p.clone();
+        let mut explicit: Vec<String> = Vec::new();
         if let Some(kw) = kwargs {
             for (k, v) in kw.iter() {
                 let key: String = k.extract()?;
+                explicit.push(key.clone());
                 if key == "name" {
                     p.name = v
                         .extract()
@@ -443,7 +448,9 @@ impl PyBiped11Params {
                 }
             }
         }
-        p.validate().py()?;
+        // Symmetric legs unless asked, a changed set's own name, validation: the core's rule.
+        let explicit: Vec<&str> = explicit.iter().map(String::as_str).collect();
+        let p = p.derived_from(&base, &explicit).py()?;
         for (k, name) in SEGMENT_FIELDS.iter().enumerate() {
             let mut c = p.clone();
             let s = *segment_field(&mut c, k);

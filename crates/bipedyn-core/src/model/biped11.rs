@@ -63,6 +63,20 @@ pub const JOINT_NAMES: [&str; 11] = [
 /// ([`crate::gait::plan::WalkParams::for_biped`]) recognise it.
 pub const SERVO_ROBOT_NAME: &str = "biped11-servo";
 
+/// The right-leg lengths that follow the left leg's unless given explicitly
+/// ([`Biped11Params::derived_from`]): hip offset, thigh, shank.
+pub const MIRRORED_LENGTHS: [(&str, &str); 3] = [("l2", "l7"), ("l4", "l9"), ("l5", "l10")];
+
+/// Suffix of the name of a parameter set changed from a preset ([`Biped11Params::derived_from`]).
+pub const CUSTOM_SUFFIX: &str = "-custom";
+
+fn unknown_length(name: &str) -> Error {
+    Error::UnknownName {
+        kind: "Biped11Params length field",
+        name: String::from(name),
+    }
+}
+
 /// Name of the left sole frame.
 pub const LEFT_SOLE: &str = "left_sole";
 /// Name of the right sole frame.
@@ -337,6 +351,79 @@ impl Biped11Params {
             foot: bx(0.06, 0.100, 0.060, 0.008, [0.015, 0.0, -ah + 0.004]),
             limits: Biped11Limits::paper([5.2; 6], [1.5; 6]),
         }
+    }
+
+    /// The length fields by name, for [`Biped11Params::with_lengths`].
+    fn length_mut(&mut self, name: &str) -> Option<&mut Real> {
+        Some(match name {
+            "l2" => &mut self.l2,
+            "l4" => &mut self.l4,
+            "l5" => &mut self.l5,
+            "l7" => &mut self.l7,
+            "l9" => &mut self.l9,
+            "l10" => &mut self.l10,
+            "ankle_height" => &mut self.ankle_height,
+            "foot_length" => &mut self.foot_length,
+            "foot_width" => &mut self.foot_width,
+            "heel_to_ankle" => &mut self.heel_to_ankle,
+            _ => return None,
+        })
+    }
+
+    /// A copy with the length fields named in `changes` replaced (`l2`, `l4`, `l5`, `l7`, `l9`, `l10`,
+    /// `ankle_height`, `foot_length`, `foot_width`, `heel_to_ankle`), finished by
+    /// [`Biped11Params::derived_from`]: the legs stay symmetric unless a right-leg length is given too, and
+    /// the result gets its own name. Errors on an unknown field or an invalid result, naming it.
+    pub fn with_lengths(&self, changes: &[(&str, Real)]) -> Result<Self> {
+        let mut p = self.clone();
+        let mut explicit = Vec::with_capacity(changes.len());
+        for &(name, value) in changes {
+            match p.length_mut(name) {
+                Some(x) => *x = value,
+                None => {
+                    return Err(Error::UnknownName {
+                        kind: "Biped11Params length field",
+                        name: String::from(name),
+                    })
+                }
+            }
+            explicit.push(name);
+        }
+        p.derived_from(self, &explicit)
+    }
+
+    /// Finishes a parameter set made from `base` by setting the fields named in `explicit` (the binding's
+    /// keyword arguments, [`Biped11Params::with_lengths`]):
+    ///
+    /// * **Symmetric legs unless asked.** Each right-leg length ([`MIRRORED_LENGTHS`]: `l7`, `l9`, `l10`)
+    ///   that is not in `explicit` follows its left-leg counterpart (`l2`, `l4`, `l5`) when that one is:
+    ///   `l4 = 0.45` alone makes both thighs 0.45 m; `l4` and `l9` both given build the asymmetric robot
+    ///   asked for.
+    /// * **Its own name.** Unless `name` is in `explicit`, a result that differs from `base` (any field) is
+    ///   named `<base name>-custom` ([`CUSTOM_SUFFIX`], not added twice), so that a model of changed
+    ///   parameters does not carry a preset's name.
+    ///
+    /// Then validated; the error names the field at fault.
+    pub fn derived_from(mut self, base: &Self, explicit: &[&str]) -> Result<Self> {
+        for (left, right) in MIRRORED_LENGTHS {
+            if explicit.contains(&left) && !explicit.contains(&right) {
+                let v = *self.length_mut(left).ok_or_else(|| unknown_length(left))?;
+                *self
+                    .length_mut(right)
+                    .ok_or_else(|| unknown_length(right))? = v;
+            }
+        }
+        if !explicit.contains(&"name") {
+            let mut same = self.clone();
+            same.name.clone_from(&base.name);
+            if same != *base && !base.name.ends_with(CUSTOM_SUFFIX) {
+                self.name = format!("{}{CUSTOM_SUFFIX}", base.name);
+            } else {
+                self.name.clone_from(&base.name);
+            }
+        }
+        self.validate()?;
+        Ok(self)
     }
 
     /// Checks every parameter; the error names the one at fault.

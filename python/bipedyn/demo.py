@@ -114,8 +114,10 @@ def bifurcations(out: Path, fast: bool, wrote: Callable[[Path], None]) -> None:
     if branch.lost is not None:
         print(f"branch followed to gamma = {branch.gamma[-1]:.6f} (lost at {branch.lost[0]:.6f}: {branch.lost[1]})")
     periods = {int(p) for p in diagram.period if p > 0}
-    print(f"periods seen in the diagram: {sorted(periods)}; columns without a period up to 32: "
-          f"{int((diagram.period < 0).sum())}")
+    kinds = {k: diagram.attractor.count(k) for k in ("chaotic", "not converged", "fell")}
+    print(f"periods seen in the diagram: {sorted(periods)}; slopes without a period up to 32: "
+          f"{kinds['chaotic']} chaotic (largest Lyapunov exponent of the stride map > 0.05 per stride), "
+          f"{kinds['not converged']} not converged yet (exponent <= 0.05), {kinds['fell']} where it falls")
     wrote(plot.save(plot.bifurcation(diagram, branch, title="Simplest walker: stance angle at heel strike"),
                     out / "bifurcation_diagram.png"))
 

@@ -11,7 +11,8 @@
 use std::sync::{Arc, Mutex};
 
 use bipedyn_sim::continuation::{
-    bifurcation_diagram, continue_in_slope, BifurcationKind, ContinuationOptions, DiagramOptions,
+    bifurcation_diagram, continue_in_slope, Attractor, BifurcationKind, ContinuationOptions,
+    DiagramOptions,
 };
 use bipedyn_sim::control::{Controller, HipPd};
 use bipedyn_sim::hybrid::{EventAction, Output, StopReason};
@@ -959,7 +960,10 @@ impl PyBranch {
 
 /// A bifurcation diagram (`Walker.bifurcation_diagram`): ``gamma`` (G,), ``stance_angles`` (G, record)
 /// with NaN where the walker fell, ``period`` (G,) int (−1: no period found up to ``max_period``, or fell),
-/// ``fell`` (list of None or fall kind).
+/// ``fell`` (list of None or fall kind), ``attractor`` (list: "periodic", "chaotic", "not converged" or
+/// "fell": a slope without a period is chaotic when the largest Lyapunov exponent of the stride map along
+/// its orbit exceeds 0.05 per stride, otherwise it has not converged yet) and ``lyapunov`` (G,) that exponent
+/// (NaN for periodic slopes and falls).
 #[pyclass(frozen, get_all, name = "Diagram", module = "bipedyn._native")]
 pub struct PyDiagram {
     /// Slopes, shape (G,).
@@ -970,6 +974,10 @@ pub struct PyDiagram {
     period: Py<PyArray1<i64>>,
     /// Fall kind per slope (None if it walked).
     fell: Vec<Option<&'static str>>,
+    /// What each slope's strides are: "periodic", "chaotic", "not converged" or "fell".
+    attractor: Vec<&'static str>,
+    /// Largest Lyapunov exponent per stride of the slopes without a period (NaN otherwise), shape (G,).
+    lyapunov: Py<PyArray1<f64>>,
 }
 
 #[pymethods]
@@ -1543,6 +1551,16 @@ impl PyWalker {
                     stance_angles: sa.into_pyarray(py).unbind(),
                     period: Array1::from_iter(cols.iter().map(|c| c.period.map(|p| p as i64).unwrap_or(-1))).into_pyarray(py).unbind(),
                     fell: cols.iter().map(|c| c.fell.map(fall_name)).collect(),
+                    attractor: cols.iter().map(|c| match c.attractor {
+                        Attractor::Periodic(_) => "periodic",
+                        Attractor::Chaotic { .. } => "chaotic",
+                        Attractor::NotConverged { .. } => "not converged",
+                        Attractor::Fell => "fell",
+                    }).collect(),
+                    lyapunov: Array1::from_iter(cols.iter().map(|c| match c.attractor {
+                        Attractor::Chaotic { lyapunov } | Attractor::NotConverged { lyapunov } => lyapunov,
+                        _ => f64::NAN,
+                    })).into_pyarray(py).unbind(),
                 })
             })
         })

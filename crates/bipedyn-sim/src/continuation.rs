@@ -6,8 +6,12 @@
 //!   `det(J + I)` (an eigenvalue through −1: period doubling), `det(J − I)` (through +1: fold) and the modulus
 //!   of complex pairs (through 1: Neimark–Sacker) are monitored; a sign change is located by bisection in γ.
 //! * [`bifurcation_diagram`]: long forward simulation at each γ from the attractor of the previous γ,
-//!   recording the stance angle at heel strike after a transient, and the detected period (1, 2, 4, … or none:
-//!   chaos or quasi-periodicity) — Garcia et al. 1998's Fig. 5 for the simplest walker.
+//!   recording the stance angle at heel strike after a transient, and what the attractor is
+//!   ([`Attractor`]): period 1, 2, 4, … when the recorded strides repeat; otherwise the largest Lyapunov
+//!   exponent of the stride map along the recorded orbit ([`largest_lyapunov_exponent`]) tells chaos
+//!   (λ > [`CHAOS_THRESHOLD`]: nearby orbits separate) from an orbit that has not converged yet (λ ≤ the
+//!   threshold: it contracts, e.g. slowly next to a period doubling where a multiplier is near −1) —
+//!   Garcia et al. 1998's Fig. 5 for the simplest walker.
 
 use alloc::string::String;
 use alloc::vec::Vec;
@@ -15,7 +19,8 @@ use alloc::vec::Vec;
 use crate::error::{check_state, finite, Error, Result};
 use crate::math::SVec;
 use crate::stride::{
-    fixed_point, stride_with, FallKind, FixedPointOptions, Gait, StrideOptions, StrideOutcome,
+    fixed_point, stride_jacobian, stride_with, FallKind, FixedPointOptions, Gait, JacobianMethod,
+    StrideOptions, StrideOutcome,
 };
 use crate::walkers::Walker;
 
@@ -306,10 +311,110 @@ pub struct DiagramColumn {
     pub gamma: f64,
     /// Stance angle just after each recorded heel strike.
     pub stance_angles: Vec<f64>,
-    /// The detected period (`None`: no period up to `max_period`, e.g. chaos).
+    /// The detected period (`None`: no period up to `max_period`; [`DiagramColumn::attractor`] says why).
     pub period: Option<usize>,
     /// Set if the walker fell at this slope (then the next slope restarts from the last good state).
     pub fell: Option<FallKind>,
+    /// What the recorded strides are: periodic, chaotic or not converged (or a fall).
+    pub attractor: Attractor,
+}
+
+/// Largest Lyapunov exponent (per stride) above which an orbit without a period is called chaotic: a
+/// separation growing by more than 5 % a stride. An orbit that has not settled yet can have a small positive
+/// finite-orbit exponent while it leaves a gait that has just lost its stability (ln |μ| of its multiplier:
+/// +0.007 and +0.016 per stride for the simplest walker 0.00003 and 0.0001 past its period doubling at
+/// γ = 0.01509, 40 strides of transient); its chaotic slopes measure +0.09 to +0.6 per stride.
+pub const CHAOS_THRESHOLD: f64 = 0.05;
+
+/// What the strides recorded at one slope are.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Attractor {
+    /// The strides repeat with this period.
+    Periodic(usize),
+    /// No period, and nearby orbits separate: the largest Lyapunov exponent (per stride) is above
+    /// [`CHAOS_THRESHOLD`] (> 0).
+    Chaotic {
+        /// Largest Lyapunov exponent of the stride map along the recorded orbit (per stride).
+        lyapunov: f64,
+    },
+    /// No period yet, but nearby orbits do not separate (largest Lyapunov exponent at most
+    /// [`CHAOS_THRESHOLD`], typically ≤ 0): the orbit is still converging, e.g. slowly next to a bifurcation;
+    /// a longer transient finds its period.
+    NotConverged {
+        /// Largest Lyapunov exponent of the stride map along the recorded orbit (per stride).
+        lyapunov: f64,
+    },
+    /// The walker fell.
+    Fell,
+}
+
+impl core::fmt::Display for Attractor {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Attractor::Periodic(p) => write!(f, "period {p}"),
+            Attractor::Chaotic { lyapunov } => write!(
+                f,
+                "chaotic (largest Lyapunov exponent λ = {lyapunov:+.4} per stride > 0)"
+            ),
+            Attractor::NotConverged { lyapunov } => write!(
+                f,
+                "not converged (no period yet, λ = {lyapunov:+.4} per stride ≤ {CHAOS_THRESHOLD}: not chaos; \
+                 a longer transient finds the period)"
+            ),
+            Attractor::Fell => write!(f, "falls"),
+        }
+    }
+}
+
+/// The largest Lyapunov exponent (per stride) of the stride map along the orbit from `x0`: the average of
+/// `ln ‖J_k v_k‖`, `J_k` the stride Jacobian at the k-th state (variational equations when the model has
+/// them, central differences otherwise) and `v_k` the tangent vector renormalised at every stride
+/// (Benettin's method). The first quarter of the `strides` only aligns the tangent vector with the most
+/// expanding direction (their growth is not counted: the stride Jacobian is far from normal — a generic start
+/// vector grows 15-fold in the first stride of the simplest walker, off the Poincaré section); the exponent is
+/// the average over the rest. Errors if the walker falls on the way or `strides` is 0.
+pub fn largest_lyapunov_exponent<W: Walker<N>, const N: usize>(
+    w: &W,
+    x0: &SVec<N>,
+    strides: usize,
+    opts: &StrideOptions,
+) -> Result<f64> {
+    check_state("x0", x0.as_slice())?;
+    if strides == 0 {
+        return Err(Error::InvalidParameter {
+            name: "strides".into(),
+            value: 0.0,
+            reason: "must be >= 1",
+        });
+    }
+    let mut integ = crate::ode::Integrator::<SVec<N>>::new(opts.ode)?;
+    let mut x = *x0;
+    // A generic start direction (not along a coordinate axis, where the section constraint may zero it).
+    let mut v = SVec::<N>::from_fn(|i, _| 1.0 + 0.1 * i as f64);
+    v /= v.norm();
+    let warmup = strides / 4;
+    let mut sum = 0.0;
+    for k in 0..strides {
+        let j = stride_jacobian(w, &x, 1, JacobianMethod::Auto, opts)?;
+        let jv = j * v;
+        let growth = jv.norm();
+        if !(growth > 0.0 && growth.is_finite()) {
+            return Err(Error::InvalidParameter {
+                name: "largest_lyapunov_exponent: tangent vector growth".into(),
+                value: growth,
+                reason: "the stride Jacobian annihilated the tangent vector (or is not finite)",
+            });
+        }
+        if k >= warmup {
+            sum += growth.ln();
+        }
+        v = jv / growth;
+        x = stride_with(w, &x, opts, &mut integ)?
+            .into_step("Lyapunov exponent")?
+            .x;
+    }
+    Ok(sum / (strides - warmup) as f64)
 }
 
 /// The period of a sequence: the smallest `p` with `|s[k+p] − s[k]| < tol` for all `k`.
@@ -335,12 +440,14 @@ pub fn bifurcation_diagram<W: Walker<N>, const N: usize>(
         let mut x = good;
         let mut angles = Vec::with_capacity(o.record);
         let mut fell = None;
+        let mut first_recorded = None;
         for k in 0..o.transient + o.record {
             match stride_with(&wg, &x, &o.stride, &mut integ)? {
                 StrideOutcome::Step(s) => {
                     x = s.x;
                     if k >= o.transient {
                         angles.push(wg.stance_angle(&x));
+                        first_recorded.get_or_insert(x);
                     }
                 }
                 StrideOutcome::Fall(f) => {
@@ -357,11 +464,25 @@ pub fn bifurcation_diagram<W: Walker<N>, const N: usize>(
         } else {
             None
         };
+        let attractor = match (fell, period, first_recorded) {
+            (Some(_), _, _) => Attractor::Fell,
+            (None, Some(p), _) => Attractor::Periodic(p),
+            (None, None, Some(x1)) => {
+                let lyapunov = largest_lyapunov_exponent(&wg, &x1, angles.len(), &o.stride)?;
+                if lyapunov > CHAOS_THRESHOLD {
+                    Attractor::Chaotic { lyapunov }
+                } else {
+                    Attractor::NotConverged { lyapunov }
+                }
+            }
+            (None, None, None) => Attractor::NotConverged { lyapunov: f64::NAN },
+        };
         out.push(DiagramColumn {
             gamma,
             stance_angles: angles,
             period,
             fell,
+            attractor,
         });
         progress(i + 1, o.gammas.len());
     }

@@ -145,3 +145,104 @@ fn period_detection() {
         None
     );
 }
+
+fn period_one_at(w: &SimplestWalker, gamma: f64) -> SVec<4> {
+    let wg = w.with_slope(gamma).unwrap();
+    fixed_point(
+        &wg,
+        &wg.guess(),
+        &FixedPointOptions::default(),
+        &StrideOptions::default(),
+    )
+    .unwrap()
+    .x
+}
+
+#[test]
+fn slow_convergence_next_to_the_period_doubling_is_not_chaos() {
+    // Issue 10 item 6: just past the period doubling (γ = 0.01509) the orbit leaves the period-one gait
+    // slowly; 40 strides of transient find no period, which is not chaos: the largest Lyapunov exponent is
+    // about ln |μ| of the period-one multiplier (−1.0069 at 0.01512).
+    let w = SimplestWalker::new(SimplestParams::default()).unwrap();
+    let x0 = period_one_at(&w, 0.0150);
+    let d = DiagramOptions {
+        gammas: vec![0.0150, 0.01512],
+        transient: 40,
+        record: 32,
+        ..Default::default()
+    };
+    let cols = bifurcation_diagram(&w, &x0, &d, &mut |_, _| {}).unwrap();
+    assert_eq!(cols[0].attractor, Attractor::Periodic(1));
+    assert_eq!(cols[1].period, None);
+    match cols[1].attractor {
+        Attractor::NotConverged { lyapunov } => {
+            assert!(lyapunov.abs() < 0.02, "{lyapunov}")
+        }
+        other => panic!("γ = 0.01512: {other}"),
+    }
+    assert!(format!("{}", cols[1].attractor).starts_with("not converged"));
+    // With a long transient the same slope shows its period 2.
+    let long = DiagramOptions {
+        transient: 600,
+        ..d
+    };
+    let cols = bifurcation_diagram(&w, &x0, &long, &mut |_, _| {}).unwrap();
+    assert_eq!(
+        cols[1].attractor,
+        Attractor::Periodic(2),
+        "{}",
+        cols[1].attractor
+    );
+}
+
+#[test]
+fn chaotic_slope_has_a_positive_lyapunov_exponent() {
+    let w = SimplestWalker::new(SimplestParams::default()).unwrap();
+    let x0 = period_one_at(&w, 0.0150);
+    // Up the cascade (each slope starts from the previous attractor) to γ = 0.0188, past the accumulation
+    // of the period doublings (Garcia et al. 1998: chaos from about 0.0186).
+    let gammas = vec![0.0150, 0.0160, 0.0170, 0.0178, 0.0182, 0.0185, 0.0188];
+    let d = DiagramOptions {
+        gammas,
+        transient: 200,
+        record: 32,
+        ..Default::default()
+    };
+    let cols = bifurcation_diagram(&w, &x0, &d, &mut |_, _| {}).unwrap();
+    assert_eq!(cols[1].attractor, Attractor::Periodic(2));
+    let last = cols.last().unwrap();
+    match last.attractor {
+        Attractor::Chaotic { lyapunov } => assert!(lyapunov > 0.05, "{lyapunov}"),
+        other => panic!("γ = 0.0188: {other}"),
+    }
+    // The exponent of a converged period-2 gait is negative: half the log of its 2-step spectral radius.
+    let w2 = w.with_slope(0.0160).unwrap();
+    let mut x = x0;
+    for c in &cols[..2] {
+        let wc = w.with_slope(c.gamma).unwrap();
+        for _ in 0..300 {
+            x = stride(&wc, &x, &StrideOptions::default())
+                .unwrap()
+                .into_step("t")
+                .unwrap()
+                .x;
+        }
+    }
+    let g2 = fixed_point(
+        &w2,
+        &x,
+        &FixedPointOptions {
+            period: 2,
+            ..Default::default()
+        },
+        &StrideOptions::default(),
+    )
+    .unwrap();
+    let rho = g2.eigenvalues.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let lyap = largest_lyapunov_exponent(&w2, &g2.x, 200, &StrideOptions::default()).unwrap();
+    assert!(
+        lyap < 0.0 && (lyap - 0.5 * rho.ln()).abs() < 0.02,
+        "{lyap} vs {}",
+        0.5 * rho.ln()
+    );
+}

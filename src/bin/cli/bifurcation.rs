@@ -2,7 +2,7 @@
 //! attractor by long forward simulation (period 1, 2, 4, … or none), with a progress line.
 use super::CliResult;
 use bipedyn::sim::continuation::{
-    bifurcation_diagram, continue_in_slope, ContinuationOptions, DiagramOptions,
+    bifurcation_diagram, continue_in_slope, Attractor, ContinuationOptions, DiagramOptions,
 };
 use bipedyn::sim::stride::{fixed_point, FixedPointOptions, StrideOptions};
 use bipedyn::sim::walkers::{BipedParams, PassiveBiped, SimplestParams, SimplestWalker, Walker};
@@ -116,17 +116,28 @@ fn go<W: Walker<N>, const N: usize>(w: &W, a: &Args, opts: &StrideOptions) -> Cl
     };
     let cols = bifurcation_diagram(w, &gait.x, &d, &mut progress)?;
     eprintln!();
-    let mut last: Option<Option<usize>> = None;
+    // One line per stretch of slopes with the same kind of attractor (chaotic and not-converged slopes each
+    // with their largest Lyapunov exponent).
+    let mut last: Option<(Option<usize>, u8)> = None;
     for c in &cols {
-        let p = if c.fell.is_some() { None } else { c.period };
-        if last != Some(p) {
-            let what = match (c.fell, c.period) {
+        let kind = match c.attractor {
+            Attractor::Periodic(_) => 0,
+            Attractor::Chaotic { .. } => 1,
+            Attractor::NotConverged { .. } => 2,
+            Attractor::Fell => 3,
+        };
+        let key = (c.period, kind);
+        let lyapunov = matches!(
+            c.attractor,
+            Attractor::Chaotic { .. } | Attractor::NotConverged { .. }
+        );
+        if last != Some(key) || lyapunov {
+            let what = match (c.fell, c.attractor) {
                 (Some(k), _) => format!("falls ({k:?})"),
-                (None, Some(p)) => format!("period {p}"),
-                (None, None) => "no period found (chaos or long period)".into(),
+                (None, a) => a.to_string(),
             };
             println!("from γ = {:.6}: {what}", c.gamma);
-            last = Some(p);
+            last = Some(key);
         }
     }
     if let Some(path) = &a.csv {
@@ -158,10 +169,29 @@ fn go<W: Walker<N>, const N: usize>(w: &W, a: &Args, opts: &StrideOptions) -> Cl
             "branch_lost": branch.lost.as_ref().map(|(g, why)| serde_json::json!({"gamma": g, "reason": why})),
             "diagram": cols.iter().map(|c| serde_json::json!({
                 "gamma": c.gamma, "period": c.period, "fell": c.fell.map(|k| format!("{k:?}")), "stance_angles": c.stance_angles,
+                "attractor": attractor_name(&c.attractor), "lyapunov": lyapunov_of(&c.attractor),
             })).collect::<Vec<_>>(),
         });
         std::fs::write(path, serde_json::to_string_pretty(&summary)?)?;
         println!("summary: {}", path.display());
     }
     Ok(())
+}
+
+/// The kind of an attractor in the JSON summary.
+fn attractor_name(a: &Attractor) -> &'static str {
+    match a {
+        Attractor::Periodic(_) => "periodic",
+        Attractor::Chaotic { .. } => "chaotic",
+        Attractor::NotConverged { .. } => "not converged",
+        Attractor::Fell => "fell",
+    }
+}
+
+/// The largest Lyapunov exponent of a non-periodic attractor (per stride).
+fn lyapunov_of(a: &Attractor) -> Option<f64> {
+    match a {
+        Attractor::Chaotic { lyapunov } | Attractor::NotConverged { lyapunov } => Some(*lyapunov),
+        _ => None,
+    }
 }

@@ -1,5 +1,5 @@
 //! Joint torques of biped11 along a joint trajectory **standing on the ground**: one sole, or both, flat on
-//! level ground at every sample, instead of the torso held in space ([`torque_profile`] on the fixed-base
+//! level ground at every sample, instead of the torso held in space ([`torque_profile`](crate::torque_profile) on the fixed-base
 //! model, the paper's eq. 25 with the legs in the air).
 //!
 //! * **Single support** (`Support::Left` / `Support::Right`): the model re-rooted at the stance sole
@@ -9,7 +9,7 @@
 //!   legs' kinematics dictate; the stance sole does not.
 //! * **Double support** (`Support::Double`): the left-rooted model's inverse dynamics give the total wrench
 //!   the ground must supply; it is split between the feet with the gait planner's distribution
-//!   ([`distribute_load`](super::dynamics) — the ZMP's projection on the segment between the sole centres,
+//!   (`distribute_load` — the ZMP's projection on the segment between the sole centres,
 //!   the same centre-of-pressure offset for both feet; see [`crate::gait::dynamics`]), and the right foot's
 //!   share enters as an external wrench: `τ = RNEA − J_rightᵀ w_right` (the left foot, the root, carries the
 //!   rest). Both soles must lie flat on the left sole's ground plane (within [`GROUND_TOLERANCE`]).

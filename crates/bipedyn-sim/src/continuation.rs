@@ -407,7 +407,7 @@ pub fn largest_lyapunov_exponent<W: Walker<N>, const N: usize>(
             });
         }
         if k >= warmup {
-            sum += growth.ln();
+            sum += crate::math::ln(growth);
         }
         v = jv / growth;
         x = stride_with(w, &x, opts, &mut integ)?

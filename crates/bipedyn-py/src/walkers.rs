@@ -11,7 +11,8 @@
 use std::sync::{Arc, Mutex};
 
 use bipedyn_sim::continuation::{
-    bifurcation_diagram, continue_in_slope, BifurcationKind, ContinuationOptions, DiagramOptions,
+    bifurcation_diagram, continue_in_slope, Attractor, BifurcationKind, ContinuationOptions,
+    DiagramOptions,
 };
 use bipedyn_sim::control::{Controller, HipPd};
 use bipedyn_sim::hybrid::{EventAction, Output, StopReason};
@@ -128,11 +129,14 @@ fn stability_name(s: Stability) -> &'static str {
 // ---------------------------------------------------------------------------------------------------------
 // Controllers.
 
-/// The paper's hip state machine (section VI.D): in HipSwing (entered at every heel strike) the hip torque is
-/// ``T = −p (q3 − q3_ref) − d u1``; once the swing angle falls through ``q3_ref`` the machine is HipFree (no
-/// torque) until the next heel strike. The paper gives no gains; the defaults ``p = 0.2``, ``d = 0.4``,
-/// ``q3_ref = −0.4`` (from a gain scan in bipedyn-sim) give a stable period-one gait of the flat-ground
-/// walker.
+/// The paper's hip state machine (section VI.D): in HipSwing (entered at every heel strike) the paper's hip
+/// torque is ``T_h = −p (q3 − q3_ref) − d u1`` in the paper's sign convention (the Cornell walker equations:
+/// ``T_h`` enters the swing-leg equation as ``−T_h``, so positive gains stabilise, e.g.
+/// ``HipPD(p=0.1, d=0.5, q3_ref=0)``); once the swing angle falls through ``q3_ref`` the machine is HipFree
+/// (no torque) until the next heel strike. ``torque`` returns the generalised force of q3, ``−T_h`` (the
+/// convention of callable controllers). The paper gives no gains; the defaults ``p = −0.2``, ``d = −0.4``,
+/// ``q3_ref = −0.4`` (from a gain scan in bipedyn-sim) give the most stable period-one gait found of the
+/// flat-ground walker.
 #[pyclass(frozen, eq, name = "HipPD", module = "bipedyn._native")]
 #[derive(Clone, Copy, PartialEq)]
 pub struct PyHipPd(pub HipPd);
@@ -140,7 +144,7 @@ pub struct PyHipPd(pub HipPd);
 #[pymethods]
 impl PyHipPd {
     #[new]
-    #[pyo3(signature = (*, p=0.2, d=0.4, q3_ref=-0.4))]
+    #[pyo3(signature = (*, p=-0.2, d=-0.4, q3_ref=-0.4))]
     fn new(p: f64, d: f64, q3_ref: f64) -> PyResult<Self> {
         guard(|| {
             let c = HipPd { p, d, q3_ref };
@@ -163,7 +167,8 @@ impl PyHipPd {
     fn q3_ref(&self) -> f64 {
         self.0.q3_ref
     }
-    /// The hip torque in ``phase`` (0 = HipSwing, 1 = HipFree) at state ``x`` = (q1, u1, q3, u3).
+    /// The generalised force of q3 (``−T_h``, the paper's torque with bipedyn's sign) in ``phase``
+    /// (0 = HipSwing, 1 = HipFree) at state ``x`` = (q1, u1, q3, u3).
     fn torque(&self, phase: u8, x: &Bound<'_, PyAny>) -> PyResult<f64> {
         guard(|| {
             let x = convert::vec_n(x, "x", 4)?;
@@ -955,7 +960,10 @@ impl PyBranch {
 
 /// A bifurcation diagram (`Walker.bifurcation_diagram`): ``gamma`` (G,), ``stance_angles`` (G, record)
 /// with NaN where the walker fell, ``period`` (G,) int (−1: no period found up to ``max_period``, or fell),
-/// ``fell`` (list of None or fall kind).
+/// ``fell`` (list of None or fall kind), ``attractor`` (list: "periodic", "chaotic", "not converged" or
+/// "fell": a slope without a period is chaotic when the largest Lyapunov exponent of the stride map along
+/// its orbit exceeds 0.05 per stride, otherwise it has not converged yet) and ``lyapunov`` (G,) that exponent
+/// (NaN for periodic slopes and falls).
 #[pyclass(frozen, get_all, name = "Diagram", module = "bipedyn._native")]
 pub struct PyDiagram {
     /// Slopes, shape (G,).
@@ -966,6 +974,10 @@ pub struct PyDiagram {
     period: Py<PyArray1<i64>>,
     /// Fall kind per slope (None if it walked).
     fell: Vec<Option<&'static str>>,
+    /// What each slope's strides are: "periodic", "chaotic", "not converged" or "fell".
+    attractor: Vec<&'static str>,
+    /// Largest Lyapunov exponent per stride of the slopes without a period (NaN otherwise), shape (G,).
+    lyapunov: Py<PyArray1<f64>>,
 }
 
 #[pymethods]
@@ -1539,6 +1551,16 @@ impl PyWalker {
                     stance_angles: sa.into_pyarray(py).unbind(),
                     period: Array1::from_iter(cols.iter().map(|c| c.period.map(|p| p as i64).unwrap_or(-1))).into_pyarray(py).unbind(),
                     fell: cols.iter().map(|c| c.fell.map(fall_name)).collect(),
+                    attractor: cols.iter().map(|c| match c.attractor {
+                        Attractor::Periodic(_) => "periodic",
+                        Attractor::Chaotic { .. } => "chaotic",
+                        Attractor::NotConverged { .. } => "not converged",
+                        Attractor::Fell => "fell",
+                    }).collect(),
+                    lyapunov: Array1::from_iter(cols.iter().map(|c| match c.attractor {
+                        Attractor::Chaotic { lyapunov } | Attractor::NotConverged { lyapunov } => lyapunov,
+                        _ => f64::NAN,
+                    })).into_pyarray(py).unbind(),
                 })
             })
         })

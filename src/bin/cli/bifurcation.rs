@@ -5,7 +5,7 @@
 use super::output::{num, progress, OutputArgs, Report, Table};
 use super::{CliResult, WalkerArgs, WalkerInfo, WalkerJob};
 use bipedyn::sim::continuation::{
-    bifurcation_diagram, continue_in_slope, ContinuationOptions, DiagramOptions,
+    bifurcation_diagram, continue_in_slope, Attractor, ContinuationOptions, DiagramOptions,
 };
 use bipedyn::sim::stride::{fixed_point, FixedPointOptions, StrideOptions};
 use bipedyn::sim::walkers::Walker;
@@ -120,10 +120,11 @@ impl WalkerJob for Job<'_> {
         if let Some((g, why)) = &branch.lost {
             let _ = writeln!(s, "period-one branch lost at γ = {g:.6} rad: {why}");
         }
-        let regime = |c: &bipedyn::sim::continuation::DiagramColumn| match (c.fell, c.period) {
-            (Some(k), _) => format!("falls ({k})"),
-            (None, Some(p)) => format!("period {p}"),
-            (None, None) => "no period found (chaos or long period)".into(),
+        // One row per stretch of slopes with the same attractor; chaotic and not-converged slopes each get
+        // their own row, with their largest Lyapunov exponent.
+        let regime = |c: &bipedyn::sim::continuation::DiagramColumn| match c.fell {
+            Some(k) => format!("falls ({k})"),
+            None => c.attractor.to_string(),
         };
         let mut rt = Table::new(["from γ [rad]", "attractor"]);
         let mut last: Option<String> = None;
@@ -177,6 +178,7 @@ impl WalkerJob for Job<'_> {
             "diagram": cols.iter().map(|c| serde_json::json!({
                 "gamma": c.gamma, "period": c.period, "fell": c.fell.map(|k| k.as_str()),
                 "stance_angles": c.stance_angles,
+                "attractor": attractor_name(&c.attractor), "lyapunov": lyapunov_of(&c.attractor),
             })).collect::<Vec<_>>(),
         });
         a.out.emit(&Report {
@@ -184,5 +186,23 @@ impl WalkerJob for Job<'_> {
             json,
             csv,
         })
+    }
+}
+
+/// The kind of an attractor in the JSON summary.
+fn attractor_name(a: &Attractor) -> &'static str {
+    match a {
+        Attractor::Periodic(_) => "periodic",
+        Attractor::Chaotic { .. } => "chaotic",
+        Attractor::NotConverged { .. } => "not converged",
+        Attractor::Fell => "fell",
+    }
+}
+
+/// The largest Lyapunov exponent of a non-periodic attractor (per stride).
+fn lyapunov_of(a: &Attractor) -> Option<f64> {
+    match a {
+        Attractor::Chaotic { lyapunov } | Attractor::NotConverged { lyapunov } => Some(*lyapunov),
+        _ => None,
     }
 }

@@ -198,10 +198,11 @@ pub struct WalkerArgs {
     /// Number of spokes [rimless].
     #[arg(long)]
     pub spokes: Option<u32>,
-    /// Hip PD proportional gain P [--flat].
+    /// Hip PD proportional gain P of the paper's law T_h = −P (q3 − q3_ref) − D u1, in the paper's sign
+    /// (positive gains pull the swing leg to q3_ref) [--flat].
     #[arg(long, requires = "flat")]
     pub kp: Option<f64>,
-    /// Hip PD derivative gain D [--flat].
+    /// Hip PD derivative gain D of the paper's law (on the stance-leg rate u1) [--flat].
     #[arg(long, requires = "flat")]
     pub kd: Option<f64>,
     /// Hip PD reference swing angle q3_ref (rad) [--flat].

@@ -1,21 +1,28 @@
 //! `bipedyn torques`: joint torques and powers of biped11 along a joint trajectory read from CSV, with a
 //! summary of the peaks against the servo (torque and speed) limits of the model.
 //!
-//! Input CSV: one row per sample, `time, θ1, …, θ11` (seconds, then the joint angles in the paper's order,
-//! in `--unit`); a header row is allowed (skipped when its first field is not a number); `#` starts a
-//! comment line. Velocities and accelerations come from a not-a-knot cubic spline through each angle, so at
-//! least 4 rows are needed. The gait CSV of `bipedyn gait` (named columns `t`, `q_<joint>`, `support`) is read as
-//! well (see [`bipedyn::io`]). Output: `table` the peaks against the limits, `csv` the samples
+//! Input CSV, either of:
+//! * the plain format: one row per sample, `time, θ1, …, θ11` (seconds, then the joint angles in the
+//!   paper's order, in `--unit`, which is then required); a header row is allowed (skipped when its first
+//!   field is not a number); the support is `--support` for the whole file (default: the torso held fixed, as
+//!   the paper does);
+//! * the CSV `bipedyn gait` writes (`gait.csv`: named columns `t`, `q_<joint>` in radians and `support`; see
+//!   [`bipedyn::io`]): the support of each sample is its `support` column (`left`, `right`, `double`), as it
+//!   alternates during a walk; `--support` is then an error.
+//!
+//! `#` starts a comment line. Velocities and accelerations come from a not-a-knot cubic spline through each
+//! angle, so at least 4 rows are needed. Output: `table` the peaks against the limits, `csv` the samples
 //! (`time [s], tau_<joint> [N·m] × 11, power_<joint> [W] × 11`), `json` peaks, violations and samples.
 //!
-//! `--support torso` (default) computes the torques with the torso fixed, as the paper does; `--support
-//! left|right` fixes that sole flat on level ground (the model re-rooted at the sole), the single-support
-//! case; torques are then still reported in the paper's joint order and sign.
+//! Supports: `torso` computes the torques with the torso fixed (the legs in the air, the paper's eq. 25);
+//! `left`, `right` stand on that sole, flat on level ground (the model re-rooted at the sole), `double` on
+//! both soles with the gait planner's load distribution ([`bipedyn::gait::supported`]); torques are always
+//! reported in the paper's joint order and sign.
 
-use bipedyn::math::Vector3;
-use bipedyn::model::biped11::{JOINT_NAMES, LEFT_SOLE, RIGHT_SOLE};
-use bipedyn::model::STANDARD_GRAVITY;
-use bipedyn::{reroot, torque_profile, Data, JointTrajectory};
+use bipedyn::gait::plan::Support as Stance;
+use bipedyn::gait::supported::supported_torque_profile;
+use bipedyn::model::biped11::JOINT_NAMES;
+use bipedyn::{torque_profile, Data, JointTrajectory};
 
 use bipedyn::algorithm::torque_profile::{LimitKind, TorqueProfile};
 use bipedyn::io::AngleUnit;
@@ -25,30 +32,55 @@ use super::{CliResult, ExitCode, ModelArgs};
 
 pub use super::fk::Unit;
 
-/// Which body is fixed.
+/// What carries the robot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Support {
-    /// The torso (the paper's fixed base).
+    /// The torso held fixed (the paper's fixed base; the legs in the air).
     Torso,
     /// The left sole, flat on level ground.
     Left,
     /// The right sole, flat on level ground.
     Right,
+    /// Both soles, flat on level ground (double support).
+    Double,
+}
+
+impl Support {
+    /// The value as written on the command line.
+    fn as_str(self) -> &'static str {
+        match self {
+            Support::Torso => "torso",
+            Support::Left => "left",
+            Support::Right => "right",
+            Support::Double => "double",
+        }
+    }
+    /// The stance of the gait planner, `None` for the torso.
+    fn stance(self) -> Option<Stance> {
+        match self {
+            Support::Torso => None,
+            Support::Left => Some(Stance::Left),
+            Support::Right => Some(Stance::Right),
+            Support::Double => Some(Stance::Double),
+        }
+    }
 }
 
 /// Arguments of `bipedyn torques`.
 #[derive(clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct Args {
-    /// Joint trajectory CSV: `time, θ1 … θ11` per row, or the gait CSV of `bipedyn gait`.
+    /// Joint trajectory CSV: `time, θ1 … θ11` per row, or the `gait.csv` of `bipedyn gait`.
     #[arg(long, short)]
     pub input: std::path::PathBuf,
-    /// Unit of the angles in the input (required: say which); speeds are reported in it per second.
+    /// Unit of the angles in the input (required for the plain CSV: say which; the gait CSV holds radians);
+    /// speeds are reported in it per second.
     #[arg(long, value_enum)]
-    pub unit: Unit,
-    /// Which body is held fixed.
-    #[arg(long, value_enum, default_value_t = Support::Torso)]
-    pub support: Support,
+    pub unit: Option<Unit>,
+    /// What carries the robot for the whole file (plain CSV only; default: the torso held fixed). The gait
+    /// CSV gives the support of each sample in its `support` column.
+    #[arg(long, value_enum)]
+    pub support: Option<Support>,
     /// Exit with status 2 if a joint exceeds a torque or speed limit (after writing the outputs).
     #[arg(long)]
     pub fail_on_limits: bool,
@@ -58,12 +90,31 @@ pub struct Args {
     pub out: OutputArgs,
 }
 
-/// Reads the trajectory file.
-fn read_trajectory(a: &Args) -> Result<(Vec<f64>, Vec<f64>), Box<dyn std::error::Error>> {
-    let file = std::fs::File::open(&a.input).map_err(|e| format!("{}: {e}", a.input.display()))?;
-    let t = bipedyn::io::read_trajectory(std::io::BufReader::new(file), a.unit.angle())
-        .map_err(|e| format!("{}: {e}", a.input.display()))?;
-    Ok((t.time, t.q))
+/// Reads the trajectory file, checking that `--unit` and `--support` fit its layout.
+fn read_trajectory(a: &Args) -> Result<bipedyn::io::Trajectory, Box<dyn std::error::Error>> {
+    let path = a.input.display();
+    let file = std::fs::File::open(&a.input).map_err(|e| format!("{path}: {e}"))?;
+    let unit = a.unit.map(|u| u.angle()).unwrap_or(AngleUnit::Radian);
+    let t = bipedyn::io::read_trajectory(std::io::BufReader::new(file), unit).map_err(|e| {
+        if a.unit.is_some() {
+            format!("{path}: {e} (as given by --unit)")
+        } else {
+            format!("{path}: {e}")
+        }
+    })?;
+    match (&t.support, a.unit, a.support) {
+        (Some(_), _, Some(s)) => Err(format!(
+            "{path}: --support {} contradicts the file's own `support` column (the gait CSV gives \
+             the support of each sample); leave --support out",
+            s.as_str()
+        )
+        .into()),
+        (None, None, _) => Err(format!(
+            "{path}: a plain `time, θ1 … θ11` CSV needs --unit deg or --unit rad (say which)"
+        )
+        .into()),
+        _ => Ok(t),
+    }
 }
 
 /// The peaks of a torque profile against the limits, as a table with units (speeds in `unit` per second),
@@ -164,68 +215,30 @@ pub fn run(a: &Args) -> CliResult {
     let mut inputs = a.model.inputs();
     inputs.push(&a.input);
     a.out.check(&inputs)?;
-    let model = a.model.params()?.build()?;
-    let (time, q) = read_trajectory(a)?;
+    let params = a.model.params()?;
+    let model = params.build()?;
+    let bipedyn::io::Trajectory { time, q, support } = read_trajectory(a)?;
     let n = time.len();
-    // The model the torques are computed on, and the map of its coordinates to the paper's order.
-    let (dyn_model, map) = match a.support {
-        Support::Torso => (model.clone(), None),
-        Support::Left | Support::Right => {
-            let sole = if a.support == Support::Left {
-                LEFT_SOLE
-            } else {
-                RIGHT_SOLE
-            };
-            let g = Vector3::new(0.0, 0.0, -STANDARD_GRAVITY);
-            let (m, map) = reroot(&model, model.frame_id(sole)?, g)?;
-            (m, Some(map))
-        }
+    let traj = JointTrajectory::from_positions(&model, time, q)?;
+    let (prof, support_label) = match (support, a.support.unwrap_or(Support::Torso).stance()) {
+        (Some(per_sample), _) => (
+            supported_torque_profile(&params, &traj, &per_sample)?.profile,
+            "support per sample (gait CSV)",
+        ),
+        (None, Some(stance)) => (
+            supported_torque_profile(&params, &traj, &vec![stance; n])?.profile,
+            match stance {
+                Stance::Left => "left sole on the ground",
+                Stance::Right => "right sole on the ground",
+                Stance::Double => "both soles on the ground",
+            },
+        ),
+        (None, None) => (
+            torque_profile(&model, &mut Data::new(&model), &traj)?,
+            "torso fixed",
+        ),
     };
-    let q_dyn = match &map {
-        None => q.clone(),
-        Some(map) => {
-            let mut out = vec![0.0; q.len()];
-            for s in 0..n {
-                map.map_q(&q[s * 11..(s + 1) * 11], &mut out[s * 11..(s + 1) * 11])?;
-            }
-            out
-        }
-    };
-    let traj = JointTrajectory::from_positions(&dyn_model, time, q_dyn)?;
-    let mut data = Data::new(&dyn_model);
-    let mut prof = torque_profile(&dyn_model, &mut data, &traj)?;
-    if let Some(map) = &map {
-        // Back to the paper's joint order (the re-rooted joints keep their names).
-        let mut tmp = vec![0.0; 11];
-        for s in 0..n {
-            for buf in [&mut prof.torque, &mut prof.power] {
-                map.unmap_q(&buf[s * 11..(s + 1) * 11], &mut tmp)?;
-                buf[s * 11..(s + 1) * 11].copy_from_slice(&tmp);
-            }
-        }
-        let mut peaks = Vec::with_capacity(11);
-        for name in JOINT_NAMES {
-            let p = prof.peaks.iter().find(|p| p.joint == name).cloned();
-            peaks.push(p.ok_or_else(|| format!("joint {name} missing after re-rooting"))?);
-        }
-        for (k, p) in peaks.iter_mut().enumerate() {
-            p.dof = k;
-        }
-        prof.peaks = peaks;
-        for v in prof.violations.iter_mut() {
-            v.dof = JOINT_NAMES
-                .iter()
-                .position(|&j| j == v.joint)
-                .unwrap_or(v.dof);
-        }
-        prof.violations.sort_by_key(|v| v.dof);
-    }
-    let unit = a.unit.angle();
-    let support = match a.support {
-        Support::Torso => "torso",
-        Support::Left => "left sole",
-        Support::Right => "right sole",
-    };
+    let unit = a.unit.map(|u| u.angle()).unwrap_or(AngleUnit::Radian);
     let mut header = vec![String::from("time [s]")];
     header.extend(JOINT_NAMES.iter().map(|j| format!("tau_{j} [N·m]")));
     header.extend(JOINT_NAMES.iter().map(|j| format!("power_{j} [W]")));
@@ -237,14 +250,14 @@ pub fn run(a: &Args) -> CliResult {
         csv.rows.push(row);
     }
     let table = format!(
-        "model {}, {} samples, {support} fixed\n{}",
+        "model {}, {} samples, {support_label}\n{}",
         model.name(),
         n,
         peaks_text(&prof, unit)
     );
     let mut json = peaks_json(&prof);
     json["model"] = model.name().into();
-    json["fixed"] = support.into();
+    json["support"] = support_label.into();
     json["samples"] = n.into();
     json["time_s"] = prof.time.clone().into();
     json["joints"] = JOINT_NAMES.to_vec().into();

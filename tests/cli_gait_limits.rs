@@ -44,8 +44,10 @@ fn servo_default_walk_passes_and_a_too_fast_walk_exits_2() {
     let plain = bipedyn(&args);
     assert_eq!(plain.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&plain.stdout).contains("EXCEEDED: left_knee speed"));
+    // The outputs are written before the exit status says the limits were exceeded.
+    let gait_csv = dir.join("gait.csv");
     let mut strict = args.to_vec();
-    strict.push("--fail-on-limits");
+    strict.extend(["--fail-on-limits", "-o", gait_csv.to_str().unwrap()]);
     let fail = bipedyn(&strict);
     assert_eq!(
         fail.status.code(),
@@ -53,6 +55,6 @@ fn servo_default_walk_passes_and_a_too_fast_walk_exits_2() {
         "{}",
         String::from_utf8_lossy(&fail.stderr)
     );
-    assert!(dir.join("gait.csv").exists());
+    assert!(gait_csv.exists());
     std::fs::remove_dir_all(&dir).ok();
 }

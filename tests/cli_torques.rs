@@ -133,7 +133,7 @@ fn single_support_and_limit_violations() {
         summary.contains("EXCEEDED") && summary.contains("speed"),
         "{summary}"
     );
-    assert!(summary.contains("left sole fixed"));
+    assert!(summary.contains("left sole on the ground"), "{summary}");
     assert!(
         summary.contains("|q̇| max [deg/s]") && summary.contains("|τ| max [N·m]"),
         "{summary}"

@@ -13,7 +13,13 @@ fn bipedyn(args: &[&str]) -> std::process::Output {
 fn read_csv(path: &std::path::Path) -> (Vec<String>, Vec<Vec<String>>) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut lines = text.lines();
-    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    // Column names without their units (`tau_waist [N·m]` -> `tau_waist`).
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|h| h.split(" [").next().unwrap_or(h).to_string())
+        .collect();
     let rows = lines
         .map(|l| l.split(',').map(String::from).collect())
         .collect();
@@ -101,6 +107,8 @@ fn torques_of_the_gait_csv_follow_its_support_column() {
         "deg",
         "--support",
         "double",
+        "--format",
+        "csv",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let csv = String::from_utf8_lossy(&o.stdout);

@@ -4,12 +4,20 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::algorithm::world::WorldInertia;
+use crate::error::{try_vec, Error, Result};
 use crate::math::{DMatrix, DVector, Matrix3xX, Matrix6, Matrix6xX, Real, Vector3};
 use crate::model::Model;
 use crate::spatial::{Force, Motion, SE3};
 
-/// Every result and all scratch space of the algorithms, allocated once by [`Data::new`]. Algorithms overwrite
-/// the fields they document and allocate nothing. One [`Model`] can serve many threads, each with its own Data.
+/// Every result and all scratch space of the algorithms, allocated once by [`Data::new`] (or the fallible
+/// [`Data::try_new`]). Algorithms overwrite the fields they document and allocate nothing — except the nv³
+/// Christoffel workspace ([`Data::dmass_dq`], [`Data::christoffel`]), which is allocated by the first call that
+/// needs it (or up front by [`Data::reserve_christoffel`]), so that a controller using only RNEA, CRBA or ABA
+/// never pays for it. One [`Model`] can serve many threads, each with its own Data.
+///
+/// A Data remembers the sizes and the structure of the model it was made for; every checked algorithm refuses
+/// it with [`Error::ModelDataMismatch`] for another model (a model with the same joint tree and frames but
+/// other masses or lengths is accepted: the workspace depends only on the structure).
 ///
 /// All poses and vectors are expressed in the **root frame** (the torso of a fixed-base model, the world of a
 /// floating-base one) unless a field says otherwise.
@@ -70,10 +78,12 @@ pub struct Data {
     /// [`mass_matrix_time_derivative`](crate::mass_matrix_time_derivative).
     pub mass_matrix_dot: DMatrix,
     /// `∂D/∂q`, nv³ entries: `∂D_ij/∂q_k` at index `(k·nv + i)·nv + j`. Written by
-    /// [`mass_matrix_derivatives`](crate::mass_matrix_derivatives).
+    /// [`mass_matrix_derivatives`](crate::mass_matrix_derivatives). Empty until that first call (or
+    /// [`Data::reserve_christoffel`]).
     pub dmass_dq: Vec<Real>,
     /// Christoffel symbols of the first kind `C_ijk` (eq. 23), nv³ entries: `C_ijk` at index
-    /// `(i·nv + j)·nv + k`. Written by [`christoffel_symbols`](crate::christoffel_symbols).
+    /// `(i·nv + j)·nv + k`. Written by [`christoffel_symbols`](crate::christoffel_symbols). Empty until that
+    /// first call (or [`Data::reserve_christoffel`]).
     pub christoffel: Vec<Real>,
     /// Joint torques of the paper's simplified model (eq. 26: only the `i = j` velocity terms kept), length
     /// nv. Written by [`simplified_torques_eq26`](crate::simplified_torques_eq26).
@@ -109,7 +119,8 @@ pub struct Data {
     pub(crate) dyn_mat2: Vec<Matrix6>,
     /// Scratch: per-DOF forces (ABA: `U = Iᴬ S`; Christoffel: `Ic S`), root frame. Length nv.
     pub(crate) dyn_u: Vec<Force>,
-    /// Scratch: per-joint × per-DOF forces `Ic_e S_i` (Christoffel), root frame. Length njoints · nv.
+    /// Scratch: per-joint × per-DOF forces `Ic_e S_i` (Christoffel), root frame. Length njoints · nv once
+    /// the Christoffel workspace is allocated, empty before.
     pub(crate) dyn_ics: Vec<Force>,
     /// Scratch: per-DOF scalars (ABA `u = τ − Sᵀ pᴬ`). Length nv.
     pub(crate) dyn_scalar: DVector,
@@ -121,14 +132,51 @@ pub struct Data {
     pub(crate) dof_parent: Vec<usize>,
     /// Number of joints (row length of `dyn_ancestor`).
     pub(crate) dyn_njoints: usize,
+    /// `nq`, `nv`, number of frames and structure fingerprint of the model this Data was made for.
+    pub(crate) model_nq: usize,
+    pub(crate) model_nv: usize,
+    pub(crate) model_nframes: usize,
+    pub(crate) model_structure: u64,
 }
 
 impl Data {
-    /// Allocates every buffer for `model`.
+    /// Allocates every buffer for `model` (all but the nv³ Christoffel workspace). Aborts, as `Vec` does, if
+    /// the memory cannot be had; [`Data::try_new`] reports that as an error instead.
+    ///
+    /// # Panics
+    ///
+    /// If the memory cannot be had (with the [`Error::Allocation`] message).
     pub fn new(model: &Model) -> Self {
+        match Self::try_new(model) {
+            Ok(d) => d,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// Allocates every buffer for `model` (all but the nv³ Christoffel workspace), or
+    /// [`Error::Allocation`] naming the buffer that cannot be had. The largest buffers are nv × nv
+    /// matrices (8·nv² bytes each).
+    pub fn try_new(model: &Model) -> Result<Self> {
         let n = model.njoints();
         let nv = model.nv();
-        Self {
+        let matrix = |what: &'static str| -> Result<DMatrix> {
+            let len = nv.checked_mul(nv).ok_or(Error::Allocation {
+                what,
+                bytes: usize::MAX,
+            })?;
+            Ok(DMatrix::from_vec(nv, nv, try_vec(what, len, 0.0)?))
+        };
+        let nn = n.checked_mul(n).ok_or(Error::Allocation {
+            what: "joint ancestor table (njoints²)",
+            bytes: usize::MAX,
+        })?;
+        // The fallible checks first, so that nothing large is allocated before a refusal.
+        let dyn_ancestor = try_vec("joint ancestor table (njoints²)", nn, false)?;
+        let mass_matrix = matrix("mass matrix (nv²)")?;
+        let mass_matrix_cholesky = matrix("Cholesky factor (nv²)")?;
+        let coriolis_matrix = matrix("Coriolis matrix (nv²)")?;
+        let mass_matrix_dot = matrix("mass matrix derivative (nv²)")?;
+        let mut d = Self {
             joint_placements: vec![SE3::identity(); n],
             local_placements: vec![SE3::identity(); n],
             frame_placements: vec![SE3::identity(); model.frames().len()],
@@ -141,16 +189,16 @@ impl Data {
             acc: vec![Motion::zero(); n],
             subtree_mass: vec![0.0; n],
             subtree_mc: vec![Vector3::zeros(); n],
-            mass_matrix: DMatrix::zeros(nv, nv),
-            mass_matrix_cholesky: DMatrix::zeros(nv, nv),
+            mass_matrix,
+            mass_matrix_cholesky,
             tau: DVector::zeros(nv),
             nle: DVector::zeros(nv),
             gravity_torque: DVector::zeros(nv),
             ddq: DVector::zeros(nv),
-            coriolis_matrix: DMatrix::zeros(nv, nv),
-            mass_matrix_dot: DMatrix::zeros(nv, nv),
-            dmass_dq: vec![0.0; nv * nv * nv],
-            christoffel: vec![0.0; nv * nv * nv],
+            coriolis_matrix,
+            mass_matrix_dot,
+            dmass_dq: Vec::new(),
+            christoffel: Vec::new(),
             tau_eq26: DVector::zeros(nv),
             kinetic_energy: 0.0,
             potential_energy: 0.0,
@@ -164,19 +212,80 @@ impl Data {
             dyn_mat: vec![Matrix6::zeros(); n],
             dyn_mat2: vec![Matrix6::zeros(); n],
             dyn_u: vec![Force::zero(); nv],
-            dyn_ics: vec![Force::zero(); n * nv],
+            dyn_ics: Vec::new(),
             dyn_scalar: DVector::zeros(nv),
-            dyn_ancestor: ancestor_table(model),
+            dyn_ancestor,
             dof_parent: dof_parent_table(model),
             dyn_njoints: n,
+            model_nq: model.nq(),
+            model_nv: nv,
+            model_nframes: model.frames().len(),
+            model_structure: model.structure,
+        };
+        fill_ancestor_table(model, &mut d.dyn_ancestor);
+        Ok(d)
+    }
+
+    /// Allocates the nv³ Christoffel workspace ([`Data::dmass_dq`] and [`Data::christoffel`], 16·nv³ bytes
+    /// together, and a 48·njoints·nv-byte scratch) now rather than on the first call that needs it, so that a loop calling
+    /// [`christoffel_symbols`](crate::christoffel_symbols) allocates nothing. [`Error::Allocation`] if the
+    /// memory cannot be had (a 1,500-DOF chain needs 54 GB). Does nothing if it is already allocated.
+    pub fn reserve_christoffel(&mut self) -> Result<()> {
+        let nv = self.model_nv;
+        let what = "Christoffel workspace (nv³)";
+        let len = nv
+            .checked_mul(nv)
+            .and_then(|x| x.checked_mul(nv))
+            .ok_or(Error::Allocation {
+                what,
+                bytes: usize::MAX,
+            })?;
+        if self.dmass_dq.len() != len {
+            self.dmass_dq = try_vec(what, len, 0.0)?;
         }
+        if self.christoffel.len() != len {
+            self.christoffel = try_vec(what, len, 0.0)?;
+        }
+        let nnv = self.dyn_njoints.checked_mul(nv).ok_or(Error::Allocation {
+            what: "Christoffel scratch (njoints · nv)",
+            bytes: usize::MAX,
+        })?;
+        if self.dyn_ics.len() != nnv {
+            self.dyn_ics = try_vec("Christoffel scratch (njoints · nv)", nnv, Force::zero())?;
+        }
+        Ok(())
+    }
+
+    /// [`Error::ModelDataMismatch`] unless this Data was made for `model` (same `nq`, `nv`, number of joints
+    /// and frames, and the same joint tree and frame attachments).
+    pub fn check_model(&self, model: &Model) -> Result<()> {
+        let pairs = [
+            ("nq", model.nq() as u64, self.model_nq as u64),
+            ("nv", model.nv() as u64, self.model_nv as u64),
+            ("njoints", model.njoints() as u64, self.dyn_njoints as u64),
+            (
+                "nframes",
+                model.frames().len() as u64,
+                self.model_nframes as u64,
+            ),
+            ("structure", model.structure, self.model_structure),
+        ];
+        for (what, m, d) in pairs {
+            if m != d {
+                return Err(Error::ModelDataMismatch {
+                    what,
+                    model: m,
+                    data: d,
+                });
+            }
+        }
+        Ok(())
     }
 }
 
 /// `t[a · n + b]` is true if joint `a` is `b` or an ancestor of `b`.
-fn ancestor_table(model: &Model) -> Vec<bool> {
+fn fill_ancestor_table(model: &Model, t: &mut [bool]) {
     let n = model.njoints();
-    let mut t = vec![false; n * n];
     for b in 0..n {
         t[b] = true; // the root is everyone's ancestor
         t[b * n + b] = true;
@@ -184,7 +293,6 @@ fn ancestor_table(model: &Model) -> Vec<bool> {
             t[a * n + b] = true;
         }
     }
-    t
 }
 
 /// For each DOF, the previous DOF on its path to the root, `nv` for none.

@@ -115,6 +115,36 @@ pub enum Error {
         /// What is violated, with the numbers.
         reason: String,
     },
+    /// Memory for a buffer could not be had (the size overflows, or the allocator refused it).
+    #[error("cannot allocate {bytes} bytes for {what}")]
+    Allocation {
+        /// What the memory was for (e.g. `"Christoffel workspace (nv³)"`).
+        what: &'static str,
+        /// Bytes asked for (`usize::MAX` when the size itself overflows).
+        bytes: usize,
+    },
+    /// A [`Data`](crate::Data) was made for another model than the one it is used with.
+    #[error(
+        "Data does not belong to this model: {what} is {data} in the Data, {model} in the model"
+    )]
+    ModelDataMismatch {
+        /// Which size or identity differs (`"nq"`, `"nv"`, `"njoints"`, `"nframes"`, `"structure"`).
+        what: &'static str,
+        /// The model's value.
+        model: u64,
+        /// The Data's value.
+        data: u64,
+    },
+    /// A result came out NaN or infinite from finite inputs (numbers too large for `f64`).
+    #[error("{what}[{index}] = {value}: the result is not finite (inputs or model parameters too large)")]
+    NonFiniteResult {
+        /// Which result.
+        what: &'static str,
+        /// Position of the first offending entry.
+        index: usize,
+        /// The value found.
+        value: f64,
+    },
     /// (De)serialisation failed.
     #[error("serialisation: {reason}")]
     Serde {
@@ -143,6 +173,52 @@ pub fn check_finite(what: &'static str, x: &[f64]) -> Result<()> {
     for (index, &value) in x.iter().enumerate() {
         if !value.is_finite() {
             return Err(Error::NonFinite { what, index, value });
+        }
+    }
+    Ok(())
+}
+
+/// Checks that every entry of a result is finite ([`Error::NonFiniteResult`] otherwise).
+pub fn check_result(what: &'static str, x: &[f64]) -> Result<()> {
+    // One pass that the compiler vectorises; the position is looked up only on failure.
+    if x.iter().fold(0.0, |acc, &v| acc + (v - v)) == 0.0 {
+        return Ok(());
+    }
+    let (index, &value) = x
+        .iter()
+        .enumerate()
+        .find(|(_, v)| !v.is_finite())
+        .unwrap_or((0, &f64::NAN));
+    Err(Error::NonFiniteResult { what, index, value })
+}
+
+/// A vector of `len` copies of `value`, or [`Error::Allocation`] if the memory cannot be had.
+pub fn try_vec<T: Clone>(what: &'static str, len: usize, value: T) -> Result<alloc::vec::Vec<T>> {
+    let bytes = len.saturating_mul(core::mem::size_of::<T>().max(1));
+    let mut v = alloc::vec::Vec::new();
+    v.try_reserve_exact(len)
+        .map_err(|_| Error::Allocation { what, bytes })?;
+    v.resize(len, value);
+    Ok(v)
+}
+
+/// Checks that every placement's translation is finite (rotations of rigid transforms are bounded).
+pub fn check_placements(what: &'static str, x: &[crate::spatial::SE3]) -> Result<()> {
+    let bad = x.iter().fold(0.0, |acc, m| {
+        acc + m.translation.iter().map(|v| v - v).sum::<f64>()
+    });
+    if bad == 0.0 {
+        return Ok(());
+    }
+    for (k, m) in x.iter().enumerate() {
+        for (c, &value) in m.translation.iter().enumerate() {
+            if !value.is_finite() {
+                return Err(Error::NonFiniteResult {
+                    what,
+                    index: 3 * k + c,
+                    value,
+                });
+            }
         }
     }
     Ok(())

@@ -1,9 +1,11 @@
-//! No dynamics algorithm allocates after `Data::new` (counting global allocator, per thread).
+//! No dynamics algorithm allocates after `Data::new` (and `Data::reserve_christoffel` for the nv³ workspace),
+//! and `Data::new` itself allocates no nv³ buffer (counting global allocator, per thread).
 #![allow(unsafe_code)] // a counting global allocator needs `unsafe impl GlobalAlloc`; test only
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
+use bipedyn_core::math::Vector3;
 use bipedyn_core::model::biped11::biped11;
 use bipedyn_core::testing::{
     random_configuration, random_tree, random_vector, RandomTreeOptions, SplitMix64,
@@ -14,11 +16,13 @@ struct Counting;
 
 thread_local! {
     static COUNT: Cell<usize> = const { Cell::new(0) };
+    static BYTES: Cell<usize> = const { Cell::new(0) };
 }
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         COUNT.with(|c| c.set(c.get() + 1));
+        BYTES.with(|c| c.set(c.get() + layout.size()));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -26,6 +30,7 @@ unsafe impl GlobalAlloc for Counting {
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
         COUNT.with(|c| c.set(c.get() + 1));
+        BYTES.with(|c| c.set(c.get() + new_size));
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -66,6 +71,7 @@ fn dynamics_algorithms_do_not_allocate() {
         let mut out_q = vec![0.0; model.nq()];
         let mut out_v = vec![0.0; model.nv()];
         let mut d = Data::new(model);
+        d.reserve_christoffel().unwrap();
         let ff = model.has_free_flyer();
         let n = allocations(|| {
             rnea(model, &mut d, &q, &v, &a).unwrap();
@@ -89,4 +95,58 @@ fn dynamics_algorithms_do_not_allocate() {
         });
         assert_eq!(n, 0, "{}: {n} allocations", model.name());
     }
+}
+
+fn allocated_bytes<F: FnMut()>(mut f: F) -> usize {
+    let before = BYTES.with(|c| c.get());
+    f();
+    BYTES.with(|c| c.get()) - before
+}
+
+/// A 1,500-joint chain: `Data::new` asked for two nv³ arrays (2 × 27 GB) and aborted. Now it takes the nv²
+/// matrices only (4 × 18 MB and the njoints·nv scratch), RNEA runs, and the Christoffel workspace is
+/// allocated by the first call that needs it.
+#[test]
+fn data_new_allocates_no_nv_cubed_workspace() {
+    let n = 1500;
+    let mut b = ModelBuilder::new("chain", "base", Inertia::zero());
+    for k in 0..n {
+        b.add_joint(
+            JointSpec::revolute(&format!("j{k}"), k, SE3::trans_x(0.01), Vector3::z()).with_link(
+                &format!("l{k}"),
+                Inertia::point_mass(0.1, Vector3::new(0.005, 0.0, 0.0)),
+            ),
+        );
+    }
+    let model = b.build().unwrap();
+    let mut data = None;
+    let bytes = allocated_bytes(|| data = Some(Data::new(&model)));
+    let mut data = data.unwrap();
+    // nv³ · 8 bytes alone would be 27 GB; the nv² and njoints·nv buffers are ≈ 290 MB.
+    let nv = model.nv();
+    assert!(bytes < 64 * nv * nv, "Data::new allocated {bytes} bytes");
+    assert!(data.christoffel.is_empty() && data.dmass_dq.is_empty());
+    let q = vec![0.1; nv];
+    let zero = vec![0.0; nv];
+    let rnea_bytes = allocated_bytes(|| {
+        rnea(&model, &mut data, &q, &zero, &zero).unwrap();
+    });
+    assert_eq!(rnea_bytes, 0);
+}
+
+/// The size of a buffer that cannot exist is a typed error, not an abort.
+#[test]
+fn impossible_allocation_is_a_typed_error() {
+    let e = bipedyn_core::error::try_vec("test buffer", usize::MAX / 4, 0.0f64).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            Error::Allocation {
+                what: "test buffer",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("cannot allocate"), "{e}");
 }

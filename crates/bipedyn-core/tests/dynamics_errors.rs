@@ -118,7 +118,7 @@ fn massless_subtree_is_a_singular_error_in_forward_dynamics() {
         Err(Error::Singular { .. })
     ));
     // Christoffel symbols are refused for floating-base models.
-    let ff = add_free_flyer(&model, "base").unwrap();
+    let ff = add_free_flyer(&model, "root_joint").unwrap();
     let mut d = Data::new(&ff);
     let q = ff.neutral();
     assert!(matches!(

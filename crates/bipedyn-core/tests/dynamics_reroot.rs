@@ -153,7 +153,7 @@ fn floating_base_passive_motion_conserves_energy() {
                 ..Default::default()
             },
         ),
-        "base",
+        "root_joint",
     )
     .unwrap()
     .with_gravity(Vector3::zeros())

@@ -213,7 +213,12 @@ fn free_flyer_only_when_asked() {
     assert_eq!(free.total_mass(), fixed.total_mass());
     // With the free-flyer at a pose P, every frame is P times its fixed-base placement.
     let mut q = free.neutral();
-    q[..7].copy_from_slice(&[0.3, -0.2, 0.9, 0.1, -0.2, 0.3, 0.9]);
+    let quat = [0.1, -0.2, 0.3, 0.9];
+    let norm = quat.iter().map(|x: &f64| x * x).sum::<f64>().sqrt();
+    q[..3].copy_from_slice(&[0.3, -0.2, 0.9]);
+    for k in 0..4 {
+        q[3 + k] = quat[k] / norm;
+    }
     q[7..].copy_from_slice(&[0.4, 0.1, -0.6]);
     let pose = bipedyn_core::model::free_flyer_transform(&q[..7]);
     let mut df = Data::new(&fixed);

@@ -259,8 +259,9 @@ fn names_with_xml_special_characters() {
 }
 
 #[test]
-fn frame_names_clashing_with_joint_names_are_renamed() {
-    // A frame named like a movable joint cannot become a URDF joint of the same name.
+fn frame_names_clashing_with_joint_names_are_refused() {
+    // A frame named like a movable joint made two frames of one name (issue 11 item 7): the builder refuses
+    // it, naming the frame.
     let mut b = ModelBuilder::new("clash", "base", Inertia::zero());
     b.add_joint(JointSpec::revolute(
         "elbow",
@@ -269,14 +270,11 @@ fn frame_names_clashing_with_joint_names_are_renamed() {
         Vector3::z(),
     ));
     b.add_frame("elbow", 1, SE3::trans_x(0.3), FrameKind::Operational);
-    let a = b.build().unwrap();
-    let (xml, m) = round_trip(&a, &UrdfOptions::default());
+    let e = b.build().unwrap_err();
     assert!(
-        xml.contains("joint name=\"elbow_0\" type=\"fixed\""),
-        "{xml}"
+        matches!(&e, Error::InvalidModel { reason } if reason.contains("duplicate frame name 'elbow'")),
+        "{e}"
     );
-    let f = m.frame_id("elbow_0").unwrap();
-    assert_eq!(m.frames()[f].placement, SE3::trans_x(0.3));
 }
 
 #[test]

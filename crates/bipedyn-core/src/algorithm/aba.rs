@@ -26,10 +26,12 @@ pub fn aba<'a>(
     v: &[Real],
     tau: &[Real],
 ) -> Result<&'a DVector> {
+    data.check_model(model)?;
     model.check_q(q)?;
     model.check_v("v", v)?;
     model.check_v("tau", tau)?;
     aba_unchecked(model, data, q, v, tau)?;
+    crate::error::check_result("ddq", data.ddq.as_slice())?;
     Ok(&data.ddq)
 }
 

@@ -23,6 +23,7 @@ pub fn forward_dynamics_cholesky<'a>(
     v: &[Real],
     tau: &[Real],
 ) -> Result<&'a DVector> {
+    data.check_model(model)?;
     model.check_q(q)?;
     model.check_v("v", v)?;
     model.check_v("tau", tau)?;
@@ -34,6 +35,7 @@ pub fn forward_dynamics_cholesky<'a>(
         data.ddq[k] = tau[k] - data.nle[k];
     }
     cholesky_solve_in_place(&data.mass_matrix_cholesky, &mut data.ddq)?;
+    crate::error::check_result("ddq", data.ddq.as_slice())?;
     Ok(&data.ddq)
 }
 

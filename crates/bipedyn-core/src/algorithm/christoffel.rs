@@ -25,22 +25,26 @@
 //! [`christoffel_symbols`] refuses such models; use [`coriolis_matrix`](super::coriolis::coriolis_matrix).
 
 use crate::data::Data;
-use crate::error::{Error, Result};
+use crate::error::{check_result, Error, Result};
 use crate::math::{DMatrix, Real};
 use crate::model::Model;
 
 use super::crba::composite_inertias;
 use super::world::{is_ancestor_or_self, world_pass};
 
-/// `∂D/∂q` analytically: `data.dmass_dq[(k·nv + i)·nv + j] = ∂D_ij/∂q_k` (nv³ entries).
+/// `∂D/∂q` analytically: `data.dmass_dq[(k·nv + i)·nv + j] = ∂D_ij/∂q_k` (nv³ entries, allocated on the first
+/// call: [`Error::Allocation`] if they cannot be had; see [`Data::reserve_christoffel`]).
 /// `q`: length `nq`. For free-flyer DOFs the derivative is taken along the DOF's motion.
 pub fn mass_matrix_derivatives<'a>(
     model: &Model,
     data: &'a mut Data,
     q: &[Real],
 ) -> Result<&'a [Real]> {
+    data.check_model(model)?;
     model.check_q(q)?;
+    data.reserve_christoffel()?;
     dmass_unchecked(model, data, q);
+    check_result("dmass_dq", &data.dmass_dq)?;
     Ok(&data.dmass_dq)
 }
 
@@ -115,6 +119,7 @@ pub fn christoffel_symbols<'a>(
     data: &'a mut Data,
     q: &[Real],
 ) -> Result<&'a [Real]> {
+    data.check_model(model)?;
     model.check_q(q)?;
     if model.has_free_flyer() {
         return Err(Error::InvalidModel {
@@ -124,6 +129,7 @@ pub fn christoffel_symbols<'a>(
             ),
         });
     }
+    data.reserve_christoffel()?;
     dmass_unchecked(model, data, q);
     let nv = model.nv();
     let d = &data.dmass_dq;
@@ -137,6 +143,7 @@ pub fn christoffel_symbols<'a>(
             }
         }
     }
+    check_result("christoffel", &data.christoffel)?;
     Ok(&data.christoffel)
 }
 

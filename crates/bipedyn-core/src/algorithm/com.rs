@@ -11,6 +11,7 @@ use super::kinematics::joint_placements_unchecked;
 /// Whole-body centre of mass in the root frame at `q` (root link included). Result in `data.com`.
 /// Errors if the model has no mass.
 pub fn center_of_mass(model: &Model, data: &mut Data, q: &[Real]) -> Result<Vector3> {
+    data.check_model(model)?;
     model.check_q(q)?;
     joint_placements_unchecked(model, data, q);
     subtree_masses(model, data);
@@ -23,6 +24,7 @@ pub fn center_of_mass(model: &Model, data: &mut Data, q: &[Real]) -> Result<Vect
         });
     }
     data.com = data.subtree_mc[0] / m;
+    crate::error::check_result("com", data.com.as_slice())?;
     Ok(data.com)
 }
 
@@ -59,5 +61,6 @@ pub fn com_jacobian<'a>(model: &Model, data: &'a mut Data, q: &[Real]) -> Result
             data.com_jacobian.set_column(j.idx_v + k, &col);
         }
     }
+    crate::error::check_result("com_jacobian", data.com_jacobian.as_slice())?;
     Ok(&data.com_jacobian)
 }

@@ -35,6 +35,7 @@ pub fn coriolis_matrix<'a>(
     q: &[Real],
     v: &[Real],
 ) -> Result<&'a DMatrix> {
+    data.check_model(model)?;
     model.check_q(q)?;
     model.check_v("v", v)?;
     velocity_pass(model, data, q, v);
@@ -69,6 +70,7 @@ pub fn coriolis_matrix<'a>(
             }
         }
     }
+    crate::error::check_result("coriolis_matrix", data.coriolis_matrix.as_slice())?;
     Ok(&data.coriolis_matrix)
 }
 
@@ -81,6 +83,7 @@ pub fn mass_matrix_time_derivative<'a>(
     q: &[Real],
     v: &[Real],
 ) -> Result<&'a DMatrix> {
+    data.check_model(model)?;
     model.check_q(q)?;
     model.check_v("v", v)?;
     velocity_pass(model, data, q, v);
@@ -105,6 +108,7 @@ pub fn mass_matrix_time_derivative<'a>(
             }
         }
     }
+    crate::error::check_result("mass_matrix_dot", data.mass_matrix_dot.as_slice())?;
     Ok(&data.mass_matrix_dot)
 }
 

@@ -25,8 +25,10 @@ use super::world::world_pass;
 /// For a fixed-base model the root link does not move and does not appear in `D`; for a free-flyer the
 /// first 6 rows/columns belong to the base (body-frame velocity).
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[Real]) -> Result<&'a DMatrix> {
+    data.check_model(model)?;
     model.check_q(q)?;
     crba_unchecked(model, data, q);
+    crate::error::check_result("mass_matrix", data.mass_matrix.as_slice())?;
     Ok(&data.mass_matrix)
 }
 
@@ -80,6 +82,7 @@ pub(crate) fn composite_inertias(model: &Model, data: &mut Data) {
 /// A slow reference for tests (it allocates the returned matrix and evaluates one Jacobian per body); use
 /// [`crba`] otherwise. For a free-flyer the base columns are those of the body-frame twist, as in [`crba`].
 pub fn mass_matrix_reference(model: &Model, data: &mut Data, q: &[Real]) -> Result<DMatrix> {
+    data.check_model(model)?;
     model.check_q(q)?;
     let nv = model.nv();
     let mut d = DMatrix::zeros(nv, nv);

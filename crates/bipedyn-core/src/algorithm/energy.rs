@@ -20,6 +20,7 @@ use super::world::{fill_inertias, fill_subspace, fill_velocities};
 ///
 /// `q`: length `nq`; `v`: length `nv`.
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[Real], v: &[Real]) -> Result<Real> {
+    data.check_model(model)?;
     model.check_q(q)?;
     model.check_v("v", v)?;
     joint_placements_unchecked(model, data, q);
@@ -32,12 +33,14 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[Real], v: &[Real]) ->
         k += 0.5 * vi.dot(&data.dyn_inertia[i].mul_motion(vi));
     }
     data.kinetic_energy = k;
+    crate::error::check_result("kinetic_energy", &[k])?;
     Ok(k)
 }
 
 /// Potential energy `P(q) = −Σ mᵢ gᵀ cᵢ` (eq. 17) in joules, all bodies including the root link.
 /// Result in `data.potential_energy`.
 pub fn potential_energy(model: &Model, data: &mut Data, q: &[Real]) -> Result<Real> {
+    data.check_model(model)?;
     model.check_q(q)?;
     joint_placements_unchecked(model, data, q);
     let g = model.gravity();
@@ -48,6 +51,7 @@ pub fn potential_energy(model: &Model, data: &mut Data, q: &[Real]) -> Result<Re
         p -= b.mass * g.dot(&c);
     }
     data.potential_energy = p;
+    crate::error::check_result("potential_energy", &[p])?;
     Ok(p)
 }
 
@@ -55,5 +59,6 @@ pub fn potential_energy(model: &Model, data: &mut Data, q: &[Real]) -> Result<Re
 pub fn mechanical_energy(model: &Model, data: &mut Data, q: &[Real], v: &[Real]) -> Result<Real> {
     let k = kinetic_energy(model, data, q, v)?;
     let p = potential_energy(model, data, q)?;
+    crate::error::check_result("mechanical_energy", &[k + p])?;
     Ok(k + p)
 }

@@ -40,6 +40,7 @@ pub fn simplified_torques_eq26<'a>(
     v: &[Real],
     a: &[Real],
 ) -> Result<&'a DVector> {
+    data.check_model(model)?;
     model.check_v("v", v)?;
     model.check_v("a", a)?;
     christoffel_symbols(model, data, q)?;
@@ -87,6 +88,7 @@ pub fn eq26_deviation(
     data: &mut Data,
     trajectory: &JointTrajectory,
 ) -> Result<Eq26Report> {
+    data.check_model(model)?;
     trajectory.check_model(model)?;
     let nv = model.nv();
     let mut rep = Eq26Report {

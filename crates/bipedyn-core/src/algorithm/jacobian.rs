@@ -29,6 +29,7 @@ pub fn frame_jacobian<'a>(
     frame: FrameIndex,
     reference: ReferenceFrame,
 ) -> Result<&'a Matrix6xX> {
+    data.check_model(model)?;
     model.check_q(q)?;
     let f = model.frame(frame)?;
     let joint = f.parent;
@@ -39,6 +40,7 @@ pub fn frame_jacobian<'a>(
     if reference == ReferenceFrame::Local {
         rotate_jacobian_to_local(&mut data.jacobian, &o_m_f.rotation);
     }
+    crate::error::check_result("jacobian", data.jacobian.as_slice())?;
     Ok(&data.jacobian)
 }
 
@@ -54,6 +56,7 @@ pub fn point_jacobian<'a>(
     point: &Vector3,
     reference: ReferenceFrame,
 ) -> Result<&'a Matrix6xX> {
+    data.check_model(model)?;
     model.check_q(q)?;
     model.joint(joint)?;
     crate::error::check_finite("point", point.as_slice())?;
@@ -64,6 +67,7 @@ pub fn point_jacobian<'a>(
     if reference == ReferenceFrame::Local {
         rotate_jacobian_to_local(&mut data.jacobian, &m.rotation);
     }
+    crate::error::check_result("jacobian", data.jacobian.as_slice())?;
     Ok(&data.jacobian)
 }
 
@@ -127,6 +131,7 @@ pub fn frame_jacobian_dot_times_v(
     frame: FrameIndex,
     reference: ReferenceFrame,
 ) -> Result<Vector6> {
+    data.check_model(model)?;
     model.check_q(q)?;
     model.check_v("v", v)?;
     let f = model.frame(frame)?;
@@ -206,6 +211,7 @@ pub fn add_frame_wrench_torques(
     wrench: &crate::spatial::Force,
     out: &mut [Real],
 ) -> Result<()> {
+    data.check_model(model)?;
     model.check_q(q)?;
     crate::error::check_finite("wrench.linear", wrench.linear.as_slice())?;
     crate::error::check_finite("wrench.angular", wrench.angular.as_slice())?;

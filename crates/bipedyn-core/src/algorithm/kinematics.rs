@@ -11,8 +11,10 @@ use crate::spatial::SE3;
 ///
 /// Writes `data.joint_placements` and `data.frame_placements`; returns the frame placements.
 pub fn forward_kinematics<'a>(model: &Model, data: &'a mut Data, q: &[Real]) -> Result<&'a [SE3]> {
+    data.check_model(model)?;
     model.check_q(q)?;
     forward_kinematics_unchecked(model, data, q);
+    crate::error::check_placements("frame_placements", &data.frame_placements)?;
     Ok(&data.frame_placements)
 }
 
@@ -105,10 +107,12 @@ pub fn frame_placement(
     q: &[Real],
     frame: FrameIndex,
 ) -> Result<SE3> {
+    data.check_model(model)?;
     model.check_q(q)?;
     let f = model.frame(frame)?;
     support_placements_unchecked(model, data, q, f.parent);
     let m = data.joint_placements[f.parent] * f.placement;
+    crate::error::check_placements("frame_placement", core::slice::from_ref(&m))?;
     data.frame_placements[frame] = m;
     Ok(m)
 }

@@ -208,7 +208,8 @@ pub fn reroot(model: &Model, frame: FrameIndex, gravity: Vector3) -> Result<(Mod
 
 /// The same mechanism with a free-flyer (floating base) between the world and the old root link: joint 1
 /// is the free-flyer carrying the old root link, old joint i becomes joint i + 1, and `q` gains 7 leading
-/// coordinates `[x, y, z, qx, qy, qz, qw]` (v gains 6). The world (new root) has no mass.
+/// coordinates `[x, y, z, qx, qy, qz, qw]` (v gains 6). The world (new root) has no mass and is named
+/// `universe` (`universe_0`, … if the model already uses that name), as in URDF import with a free-flyer.
 pub fn add_free_flyer(model: &Model, name: &str) -> Result<Model> {
     if model.has_free_flyer() {
         return Err(Error::InvalidModel {
@@ -216,7 +217,22 @@ pub fn add_free_flyer(model: &Model, name: &str) -> Result<Model> {
         });
     }
     let old = model.to_builder();
-    let mut b = ModelBuilder::new(&old.name, "world", Inertia::zero());
+    // The world is named `universe`, as in URDF import with a free-flyer (a numeric suffix if taken).
+    let taken = |n: &str| {
+        old.root_link == n
+            || old.joints.iter().any(|j| j.link == n || j.name == n)
+            || old.frames.iter().any(|f| f.name == n)
+            || n == name
+    };
+    let universe = if taken("universe") {
+        (0..)
+            .map(|k| alloc::format!("universe_{k}"))
+            .find(|n| !taken(n))
+            .unwrap_or_default()
+    } else {
+        String::from("universe")
+    };
+    let mut b = ModelBuilder::new(&old.name, &universe, Inertia::zero());
     b.gravity = old.gravity;
     b.add_joint(JointSpec {
         name: String::from(name),

@@ -33,10 +33,12 @@ pub fn rnea<'a>(
     v: &[Real],
     a: &[Real],
 ) -> Result<&'a DVector> {
+    data.check_model(model)?;
     model.check_q(q)?;
     model.check_v("v", v)?;
     model.check_v("a", a)?;
     rnea_unchecked(model, data, q, v, Some(a));
+    crate::error::check_result("tau", data.tau.as_slice())?;
     Ok(&data.tau)
 }
 
@@ -48,10 +50,12 @@ pub fn nonlinear_effects<'a>(
     q: &[Real],
     v: &[Real],
 ) -> Result<&'a DVector> {
+    data.check_model(model)?;
     model.check_q(q)?;
     model.check_v("v", v)?;
     rnea_unchecked(model, data, q, v, None);
     data.nle.copy_from(&data.tau);
+    crate::error::check_result("nle", data.nle.as_slice())?;
     Ok(&data.nle)
 }
 
@@ -59,8 +63,10 @@ pub fn nonlinear_effects<'a>(
 /// Computed from subtree masses and centres of mass only: `g_k = −S_kᵀ [M g; c × M g]` summed over the
 /// subtree of DOF k. Result in `data.gravity_torque` (length nv).
 pub fn gravity_torques<'a>(model: &Model, data: &'a mut Data, q: &[Real]) -> Result<&'a DVector> {
+    data.check_model(model)?;
     model.check_q(q)?;
     gravity_unchecked(model, data, q);
+    crate::error::check_result("gravity_torque", data.gravity_torque.as_slice())?;
     Ok(&data.gravity_torque)
 }
 

@@ -383,6 +383,7 @@ pub fn torque_profile(
     data: &mut Data,
     trajectory: &JointTrajectory,
 ) -> Result<TorqueProfile> {
+    data.check_model(model)?;
     trajectory.check_model(model)?;
     let nv = model.nv();
     let n = trajectory.len();

@@ -11,7 +11,9 @@
 //!
 //! [`ModelBuilder::add_dh_chain`] turns rows into joints so that forward kinematics of the resulting
 //! [`Model`](crate::Model) equals the chained product of [`dh_transform`] over the rows (eq. 2); each row's D-H
-//! link frame becomes a named [`FrameKind::Fixed`] frame.
+//! link frame is named after the link: in the standard convention it is a [`FrameKind::Fixed`] frame at the
+//! link's distal end, and the link's body frame (at its joint) is named `<link>_proximal`; in the modified
+//! convention the D-H link frame is the body frame itself. Every name stays unique.
 
 use alloc::string::String;
 use alloc::vec::Vec;
@@ -59,7 +61,8 @@ pub struct DhRow {
     pub joint: DhJointType,
     /// Joint limits.
     pub limits: JointLimits,
-    /// Name of the link the joint moves; its D-H frame gets this name too.
+    /// Name of the link the joint moves; its D-H frame gets this name too (standard convention: the body
+    /// frame at the joint is then `<link>_proximal`).
     pub link: String,
     /// The link's inertia expressed in its D-H link frame.
     pub inertia: Inertia,
@@ -218,6 +221,13 @@ impl ModelBuilder {
                     SE3::identity(),
                 ),
             };
+            // Frame names are unique: in the standard convention the link's D-H frame `Fᵢ` (its distal end)
+            // takes the link's name, and the model's body frame of the link, at the joint, is
+            // `<link>_proximal`. In the modified convention they are one frame, named after the link.
+            let link = match convention {
+                DhConvention::Standard => alloc::format!("{}_proximal", row.link),
+                DhConvention::Modified => row.link.clone(),
+            };
             let spec = JointSpec {
                 name: row.name.clone(),
                 kind,
@@ -225,7 +235,7 @@ impl ModelBuilder {
                 placement: prev_frame * fixed_before,
                 offset,
                 limits: row.limits,
-                link: row.link.clone(),
+                link,
                 inertia: row.inertia.transformed(&link_in_joint),
             };
             let j = self.add_joint(spec);

@@ -32,3 +32,15 @@ pub struct Frame {
     /// What the frame marks.
     pub kind: FrameKind,
 }
+
+impl FrameKind {
+    /// `"joint"`, `"body"`, `"fixed"` or `"operational"`.
+    pub fn label(self) -> &'static str {
+        match self {
+            FrameKind::Joint => "joint",
+            FrameKind::Body => "body",
+            FrameKind::Fixed => "fixed",
+            FrameKind::Operational => "operational",
+        }
+    }
+}

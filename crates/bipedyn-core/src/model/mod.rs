@@ -25,6 +25,113 @@ use crate::spatial::{Inertia, SE3};
 /// Standard gravity (m/s²).
 pub const STANDARD_GRAVITY: Real = 9.80665;
 
+/// How far from 1 the norm of a free-flyer quaternion in `q` may be ([`Model::check_q`]): within it the
+/// quaternion is normalised (a unit quaternion integrated in single precision or rounded for printing passes);
+/// beyond it (a zero quaternion, a typo) it is refused.
+pub const QUATERNION_NORM_TOLERANCE: Real = 1e-3;
+
+/// Largest length a model may hold (m): every joint and frame placement offset, centre of mass offset and
+/// prismatic joint offset. Beyond it the dynamics of an `f64` model lose their meaning long before they
+/// overflow (`1e200` m squared is infinite); [`ModelBuilder::build`] refuses it, naming the value.
+pub const MAX_LENGTH: Real = 1e4;
+/// Largest mass of one body (kg) that [`ModelBuilder::build`] accepts.
+pub const MAX_MASS: Real = 1e6;
+/// Largest entry of a body's rotational inertia (kg·m²) that [`ModelBuilder::build`] accepts.
+pub const MAX_INERTIA: Real = 1e9;
+/// Largest gravity component (m/s²) that [`ModelBuilder::build`] and [`Model::with_gravity`] accept.
+pub const MAX_GRAVITY: Real = 1e4;
+
+/// [`Error::InvalidParameter`] unless `|x| ≤ max`.
+fn check_bound(
+    name: impl FnOnce() -> String,
+    x: Real,
+    max: Real,
+    reason: &'static str,
+) -> Result<()> {
+    if x.abs() <= max {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter {
+            name: name(),
+            value: x,
+            reason,
+        })
+    }
+}
+
+/// The physical bounds of one body's inertia ([`MAX_MASS`], [`MAX_LENGTH`], [`MAX_INERTIA`]).
+fn check_inertia_bounds(body: &str, i: &Inertia) -> Result<()> {
+    check_bound(
+        || format!("{body}.mass"),
+        i.mass,
+        MAX_MASS,
+        "mass above the bound MAX_MASS = 1e6 kg",
+    )?;
+    for (k, &c) in i.com.iter().enumerate() {
+        check_bound(
+            || format!("{body}.com[{k}]"),
+            c,
+            MAX_LENGTH,
+            "centre of mass beyond the bound MAX_LENGTH = 1e4 m",
+        )?;
+    }
+    for (k, &c) in i.inertia.iter().enumerate() {
+        check_bound(
+            || format!("{body}.inertia[{k}]"),
+            c,
+            MAX_INERTIA,
+            "rotational inertia above the bound MAX_INERTIA = 1e9 kg·m²",
+        )?;
+    }
+    Ok(())
+}
+
+/// [`MAX_LENGTH`] on each coordinate of a placement's translation.
+fn check_placement_bounds(what: &str, m: &SE3) -> Result<()> {
+    for (k, &c) in m.translation.iter().enumerate() {
+        check_bound(
+            || format!("{what}.placement.translation[{k}]"),
+            c,
+            MAX_LENGTH,
+            "placement beyond the bound MAX_LENGTH = 1e4 m",
+        )?;
+    }
+    Ok(())
+}
+
+/// A name must be writable in every format bipedyn writes (URDF is XML 1.0): no control characters
+/// (`U+0000`–`U+001F`, `U+007F`–`U+009F`, tab and newline included) and no noncharacters `U+FFFE`, `U+FFFF`.
+/// [`Error::InvalidModel`] naming `what` and the name (escaped) otherwise.
+pub fn check_name(what: &str, name: &str) -> Result<()> {
+    match name
+        .chars()
+        .find(|&c| c.is_control() || c == '\u{FFFE}' || c == '\u{FFFF}')
+    {
+        None => Ok(()),
+        Some(c) => Err(Error::InvalidModel {
+            reason: format!(
+                "{what} name {name:?} holds the character {:?} (U+{:04X}): names may not hold control \
+                 characters or noncharacters",
+                c, c as u32
+            ),
+        }),
+    }
+}
+
+/// [`MAX_GRAVITY`] on each component.
+fn check_gravity(g: &Vector3) -> Result<()> {
+    crate::error::check_finite("gravity", g.as_slice())?;
+    for (k, &c) in g.iter().enumerate() {
+        check_bound(
+            || format!("gravity[{k}]"),
+            c,
+            MAX_GRAVITY,
+            "gravity above the bound MAX_GRAVITY = 1e4 m/s²",
+        )?;
+    }
+    Ok(())
+}
+
 /// The kinematic and inertial description of a robot. Read-only once built; see the module docs.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
@@ -61,6 +168,38 @@ pub struct Model {
     /// alternate), so a pass in this order has two independent dependency chains for the processor to
     /// overlap instead of one long one.
     pub(crate) level_order: Vec<JointIndex>,
+    /// Fingerprint of the structure (joint tree, joint kinds and sizes, frame attachments) that a
+    /// [`Data`](crate::Data) depends on; see [`Data::check_model`](crate::Data::check_model).
+    pub(crate) structure: u64,
+}
+
+/// FNV-1a over the structure of a model: what the workspace of a [`Data`](crate::Data) depends on.
+fn structure_fingerprint(joints: &[Joint], frames: &[Frame]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |x: u64| {
+        for b in x.to_le_bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+    };
+    eat(joints.len() as u64);
+    for j in joints {
+        let kind = match j.kind {
+            JointKind::Root => 0,
+            JointKind::FreeFlyer => 1,
+            JointKind::Revolute { .. } => 2,
+            JointKind::Prismatic { .. } => 3,
+        };
+        eat(kind);
+        eat(j.parent as u64);
+        eat(j.idx_q as u64);
+        eat(j.idx_v as u64);
+    }
+    eat(frames.len() as u64);
+    for f in frames {
+        eat(f.parent as u64);
+    }
+    h
 }
 
 /// What a body's inertial parameters allow the dynamics algorithms to skip.
@@ -167,7 +306,7 @@ impl Model {
     }
     /// The same model with another gravity vector (root frame).
     pub fn with_gravity(mut self, g: Vector3) -> Result<Model> {
-        crate::error::check_finite("gravity", g.as_slice())?;
+        check_gravity(&g)?;
         self.gravity = g;
         Ok(self)
     }
@@ -252,9 +391,28 @@ impl Model {
         }
         q
     }
-    /// Checks `q` (length `nq`, finite).
+    /// Checks `q`: length `nq`, finite, and each free-flyer quaternion of norm within
+    /// [`QUATERNION_NORM_TOLERANCE`] of 1 (the algorithms then normalise it). A zero, tiny or far-from-unit
+    /// quaternion is refused with [`Error::InvalidParameter`] naming `q[i..i+4]` and its norm, rather than
+    /// being read as some rotation.
     pub fn check_q(&self, q: &[Real]) -> Result<()> {
-        crate::error::check_vector("q", q, self.nq)
+        crate::error::check_vector("q", q, self.nq)?;
+        if self.has_free_flyer() {
+            let i = self.joints[1].idx_q + 3;
+            let n = crate::math::sqrt(q[i..i + 4].iter().map(|x| x * x).sum::<Real>());
+            if !n.is_finite() || (n - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
+                return Err(Error::InvalidParameter {
+                    name: format!(
+                        "q[{i}..{}] (quaternion [x, y, z, w] of free-flyer '{}'): norm",
+                        i + 4,
+                        self.joints[1].name
+                    ),
+                    value: n,
+                    reason: "a free-flyer quaternion must have a norm within 1e-3 of 1",
+                });
+            }
+        }
+        Ok(())
     }
     /// Checks a velocity-sized vector (length `nv`, finite).
     pub fn check_v(&self, what: &'static str, v: &[Real]) -> Result<()> {
@@ -436,8 +594,11 @@ impl ModelBuilder {
     /// unphysical inertia.
     pub fn build(&self) -> Result<Model> {
         let invalid = |reason: String| Error::InvalidModel { reason };
+        check_name("root link", &self.root_link)?;
+        check_name("model", &self.name)?;
         self.root_inertia.validate(&self.root_link)?;
-        crate::error::check_finite("gravity", self.gravity.as_slice())?;
+        check_inertia_bounds(&self.root_link, &self.root_inertia)?;
+        check_gravity(&self.gravity)?;
         let mut joints = vec![Joint::new(
             String::from("root"),
             JointKind::Root,
@@ -457,6 +618,8 @@ impl ModelBuilder {
             if s.name.is_empty() {
                 return Err(invalid(format!("joint {index} has an empty name")));
             }
+            check_name("joint", &s.name)?;
+            check_name("link", &s.link)?;
             if joints.iter().any(|j| j.name == s.name) {
                 return Err(invalid(format!("duplicate joint name '{}'", s.name)));
             }
@@ -488,12 +651,21 @@ impl ModelBuilder {
                     s.name
                 )));
             }
+            check_placement_bounds(&s.name, &s.placement)?;
             if !s.offset.is_finite() {
                 return Err(Error::InvalidParameter {
                     name: format!("{}.offset", s.name),
                     value: s.offset,
                     reason: "must be finite",
                 });
+            }
+            if matches!(s.kind, JointKind::Prismatic { .. }) {
+                check_bound(
+                    || format!("{}.offset", s.name),
+                    s.offset,
+                    MAX_LENGTH,
+                    "prismatic offset beyond the bound MAX_LENGTH = 1e4 m",
+                )?;
             }
             let kind = match s.kind {
                 JointKind::Root => {
@@ -551,6 +723,7 @@ impl ModelBuilder {
                 }
             }
             s.inertia.validate(&s.link)?;
+            check_inertia_bounds(&s.link, &s.inertia)?;
             let j = Joint::new(
                 s.name.clone(),
                 kind,
@@ -630,9 +803,7 @@ impl ModelBuilder {
             if f.name.is_empty() {
                 return Err(invalid(String::from("a frame has an empty name")));
             }
-            if frames.iter().any(|g| g.name == f.name && g.kind == f.kind) {
-                return Err(invalid(format!("duplicate frame name '{}'", f.name)));
-            }
+            check_name("frame", &f.name)?;
             if !f.placement.is_rigid(1e-9) || f.placement.translation.iter().any(|x| !x.is_finite())
             {
                 return Err(invalid(format!(
@@ -641,6 +812,21 @@ impl ModelBuilder {
                 )));
             }
             frames.push(f.clone());
+        }
+        // Frame names are unique across kinds: a joint, a link and a user frame may not share a name, so that
+        // a name means one frame (`frame_id`, `frame_poses` keyed by name, URDF export).
+        let mut seen: alloc::collections::BTreeMap<&str, FrameKind> =
+            alloc::collections::BTreeMap::new();
+        for f in &frames {
+            if let Some(kind) = seen.insert(f.name.as_str(), f.kind) {
+                return Err(invalid(format!(
+                    "duplicate frame name '{}' (a {} frame and a {} frame): frame names must be unique \
+                     across joints, links and frames",
+                    f.name,
+                    kind.label(),
+                    f.kind.label()
+                )));
+            }
         }
         let frame_parent = frames.iter().map(|f| f.parent).collect();
         let frame_offsets = frames
@@ -656,7 +842,9 @@ impl ModelBuilder {
         let body_shape = inertias.iter().map(BodyShape::of).collect();
         let mut level_order: Vec<JointIndex> = (1..joints.len()).collect();
         level_order.sort_by_key(|&i| supports[i].len());
+        let structure = structure_fingerprint(&joints, &frames);
         Ok(Model {
+            structure,
             first_user_frame,
             level_order,
             body_shape,

@@ -168,6 +168,23 @@ fn build(robot: &urdf_rs::Robot, has_limit: &[bool], opts: &UrdfOptions) -> Resu
         child_link.push(c);
     }
 
+    // Frame names are unique in a model (joint frames are named after joints, body frames after links), so a
+    // joint and a link may share a name only where they are one frame: a fixed joint and its own child link
+    // (bipedyn's export writes every extra frame that way), which import as one fixed frame.
+    for (k, j) in joints.iter().enumerate() {
+        if let Some(&l) = link_index.get(j.name.as_str()) {
+            let own_fixed_child =
+                child_link[k] == l && matches!(j.joint_type, urdf_rs::JointType::Fixed);
+            if !own_fixed_child {
+                return Err(urdf(format!(
+                    "joint '{}' and link '{}' share a name: bipedyn names a frame after every joint and \
+                     link, and frame names must be unique (rename one of them)",
+                    j.name, links[l].name
+                )));
+            }
+        }
+    }
+
     // Cycles: walk up from every link; 0 = not seen, 1 = on the current path, 2 = leads to a root.
     let mut state = vec![0u8; links.len()];
     let mut path: Vec<usize> = Vec::new();
@@ -240,7 +257,12 @@ fn build(robot: &urdf_rs::Robot, has_limit: &[bool], opts: &UrdfOptions) -> Resu
     }
 
     // The model skeleton.
-    let link_taken: HashSet<&str> = link_index.keys().copied().collect();
+    // Names of the free-flyer's universe and joint: free among links and joints alike.
+    let link_taken: HashSet<&str> = link_index
+        .keys()
+        .copied()
+        .chain(joint_names.iter().copied())
+        .collect();
     let mut builder;
     let root_joint: JointIndex;
     match opts.floating_base {
@@ -251,7 +273,9 @@ fn build(robot: &urdf_rs::Robot, has_limit: &[bool], opts: &UrdfOptions) -> Resu
         FloatingBase::FreeFlyer => {
             let universe = unique_name("universe", &link_taken);
             builder = ModelBuilder::new(&robot.name, &universe, Inertia::zero());
-            let ff = unique_name("root_joint", &joint_names);
+            let mut taken = link_taken.clone();
+            taken.insert(universe.as_str());
+            let ff = unique_name("root_joint", &taken);
             root_joint = builder.add_joint(JointSpec {
                 name: ff,
                 kind: JointKind::FreeFlyer,
@@ -315,7 +339,9 @@ fn build(robot: &urdf_rs::Robot, has_limit: &[bool], opts: &UrdfOptions) -> Resu
         let (kind, continuous) = match j.joint_type {
             urdf_rs::JointType::Fixed => {
                 builder.add_frame(&j.name, at.joint, placement, FrameKind::Fixed);
-                builder.add_frame(&links[c].name, at.joint, placement, FrameKind::Body);
+                if links[c].name != j.name {
+                    builder.add_frame(&links[c].name, at.joint, placement, FrameKind::Body);
+                }
                 if !is_zero(&inertia) {
                     bodies[at.joint] = bodies[at.joint].combined(&inertia.transformed(&placement));
                 }

@@ -8,7 +8,14 @@
 //!   inertia is added to the parent body ([`Inertia::transformed`] then [`Inertia::combined`]), and the fixed
 //!   joint and the child link stay available by name as frames on the parent body — a
 //!   [`FrameKind::Fixed`] frame named after the joint and a [`FrameKind::Body`] frame named after the link,
-//!   both where the child link was (as Pinocchio does). `floating`, `planar` and `spherical` joints and
+//!   both where the child link was (as Pinocchio does); one frame (the fixed one) when the joint and its child
+//!   link have the same name, as bipedyn's export writes every extra frame.
+//! * **Names.** Frame names are unique in a [`Model`](crate::Model): every joint names a joint frame and
+//!   every link a body frame, so a joint and a link of the same name are refused ([`Error::Urdf`] naming
+//!   both) except in the fixed-joint case above. Names may not hold control characters or the
+//!   noncharacters U+FFFE, U+FFFF (they cannot be written back as XML 1.0).
+//! * **Size.** Documents nested deeper than [`MAX_DEPTH`] elements or longer than [`MAX_BYTES`] are refused
+//!   by the pre-scan before urdf-rs (a recursive parser) sees them. `floating`, `planar` and `spherical` joints and
 //!   `<mimic>` are errors naming the joint.
 //! * **Frames.** A joint's `<origin>` is the placement of the joint frame (= the child link frame) in the
 //!   parent link frame; roll-pitch-yaw follow `R = Rz(yaw) Ry(pitch) Rx(roll)` ([`SE3::from_rpy_xyz`]). The
@@ -79,6 +86,12 @@
 mod export;
 mod import;
 mod scan;
+
+/// Deepest element nesting a URDF document may have (a real URDF nests about 5 deep; urdf-rs recurses per
+/// level and overflows the stack beyond ≈ 12,000).
+pub const MAX_DEPTH: usize = 256;
+/// Largest URDF document accepted (bytes).
+pub const MAX_BYTES: usize = 256 << 20;
 
 pub use export::to_string;
 pub use import::{from_file, from_str};

@@ -63,6 +63,13 @@ fn attribute(e: &BytesStart<'_>, key: &str) -> Option<String> {
 /// Runs the pre-pass. Fails on malformed XML ("unreadable XML at line L, column C: …") and on a document whose
 /// root element is not `<robot>`.
 pub(super) fn scan(xml: &str) -> Result<Scan> {
+    if xml.len() > super::MAX_BYTES {
+        return Err(urdf(format!(
+            "the document is {} bytes, more than the limit of {} bytes",
+            xml.len(),
+            super::MAX_BYTES
+        )));
+    }
     let mut reader = Reader::from_str(xml);
     let mut out = Scan::default();
     let mut depth = 0usize;
@@ -120,6 +127,13 @@ pub(super) fn scan(xml: &str) -> Result<Scan> {
                 }
                 if !empty {
                     depth += 1;
+                    if depth > super::MAX_DEPTH {
+                        let (l, c) = line_col(xml, before);
+                        return Err(urdf(format!(
+                            "elements nested more than {} deep (element <{tag}> at line {l}, column {c})",
+                            super::MAX_DEPTH
+                        )));
+                    }
                     open.push(tag);
                 }
             }

@@ -605,6 +605,7 @@ pub fn inverse_kinematics<'w>(
     options: &IkOptions,
 ) -> Result<IkResult<'w>> {
     options.validate()?;
+    data.check_model(model)?;
     model.check_q(q0)?;
     let f = model.frame(frame)?;
     check_target(target)?;

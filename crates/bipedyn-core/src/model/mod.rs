@@ -706,7 +706,15 @@ impl ModelBuilder {
                 }
             };
             let l = &s.limits;
-            if l.lower.is_nan() || l.upper.is_nan() || l.lower > l.upper {
+            // Blame the value at fault: the NaN one, else the lower limit above the upper one.
+            if l.upper.is_nan() && !l.lower.is_nan() {
+                return Err(Error::InvalidParameter {
+                    name: format!("{}.limits.upper", s.name),
+                    value: l.upper,
+                    reason: "upper limit must not be NaN",
+                });
+            }
+            if l.lower.is_nan() || l.lower > l.upper {
                 return Err(Error::InvalidParameter {
                     name: format!("{}.limits.lower", s.name),
                     value: l.lower,

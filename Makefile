@@ -3,7 +3,7 @@ SHELL := /bin/bash
 CARGO ?= cargo
 NOSTD_TARGET_DIR ?= target/nostd
 
-.PHONY: demo test rust-test py-test py-install lint nostd bench py-bench clean
+.PHONY: demo test rust-test py-test py-install lint nostd bench py-bench fuzz clean
 
 ## Python: a virtual environment with the wheel built from this tree and its dependencies (from PyPI).
 VENV ?= .venv
@@ -52,6 +52,11 @@ bench:
 ## Python-side benchmarks: the overhead of one stride call, batch throughput on 1 and 2 cores.
 py-bench: py-install
 	$(PY) python/bench/bench_python.py
+
+## Fuzzing (cargo-fuzz, its own workspace in fuzz/): each target FUZZ_SECONDS (default 60) from its seeds.
+FUZZ_SECONDS ?= 60
+fuzz:
+	FUZZ_SECONDS=$(FUZZ_SECONDS) fuzz/run.sh
 
 clean:
 	$(CARGO) clean

@@ -57,7 +57,7 @@ class JointLimit(BipedynError, ValueError):
 
 
 class NotConverged(BipedynError, RuntimeError):
-    """An iterative solver stopped before its tolerance (attributes ``iterations``, ``residual``)."""
+    """An iterative solver stopped before its tolerance (attributes ``iterations``, ``residual``, ``stopped_by``)."""
 
 
 class Unreachable(BipedynError, ValueError):

@@ -50,12 +50,14 @@ pub enum Error {
         max: f64,
     },
     /// An iterative solver stopped before reaching its tolerance.
-    #[error("not converged after {iterations} iterations (residual {residual:e})")]
+    #[error("not converged after {iterations} iterations (residual {residual:e}): {stopped_by}")]
     NotConverged {
         /// Iterations used.
         iterations: usize,
         /// Residual norm at the end.
         residual: f64,
+        /// Which limit stopped the solver (e.g. the iteration budget, or the error no longer decreasing).
+        stopped_by: &'static str,
     },
     /// An IK target cannot be reached by the chain.
     #[error("target unreachable: {reason}")]

@@ -333,3 +333,66 @@ fn nan_upper_limit_is_blamed_on_upper() {
     let e = urdf::from_str(xml, &UrdfOptions::default()).unwrap_err();
     assert_eq!(invalid_param(&e), "j.limits.upper", "{e}");
 }
+
+#[test]
+fn gait_parameter_messages_name_the_parameter_at_fault() {
+    use bipedyn_core::gait::plan::WalkParams;
+    let biped = Biped11Params::default();
+    let base = WalkParams::for_biped(&biped);
+    base.validate(&biped).unwrap();
+    let mut p = base.clone();
+    p.step_period = 1e300;
+    assert_eq!(
+        invalid_param(&p.validate(&biped).unwrap_err()),
+        "WalkParams.step_period"
+    );
+    let mut p = base.clone();
+    p.zmp_margin = 0.5 * biped.foot_width;
+    assert_eq!(
+        invalid_param(&p.validate(&biped).unwrap_err()),
+        "WalkParams.zmp_margin"
+    );
+    // A margin that fits but a sway too small is still blamed on the sway.
+    let mut p = base.clone();
+    p.lateral_sway = 0.0;
+    assert_eq!(
+        invalid_param(&p.validate(&biped).unwrap_err()),
+        "WalkParams.lateral_sway"
+    );
+}
+
+#[test]
+fn ik_not_converged_says_which_limit_stopped_it() {
+    let m = biped11();
+    let mut d = Data::new(&m);
+    let mut ws = IkWorkspace::new(&m);
+    let f = m.frame_id("left_sole").unwrap();
+    let opts = IkOptions {
+        max_iterations: 40,
+        ..Default::default()
+    };
+    // 10 m away: out of reach, the descent stalls long before 40 iterations.
+    let target = IkTarget::Position(Vector3::new(10.0, 0.0, 0.0));
+    let r = inverse_kinematics(&m, &mut d, &mut ws, f, &target, &m.neutral(), &opts).unwrap();
+    assert_eq!(r.status, IkStatus::Stalled);
+    let e = r.require_converged().unwrap_err();
+    assert!(
+        e.to_string().contains("stalled") && e.to_string().contains("before max_iterations"),
+        "{e}"
+    );
+    // One iteration for a reachable target: the budget stops it.
+    let opts = IkOptions {
+        max_iterations: 1,
+        max_restarts: 0,
+        ..Default::default()
+    };
+    let mut d2 = Data::new(&m);
+    let mut q = m.neutral();
+    q[3] = 0.4;
+    forward_kinematics(&m, &mut d2, &q).unwrap();
+    let target = IkTarget::Pose(d2.frame_placements[f]);
+    let r = inverse_kinematics(&m, &mut d, &mut ws, f, &target, &m.neutral(), &opts).unwrap();
+    assert_eq!(r.status, IkStatus::MaxIterations);
+    let e = r.require_converged().unwrap_err();
+    assert!(e.to_string().contains("stopped by max_iterations"), "{e}");
+}

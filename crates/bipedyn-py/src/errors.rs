@@ -222,11 +222,13 @@ pub fn core_error(e: &Error) -> PyErr {
             Error::NotConverged {
                 iterations,
                 residual,
+                stopped_by,
             } => (
                 Kind::NotConverged,
                 vec![
                     ("iterations", obj(py, *iterations)),
                     ("residual", obj(py, *residual)),
+                    ("stopped_by", obj(py, *stopped_by)),
                 ],
             ),
             Error::Unreachable { reason } => (

@@ -34,9 +34,23 @@ fn biped_of(biped: Option<PyRef<'_, PyBiped11Params>>) -> Biped11Params {
     biped.map(|b| b.0.clone()).unwrap_or_default()
 }
 
-/// `json.dumps(x)` through Python's json module (the kwargs are plain numbers and dicts).
-fn to_json(py: Python<'_>, x: &Bound<'_, PyAny>) -> PyResult<serde_json::Value> {
-    let s: String = py.import("json")?.call_method1("dumps", (x,))?.extract()?;
+/// `json.dumps(x)` through Python's json module (the kwargs are plain numbers and dicts). NaN and infinities
+/// are not JSON: they are refused here, naming the parameter `key` (not left to the JSON parser, whose
+/// "expected value at line 1 column 1" names nothing).
+fn to_json(py: Python<'_>, key: &str, x: &Bound<'_, PyAny>) -> PyResult<serde_json::Value> {
+    let kwargs = pyo3::types::PyDict::new(py);
+    kwargs.set_item("allow_nan", false)?;
+    let s: String = match py.import("json")?.call_method("dumps", (x,), Some(&kwargs)) {
+        Ok(s) => s.extract()?,
+        Err(e) if e.is_instance_of::<pyo3::exceptions::PyValueError>(py) => {
+            return Err(make_invalid(
+                py,
+                &format!("WalkParams.{key}"),
+                "must be finite (NaN and infinities are not walking parameters)",
+            ));
+        }
+        Err(e) => return Err(e),
+    };
     serde_json::from_str(&s).map_err(|e| err(Kind::Serde, e.to_string()))
 }
 
@@ -82,7 +96,7 @@ impl PyWalkParams {
                         "must be a number, not a bool",
                     ));
                 }
-                let value = to_json(py, &v)?;
+                let value = to_json(py, &key, &v)?;
                 let Some(map) = base.as_object_mut() else {
                     return Err(err(Kind::Serde, "WalkParams did not serialise to a map"));
                 };

@@ -51,6 +51,11 @@ impl PyIkResult {
                 &bipedyn_core::Error::NotConverged {
                     iterations: r.iterations,
                     residual: r.residual,
+                    stopped_by: match r.status {
+                        "stalled" => IkStatus::Stalled.stopped_by(),
+                        "max_iterations" => IkStatus::MaxIterations.stopped_by(),
+                        _ => IkStatus::Converged.stopped_by(),
+                    },
                 },
             ))
         }

@@ -151,12 +151,20 @@ impl WalkParams {
         if self.sample_rate > 10_000.0 {
             return Err(Self::bad("sample_rate", self.sample_rate, "at most 10 kHz"));
         }
+        // Bounds of their own first, so that the sample-count check below blames the count, not a period of
+        // 1e300 s.
+        if self.step_period > 60.0 {
+            return Err(Self::bad("step_period", self.step_period, "at most 60 s"));
+        }
+        if self.settle_time > 3600.0 {
+            return Err(Self::bad("settle_time", self.settle_time, "at most 3600 s"));
+        }
         let samples = self.duration() * self.sample_rate;
         if samples > 5.0e6 {
             return Err(Self::bad(
                 "steps",
                 self.steps as Real,
-                "the walk would exceed 5 million samples",
+                "the walk (steps × step_period at sample_rate) would exceed 5 million samples",
             ));
         }
         let ss = self.step_period * (1.0 - self.double_support_fraction);
@@ -200,6 +208,13 @@ impl WalkParams {
         // The ZMP reference must lie inside the stance foot with the margin.
         let half_w = 0.5 * biped.foot_width;
         let l2 = biped.l2.min(biped.l7);
+        if self.zmp_margin >= half_w {
+            return Err(Self::bad(
+                "zmp_margin",
+                self.zmp_margin,
+                "must be less than half the foot width: no ZMP reference fits inside the stance foot",
+            ));
+        }
         if (1.0 - self.lateral_sway) * l2 > half_w - self.zmp_margin {
             return Err(Self::bad(
                 "lateral_sway",

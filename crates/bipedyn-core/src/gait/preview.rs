@@ -146,6 +146,7 @@ pub fn solve_dare(
     Err(Error::NotConverged {
         iterations: MAX,
         residual: dare_residual(a, b, q, r, &p),
+        stopped_by: "the Riccati iteration's budget",
     })
 }
 

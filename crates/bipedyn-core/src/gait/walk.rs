@@ -473,6 +473,7 @@ fn plan_walk_by(
                 .ok_or(Error::NotConverged {
                     iterations: 0,
                     residual: Real::NAN,
+                    stopped_by: "no sample of the walk to start from",
                 })?;
                 (p, q, com)
             }

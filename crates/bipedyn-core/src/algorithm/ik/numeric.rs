@@ -178,6 +178,21 @@ pub enum IkStatus {
     MaxIterations,
 }
 
+impl IkStatus {
+    /// What stopped the solver, in words (the reason of [`Error::NotConverged`]).
+    pub fn stopped_by(self) -> &'static str {
+        match self {
+            IkStatus::Converged => "converged",
+            IkStatus::Stalled => {
+                "stalled: the error stopped decreasing above the tolerance before max_iterations \
+                 (target out of reach, only reachable outside the limits, or a local minimum; restarts \
+                 included)"
+            }
+            IkStatus::MaxIterations => "stopped by max_iterations while the error was still decreasing",
+        }
+    }
+}
+
 /// The outcome of [`inverse_kinematics`]; `q` borrows the workspace.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct IkResult<'a> {
@@ -208,6 +223,7 @@ impl<'a> IkResult<'a> {
             Err(Error::NotConverged {
                 iterations: self.iterations,
                 residual: self.residual,
+                stopped_by: self.status.stopped_by(),
             })
         }
     }

@@ -1,0 +1,1 @@
+<robot name="r"><link name="a"/><link name="b"/><joint name="b" type="fixed"><parent link="a"/><child link="b"/></joint><joint name="a&#1;" type="revolute"><parent link="b"/><child link="c"/></joint></robot>

@@ -182,8 +182,8 @@ pub fn check_finite(what: &'static str, x: &[f64]) -> Result<()> {
 
 /// Checks that every entry of a result is finite ([`Error::NonFiniteResult`] otherwise).
 pub fn check_result(what: &'static str, x: &[f64]) -> Result<()> {
-    // One pass that the compiler vectorises; the position is looked up only on failure.
-    if x.iter().fold(0.0, |acc, &v| acc + (v - v)) == 0.0 {
+    // One pass; the position is looked up only on failure.
+    if x.iter().all(|v| v.is_finite()) {
         return Ok(());
     }
     let (index, &value) = x
@@ -206,10 +206,9 @@ pub fn try_vec<T: Clone>(what: &'static str, len: usize, value: T) -> Result<all
 
 /// Checks that every placement's translation is finite (rotations of rigid transforms are bounded).
 pub fn check_placements(what: &'static str, x: &[crate::spatial::SE3]) -> Result<()> {
-    let bad = x.iter().fold(0.0, |acc, m| {
-        acc + m.translation.iter().map(|v| v - v).sum::<f64>()
-    });
-    if bad == 0.0 {
+    if x.iter()
+        .all(|m| m.translation.iter().all(|v| v.is_finite()))
+    {
         return Ok(());
     }
     for (k, m) in x.iter().enumerate() {

@@ -631,7 +631,10 @@ fn unreachable_targets_report_failure() {
             Err(Error::NotConverged {
                 iterations: i,
                 residual: res,
-            }) => assert!(i == iterations && res == residual),
+                stopped_by,
+            }) => {
+                assert!(i == iterations && res == residual && stopped_by == r.status.stopped_by())
+            }
             other => panic!("expected NotConverged, got {other:?}"),
         }
     }

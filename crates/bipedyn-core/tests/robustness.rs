@@ -145,7 +145,7 @@ fn data_of_another_model_is_refused() {
     .build()
     .unwrap();
     let mut d = Data::new(&biped);
-    crba(&heavier, &mut d, &vec![0.0; 11]).unwrap();
+    crba(&heavier, &mut d, &[0.0; 11]).unwrap();
 }
 
 // ---- 11.7 / 10.10: frame names ----
@@ -294,7 +294,7 @@ fn non_finite_results_are_errors() {
         Err(Error::NonFiniteResult { .. })
     ));
     // Ordinary inputs still pass.
-    kinetic_energy(&m, &mut d, &q, &vec![1.0; 11]).unwrap();
+    kinetic_energy(&m, &mut d, &q, &[1.0; 11]).unwrap();
 }
 
 // ---- 11.9: free-flyer quaternions ----

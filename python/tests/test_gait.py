@@ -142,6 +142,11 @@ def test_small_robot_walks() -> None:
         ({"lateral_sway": 1.5}, "WalkParams.lateral_sway", "[0, 1]"),
         ({"bogus": 1.0}, "WalkParams.bogus", "unknown"),
         ({"preview": {"horizont": 1.0}}, "WalkParams.preview.horizont", "unknown"),
+        # issue 11 item 12: NaN was a SerdeError naming nothing; 1e300 s was blamed on `steps`.
+        ({"step_period": float("nan")}, "WalkParams.step_period", "finite"),
+        ({"preview": {"horizon": float("inf")}}, "WalkParams.preview", "finite"),
+        ({"step_period": 1e300}, "WalkParams.step_period", "at most 60 s"),
+        ({"zmp_margin": 0.05}, "WalkParams.zmp_margin", "half the foot width"),
     ],
 )
 def test_invalid_parameters(kwargs: dict, name: str, words: str) -> None:

@@ -253,3 +253,14 @@ def test_limits_objects() -> None:
         Biped11Limits.paper([1.0] * 5, [1.0] * 6)
     s = Segment(2.0, com=[0.0, 0.0, -0.1], inertia=(0.1, 0.1, 0.01))
     assert s.mass == 2.0 and s.com == (0.0, 0.0, -0.1)
+
+
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+def test_from_dh_frame_names_are_unique_with_a_tool_frame(convention: str) -> None:
+    """issue 10 item 10: a 2-row standard table named two frames 'joint1_link', and frame_poses() lost two."""
+    table = np.array([[0.0, 0.3, 0.0, 0.0], [0.0, 0.2, 0.0, 0.0]])
+    m = Model.from_dh(table, convention=convention)
+    assert len(set(m.frame_names)) == m.nframes
+    poses = m.frame_poses(np.zeros(2))
+    assert len(poses) == m.nframes
+    np.testing.assert_allclose(poses["tool"][:3, 3], [0.5, 0.0, 0.0], atol=1e-15)

@@ -396,3 +396,31 @@ fn ik_not_converged_says_which_limit_stopped_it() {
     let e = r.require_converged().unwrap_err();
     assert!(e.to_string().contains("stopped by max_iterations"), "{e}");
 }
+
+#[test]
+fn dh_chain_model_has_a_named_tool_frame() {
+    use bipedyn_core::model::dh::chain_model;
+    let rows = [
+        DhRow::revolute("joint1", 0.2, 0.3, 0.1, 0.0),
+        DhRow::revolute("joint2", -0.4, 0.2, 0.0, 0.5),
+    ];
+    for conv in [DhConvention::Standard, DhConvention::Modified] {
+        let m = chain_model("dh", conv, SE3::identity(), &rows).unwrap();
+        assert_unique_frame_names(&m);
+        let q = [0.3, -0.7];
+        let mut d = Data::new(&m);
+        forward_kinematics(&m, &mut d, &q).unwrap();
+        let mut h = SE3::identity();
+        for (row, &qi) in rows.iter().zip(&q) {
+            h = h * row.transform(conv, qi);
+        }
+        let tool = d.frame_placements[m.frame_id("tool").unwrap()];
+        assert!(tool.max_abs_diff(&h) < 1e-14, "{conv:?}");
+    }
+    // A row named like the tool frame is a duplicate name, refused.
+    let clash = [DhRow::revolute("tool", 0.0, 0.1, 0.0, 0.0)];
+    assert!(matches!(
+        chain_model("dh", DhConvention::Modified, SE3::identity(), &clash),
+        Err(Error::InvalidModel { .. })
+    ));
+}

@@ -6,7 +6,7 @@ use bipedyn_core::math::{Matrix3, Vector3};
 use bipedyn_core::model::biped11::{Biped11Params, LEFT_SOLE, RIGHT_SOLE};
 use bipedyn_core::model::dh::{DhConvention, DhJointType, DhRow};
 use bipedyn_core::{
-    Data, FrameIndex, FrameKind, Inertia, JointIndex, JointKind, JointLimits, Model, ModelBuilder,
+    Data, FrameIndex, FrameKind, Inertia, JointIndex, JointKind, JointLimits, Model,
     ReferenceFrame, SE3,
 };
 use numpy::{PyArray1, PyArray2, PyArray3};
@@ -198,8 +198,9 @@ impl PyModel {
     /// joint_types : str or list of str, optional
     ///     ``"RRP"`` or ``["revolute", "prismatic", ...]``; default all revolute.
     /// names : list of str, optional
-    ///     Joint names (default ``joint1 … jointN``); each row's link and its D-H frame are named
-    ///     ``<name>_link``.
+    ///     Joint names (default ``joint1 … jointN``); each row's D-H link frame is named ``<name>_link``
+    ///     (standard convention: the link's body frame at its joint is ``<name>_link_proximal``), and the
+    ///     chain's end (the last D-H frame) is the frame ``tool``. Every frame name is unique.
     /// lower, upper : array_like, shape (N,), optional
     ///     Position limits (default unlimited).
     /// masses : array_like, shape (N,), optional
@@ -308,9 +309,8 @@ impl PyModel {
                         .with_link(&link, inertia),
                 );
             }
-            let mut b = ModelBuilder::new(name, "base", Inertia::zero());
-            b.add_dh_chain(conv, 0, base, &rows).py()?;
-            Ok(Self::new(b.build().py()?, None))
+            let model = bipedyn_core::model::dh::chain_model(name, conv, base, &rows).py()?;
+            Ok(Self::new(model, None))
         })
     }
 

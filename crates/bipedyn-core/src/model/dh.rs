@@ -20,7 +20,7 @@ use alloc::vec::Vec;
 
 use crate::error::{Error, Result};
 use crate::math::{JointIndex, Real, Vector3};
-use crate::model::{FrameKind, JointKind, JointLimits, JointSpec, ModelBuilder};
+use crate::model::{FrameKind, JointKind, JointLimits, JointSpec, Model, ModelBuilder};
 use crate::spatial::{Inertia, SE3};
 
 /// Which D-H convention a table uses.
@@ -251,4 +251,24 @@ impl ModelBuilder {
         }
         Ok(chain)
     }
+}
+
+/// A serial robot from one D-H table: root link `base` (massless), the chain's D-H frame `F₀` at `base` in it,
+/// one joint per row, and an [`FrameKind::Operational`] frame named `tool` at the end of the chain (the last
+/// row's link frame `Fₙ`), so that the end effector has a name whatever the rows are called. A row named
+/// `tool` or `base` is refused as a duplicate frame name.
+pub fn chain_model(
+    name: &str,
+    convention: DhConvention,
+    base: SE3,
+    rows: &[DhRow],
+) -> Result<Model> {
+    let mut b = ModelBuilder::new(name, "base", Inertia::zero());
+    let chain = b.add_dh_chain(convention, 0, base, rows)?;
+    let (joint, at) = match (chain.joints.last(), chain.link_frames.last()) {
+        (Some(&j), Some(&f)) => (j, f),
+        _ => (0, base),
+    };
+    b.add_frame("tool", joint, at, FrameKind::Operational);
+    b.build()
 }

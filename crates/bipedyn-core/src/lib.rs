@@ -6,8 +6,15 @@
 //! * **Models** ([`model`]): an immutable [`Model`] — a joint tree with placements, axes, offsets, limits and
 //!   link inertias — built from D-H tables ([`model::dh`], standard and modified), from URDF (feature `urdf`),
 //!   or as the paper's 11-DOF biped ([`model::biped11`]).
-//! * **Data** ([`Data`]): every result and all scratch space, allocated once by [`Data::new`]; no algorithm
-//!   allocates afterwards.
+//! * **Data** ([`Data`]): every result and all scratch space, allocated once by [`Data::new`] (fallible:
+//!   [`Data::try_new`]); no algorithm allocates afterwards, except that the nv³ Christoffel workspace is
+//!   allocated by the first call that needs it (or up front by [`Data::reserve_christoffel`]). A Data knows
+//!   its model: the algorithms refuse another model's Data ([`Error::ModelDataMismatch`]).
+//! * **Guarantees on bad input**: every checked entry point returns a typed [`Error`] naming the value at
+//!   fault rather than panicking or returning NaN: non-finite inputs, sizes, a free-flyer quaternion not of
+//!   unit norm ([`model::QUATERNION_NORM_TOLERANCE`]), model parameters beyond physical bounds
+//!   ([`model::MAX_LENGTH`], [`model::MAX_MASS`], [`model::MAX_INERTIA`], [`model::MAX_GRAVITY`]), duplicate
+//!   frame names or names XML cannot hold, and results that overflow ([`Error::NonFiniteResult`]).
 //! * **Algorithms** ([`algorithm`]): free functions `f(&model, &mut data, inputs…)` — forward kinematics
 //!   (eq. 2–3), Jacobians (eq. 4–6), centre of mass, inverse kinematics, and the dynamics of section V:
 //!   energies (eq. 9–17), the inertia matrix `D(q)` by CRBA (eq. 14–16), `∂D/∂q`, Christoffel symbols and

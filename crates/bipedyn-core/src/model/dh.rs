@@ -10,7 +10,7 @@
 //!   modified table, row i carries `α_{i−1}` and `a_{i−1}`, as the column headers of the paper's Tables 1 and 2 do.
 //!
 //! [`ModelBuilder::add_dh_chain`] turns rows into joints so that forward kinematics of the resulting
-//! [`Model`](crate::Model) equals the chained product of [`dh_transform`] over the rows (eq. 2); each row's D-H
+//! [`Model`] equals the chained product of [`dh_transform`] over the rows (eq. 2); each row's D-H
 //! link frame is named after the link: in the standard convention it is a [`FrameKind::Fixed`] frame at the
 //! link's distal end, and the link's body frame (at its joint) is named `<link>_proximal`; in the modified
 //! convention the D-H link frame is the body frame itself. Every name stays unique.

@@ -356,8 +356,8 @@ impl Model {
                 name: String::from(name),
             })
     }
-    /// Index of the first frame called `name` (operational and fixed frames are searched before body and
-    /// joint frames, so a URDF link and joint of the same name resolve to the link).
+    /// Index of the frame called `name` (frame names are unique in a model: [`ModelBuilder::build`] refuses
+    /// duplicates across joint, body, fixed and operational frames).
     pub fn frame_id(&self, name: &str) -> Result<FrameIndex> {
         let by = |k: FrameKind| {
             self.frames
@@ -588,10 +588,12 @@ impl ModelBuilder {
         self.frames.iter().find(|f| f.name == name)
     }
 
-    /// Validates and builds the model. Errors name the joint, link or frame at fault: empty or duplicate names,
-    /// a parent that does not precede its child, a zero or non-finite axis, a placement that is not a rigid
-    /// transform, inverted or NaN limits, negative velocity/effort limits, a free-flyer below another joint,
-    /// unphysical inertia.
+    /// Validates and builds the model. Errors name the joint, link or frame at fault: empty or duplicate names
+    /// (frame names are unique across kinds: a joint, a link and a frame may not share one), names with
+    /// control characters or noncharacters ([`check_name`]), a parent that does not precede its child, a zero
+    /// or non-finite axis, a placement that is not a rigid transform or lies beyond [`MAX_LENGTH`], inverted
+    /// or NaN limits, negative velocity/effort limits, a free-flyer below another joint, unphysical inertia or
+    /// one beyond [`MAX_MASS`] / [`MAX_INERTIA`], gravity beyond [`MAX_GRAVITY`].
     pub fn build(&self) -> Result<Model> {
         let invalid = |reason: String| Error::InvalidModel { reason };
         check_name("root link", &self.root_link)?;

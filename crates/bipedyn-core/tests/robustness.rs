@@ -424,3 +424,20 @@ fn dh_chain_model_has_a_named_tool_frame() {
         Err(Error::InvalidModel { .. })
     ));
 }
+
+#[test]
+fn standard_dh_chain_round_trips_through_urdf_with_the_same_frame_names() {
+    use bipedyn_core::model::dh::chain_model;
+    let rows = [
+        DhRow::revolute("joint1", 0.2, 0.3, 0.1, 0.0),
+        DhRow::prismatic("joint2", -0.4, 0.2, 0.0, 0.5),
+    ];
+    let m = chain_model("dh", DhConvention::Standard, SE3::identity(), &rows).unwrap();
+    let back = urdf::from_str(&urdf::to_string(&m).unwrap(), &UrdfOptions::default()).unwrap();
+    assert_unique_frame_names(&back);
+    let mut a = frame_names(&m);
+    let mut b = frame_names(&back);
+    a.sort_unstable();
+    b.sort_unstable();
+    assert_eq!(a, b);
+}

@@ -182,8 +182,8 @@ pub fn check_finite(what: &'static str, x: &[f64]) -> Result<()> {
 
 /// Checks that every entry of a result is finite ([`Error::NonFiniteResult`] otherwise).
 pub fn check_result(what: &'static str, x: &[f64]) -> Result<()> {
-    // One pass; the position is looked up only on failure.
-    if x.iter().all(|v| v.is_finite()) {
+    // One branch-free pass (the compiler vectorises it); the position is looked up only on failure.
+    if !x.iter().fold(false, |bad, v| bad | !v.is_finite()) {
         return Ok(());
     }
     let (index, &value) = x

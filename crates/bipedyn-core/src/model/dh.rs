@@ -10,15 +10,17 @@
 //!   modified table, row i carries `α_{i−1}` and `a_{i−1}`, as the column headers of the paper's Tables 1 and 2 do.
 //!
 //! [`ModelBuilder::add_dh_chain`] turns rows into joints so that forward kinematics of the resulting
-//! [`Model`](crate::Model) equals the chained product of [`dh_transform`] over the rows (eq. 2); each row's D-H
-//! link frame becomes a named [`FrameKind::Fixed`] frame.
+//! [`Model`] equals the chained product of [`dh_transform`] over the rows (eq. 2); each row's D-H
+//! link frame is named after the link: in the standard convention it is a [`FrameKind::Fixed`] frame at the
+//! link's distal end, and the link's body frame (at its joint) is named `<link>_proximal`; in the modified
+//! convention the D-H link frame is the body frame itself. Every name stays unique.
 
 use alloc::string::String;
 use alloc::vec::Vec;
 
 use crate::error::{Error, Result};
 use crate::math::{JointIndex, Real, Vector3};
-use crate::model::{FrameKind, JointKind, JointLimits, JointSpec, ModelBuilder};
+use crate::model::{FrameKind, JointKind, JointLimits, JointSpec, Model, ModelBuilder};
 use crate::spatial::{Inertia, SE3};
 
 /// Which D-H convention a table uses.
@@ -59,7 +61,8 @@ pub struct DhRow {
     pub joint: DhJointType,
     /// Joint limits.
     pub limits: JointLimits,
-    /// Name of the link the joint moves; its D-H frame gets this name too.
+    /// Name of the link the joint moves; its D-H frame gets this name too (standard convention: the body
+    /// frame at the joint is then `<link>_proximal`).
     pub link: String,
     /// The link's inertia expressed in its D-H link frame.
     pub inertia: Inertia,
@@ -218,6 +221,13 @@ impl ModelBuilder {
                     SE3::identity(),
                 ),
             };
+            // Frame names are unique: in the standard convention the link's D-H frame `Fᵢ` (its distal end)
+            // takes the link's name, and the model's body frame of the link, at the joint, is
+            // `<link>_proximal`. In the modified convention they are one frame, named after the link.
+            let link = match convention {
+                DhConvention::Standard => alloc::format!("{}_proximal", row.link),
+                DhConvention::Modified => row.link.clone(),
+            };
             let spec = JointSpec {
                 name: row.name.clone(),
                 kind,
@@ -225,7 +235,7 @@ impl ModelBuilder {
                 placement: prev_frame * fixed_before,
                 offset,
                 limits: row.limits,
-                link: row.link.clone(),
+                link,
                 inertia: row.inertia.transformed(&link_in_joint),
             };
             let j = self.add_joint(spec);
@@ -241,4 +251,24 @@ impl ModelBuilder {
         }
         Ok(chain)
     }
+}
+
+/// A serial robot from one D-H table: root link `base` (massless), the chain's D-H frame `F₀` at `base` in it,
+/// one joint per row, and an [`FrameKind::Operational`] frame named `tool` at the end of the chain (the last
+/// row's link frame `Fₙ`), so that the end effector has a name whatever the rows are called. A row named
+/// `tool` or `base` is refused as a duplicate frame name.
+pub fn chain_model(
+    name: &str,
+    convention: DhConvention,
+    base: SE3,
+    rows: &[DhRow],
+) -> Result<Model> {
+    let mut b = ModelBuilder::new(name, "base", Inertia::zero());
+    let chain = b.add_dh_chain(convention, 0, base, rows)?;
+    let (joint, at) = match (chain.joints.last(), chain.link_frames.last()) {
+        (Some(&j), Some(&f)) => (j, f),
+        _ => (0, base),
+    };
+    b.add_frame("tool", joint, at, FrameKind::Operational);
+    b.build()
 }

@@ -299,6 +299,30 @@ impl Default for DiagramOptions {
     }
 }
 
+impl DiagramOptions {
+    /// Checks every field: finite slopes, `period_tol` finite and > 0, `max_period` ≥ 1, the stride
+    /// options, and that `transient + record` strides can be counted.
+    pub fn validate(&self) -> Result<()> {
+        check_state("DiagramOptions::gammas", &self.gammas)?;
+        crate::error::positive("DiagramOptions::period_tol", self.period_tol)?;
+        if self.max_period == 0 {
+            return Err(Error::InvalidParameter {
+                name: "DiagramOptions::max_period".into(),
+                value: 0.0,
+                reason: "must be >= 1",
+            });
+        }
+        if self.transient.checked_add(self.record).is_none() {
+            return Err(Error::InvalidParameter {
+                name: "DiagramOptions::record".into(),
+                value: self.record as f64,
+                reason: "transient + record overflows",
+            });
+        }
+        self.stride.validate()
+    }
+}
+
 /// One slope of a bifurcation diagram.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DiagramColumn {
@@ -326,14 +350,16 @@ pub fn bifurcation_diagram<W: Walker<N>, const N: usize>(
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Vec<DiagramColumn>> {
     check_state("x0", x0.as_slice())?;
-    o.stride.validate()?;
+    o.validate()?;
     let mut integ = crate::ode::Integrator::<SVec<N>>::new(o.stride.ode)?;
-    let mut out = Vec::with_capacity(o.gammas.len());
+    let mut out = Vec::new();
+    crate::error::try_reserve(&mut out, o.gammas.len(), "DiagramOptions::gammas")?;
     let mut good = *x0;
     for (i, &gamma) in o.gammas.iter().enumerate() {
         let wg = w.with_slope(gamma)?;
         let mut x = good;
-        let mut angles = Vec::with_capacity(o.record);
+        let mut angles = Vec::new();
+        crate::error::try_reserve(&mut angles, o.record, "DiagramOptions::record")?;
         let mut fell = None;
         for k in 0..o.transient + o.record {
             match stride_with(&wg, &x, &o.stride, &mut integ)? {

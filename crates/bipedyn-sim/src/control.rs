@@ -93,6 +93,22 @@ impl Default for HipPd {
     }
 }
 
+impl HipPd {
+    /// The torque of [`Controller::torque`] with its inputs checked: `phase` must be [`HIP_SWING`] or
+    /// [`HIP_FREE`], and the state finite ([`Error::InvalidParameter`], [`Error::NonFinite`]).
+    pub fn torque_checked(&self, phase: u8, x: &SVec<4>) -> Result<f64> {
+        if phase > HIP_FREE {
+            return Err(crate::Error::InvalidParameter {
+                name: "HipPd phase".into(),
+                value: f64::from(phase),
+                reason: "must be 0 (HipSwing) or 1 (HipFree)",
+            });
+        }
+        crate::error::check_state("x", x.as_slice())?;
+        Ok(self.torque(phase, x, 0.0, &BipedParams::default()))
+    }
+}
+
 /// Phase 0 of [`HipPd`].
 pub const HIP_SWING: u8 = 0;
 /// Phase 1 of [`HipPd`].

@@ -78,6 +78,23 @@ pub enum Error {
         /// How it fell.
         kind: crate::stride::FallKind,
     },
+    /// The computation was cancelled through its [`crate::interrupt::Interrupt`] (Ctrl-C in Python).
+    #[error("interrupted at t = {t}")]
+    Interrupted {
+        /// Integration time reached.
+        t: f64,
+    },
+    /// A size the caller asked for cannot be had: the allocation failed, or it exceeds the stated bound
+    /// `limit` (then `limit` is `Some`).
+    #[error("{what}: {requested} elements requested, more than {}", limit_text(.limit))]
+    TooLarge {
+        /// What was to be stored (`"DiagramOptions::record"`, `"recorded samples"`).
+        what: &'static str,
+        /// The number of elements asked for.
+        requested: usize,
+        /// The stated bound, if it is one (`None`: the allocator refused).
+        limit: Option<usize>,
+    },
     /// An error of the core crate.
     #[error(transparent)]
     Core(#[from] bipedyn_core::Error),
@@ -133,4 +150,24 @@ pub fn check_state(what: &'static str, x: &[f64]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Reserves room for `additional` more elements in `v`, or [`Error::TooLarge`] naming `what`.
+pub fn try_reserve<T>(
+    v: &mut alloc::vec::Vec<T>,
+    additional: usize,
+    what: &'static str,
+) -> Result<()> {
+    v.try_reserve(additional).map_err(|_| Error::TooLarge {
+        what,
+        requested: v.len().saturating_add(additional),
+        limit: None,
+    })
+}
+
+fn limit_text(limit: &Option<usize>) -> String {
+    match limit {
+        Some(l) => alloc::format!("the limit of {l}"),
+        None => String::from("the memory available"),
+    }
 }

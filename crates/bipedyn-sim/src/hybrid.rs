@@ -247,6 +247,11 @@ pub trait Observer<M, const N: usize> {
     fn on_step(&mut self, _mode: M, _t0: f64, _t1: f64, _view: &mut dyn StepView<M, N>) {}
     /// An event was located.
     fn on_event(&mut self, _e: &EventRecord<M, N>) {}
+    /// An error the observer ran into (e.g. it could not store a sample); [`run`] stops with it after the
+    /// step that caused it.
+    fn take_error(&mut self) -> Option<Error> {
+        None
+    }
 }
 
 /// Access to the dense output of the current step.
@@ -439,6 +444,9 @@ where
                     events: n_events,
                     stats: diff(integ.stats(), stats0),
                 });
+            }
+            if let Some(e) = obs.take_error() {
+                return Err(e);
             }
             steps += 1;
             if steps > max_steps {
@@ -747,10 +755,13 @@ pub enum Output {
     Dense,
     /// The state at the given times (sorted ascending), plus both sides of every jump.
     Times(Vec<f64>),
+    /// The state every `dt` (> 0) from time 0 (the times `k · dt` reached), plus both sides of every jump;
+    /// unlike [`Output::Times`] no list of times is stored up front.
+    Every(f64),
 }
 
 /// Options of [`simulate`].
-#[derive(Clone, Debug, PartialEq, Default)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct SimOptions {
     /// Integrator options.
     pub ode: OdeOptions,
@@ -760,7 +771,26 @@ pub struct SimOptions {
     pub output: Output,
     /// Stop after this many section jumps (0 = no limit).
     pub max_sections: usize,
+    /// Most samples recorded (states and times; default [`MAX_SAMPLES`]): one more is
+    /// [`Error::TooLarge`], as is an allocation the system refuses.
+    pub max_samples: usize,
 }
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        Self {
+            ode: OdeOptions::default(),
+            events: EventOptions::default(),
+            output: Output::default(),
+            max_sections: 0,
+            max_samples: MAX_SAMPLES,
+        }
+    }
+}
+
+/// The default bound on the samples one recording holds: 20 million (about 1 GB for a 4-state walker with
+/// its times and modes) — beyond it a recording is an error, never silently cut.
+pub const MAX_SAMPLES: usize = 20_000_000;
 
 /// The result of [`simulate`].
 #[derive(Clone, Debug)]
@@ -810,6 +840,8 @@ impl<M: Copy, S, const N: usize> HybridTrajectory<M, S, N> {
 pub(crate) struct Recorder<M, const N: usize> {
     output: Output,
     next_time: usize,
+    max_samples: usize,
+    error: Option<Error>,
     t: Vec<f64>,
     x: Vec<SVec<N>>,
     mode: Vec<M>,
@@ -829,50 +861,95 @@ impl<M: Copy, const N: usize> Observer<M, N> for Recorder<M, N> {
             self.skip_mode_once = false;
             return;
         }
+        if self.error.is_some() {
+            return;
+        }
+        if let Err(e) = crate::error::try_reserve(&mut self.modes, 1, "recorded modes") {
+            self.error = Some(e);
+            return;
+        }
         self.modes.push((t, mode));
         if !matches!(self.output, Output::None) {
-            self.t.push(t);
-            self.x.push(*x);
-            self.mode.push(mode);
+            self.sample(t, *x, mode);
         }
     }
     fn on_step(&mut self, mode: M, t0: f64, t1: f64, view: &mut dyn StepView<M, N>) {
+        if self.error.is_some() {
+            return;
+        }
         match &self.output {
             Output::None => {}
             Output::Steps | Output::Dense => {
                 if matches!(self.output, Output::Dense) {
+                    if let Err(e) =
+                        crate::error::try_reserve(&mut self.segments, 1, "dense segments")
+                    {
+                        self.error = Some(e);
+                        return;
+                    }
                     self.segments.push(view.segment(mode, t1));
                 }
-                self.t.push(t1);
-                self.x.push(view.eval(t1));
-                self.mode.push(mode);
+                let x = view.eval(t1);
+                self.sample(t1, x, mode);
             }
             Output::Times(ts) => {
                 while self.next_time < ts.len() && ts[self.next_time] < t0 {
                     self.next_time += 1;
                 }
-                while self.next_time < ts.len() && ts[self.next_time] <= t1 {
-                    let tt = ts[self.next_time];
-                    self.t.push(tt);
-                    self.x.push(view.eval(tt));
-                    self.mode.push(mode);
+                let ts_len = ts.len();
+                while self.next_time < ts_len {
+                    let tt = match &self.output {
+                        Output::Times(ts) => ts[self.next_time],
+                        _ => break,
+                    };
+                    if tt > t1 {
+                        break;
+                    }
+                    let x = view.eval(tt);
+                    if !self.sample(tt, x, mode) {
+                        return;
+                    }
+                    self.next_time += 1;
+                }
+            }
+            &Output::Every(dt) => {
+                // The k-th sample time is k·dt (a product, not a running sum: no drift over long runs).
+                while (self.next_time as f64) * dt < t0 {
+                    self.next_time += 1;
+                }
+                while (self.next_time as f64) * dt <= t1 {
+                    let tt = self.next_time as f64 * dt;
+                    let x = view.eval(tt);
+                    if !self.sample(tt, x, mode) {
+                        return;
+                    }
                     self.next_time += 1;
                 }
             }
         }
     }
     fn on_event(&mut self, e: &EventRecord<M, N>) {
+        if self.error.is_some() {
+            return;
+        }
+        if let Err(err) = crate::error::try_reserve(&mut self.events, 1, "recorded events") {
+            self.error = Some(err);
+            return;
+        }
         self.events.push(*e);
         if matches!(e.action, EventAction::Jumped | EventAction::Stopped)
             && !matches!(self.output, Output::None)
         {
             // the pre-jump side (the post-jump side comes with on_mode)
-            if self.t.last() != Some(&e.t) || matches!(self.output, Output::Times(_)) {
-                self.t.push(e.t);
-                self.x.push(e.x);
-                self.mode.push(e.mode);
+            if self.t.last() != Some(&e.t)
+                || matches!(self.output, Output::Times(_) | Output::Every(_))
+            {
+                self.sample(e.t, e.x, e.mode);
             }
         }
+    }
+    fn take_error(&mut self) -> Option<Error> {
+        self.error.take()
     }
 }
 
@@ -898,8 +975,11 @@ pub fn simulate<H: HybridSystem<N>, const N: usize>(
             });
         }
     }
+    if let Output::Every(dt) = opts.output {
+        crate::error::positive("Output::Every", dt)?;
+    }
     let mut integ = Integrator::<SVec<N>>::new(opts.ode)?;
-    let mut rec = Recorder::new(opts.output.clone());
+    let mut rec = Recorder::new(opts.output.clone(), opts.max_samples);
     let end = run(
         sys,
         mode0,
@@ -911,14 +991,17 @@ pub fn simulate<H: HybridSystem<N>, const N: usize>(
         &mut integ,
         &mut rec,
     )?;
+    rec.check()?;
     Ok(rec.finish(end.reason, end.t, end.y.x(), end.sections, end.stats))
 }
 
 impl<M: Copy, const N: usize> Recorder<M, N> {
-    pub(crate) fn new(output: Output) -> Self {
+    pub(crate) fn new(output: Output, max_samples: usize) -> Self {
         Self {
             output,
             next_time: 0,
+            max_samples,
+            error: None,
             t: Vec::new(),
             x: Vec::new(),
             mode: Vec::new(),
@@ -926,6 +1009,35 @@ impl<M: Copy, const N: usize> Recorder<M, N> {
             modes: Vec::new(),
             events: Vec::new(),
             skip_mode_once: false,
+        }
+    }
+    /// Records one sample; false (and the error kept for [`Observer::take_error`]) when it cannot.
+    fn sample(&mut self, t: f64, x: SVec<N>, mode: M) -> bool {
+        if self.t.len() >= self.max_samples {
+            self.error = Some(Error::TooLarge {
+                what: "recorded samples (SimOptions::max_samples)",
+                requested: self.t.len() + 1,
+                limit: Some(self.max_samples),
+            });
+            return false;
+        }
+        let r = crate::error::try_reserve(&mut self.t, 1, "recorded samples")
+            .and_then(|_| crate::error::try_reserve(&mut self.x, 1, "recorded samples"))
+            .and_then(|_| crate::error::try_reserve(&mut self.mode, 1, "recorded samples"));
+        if let Err(e) = r {
+            self.error = Some(e);
+            return false;
+        }
+        self.t.push(t);
+        self.x.push(x);
+        self.mode.push(mode);
+        true
+    }
+    /// The error of the last event or mode entry, which [`run`] had no step left to report.
+    pub(crate) fn check(&mut self) -> Result<()> {
+        match self.error.take() {
+            Some(e) => Err(e),
+            None => Ok(()),
         }
     }
     pub(crate) fn finish<S>(

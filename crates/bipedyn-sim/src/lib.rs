@@ -32,6 +32,7 @@ compile_error!("bipedyn-sim needs either the `std` or the `libm` feature for its
 pub mod error;
 pub mod event;
 pub mod hybrid;
+pub mod interrupt;
 pub mod math;
 pub mod ode;
 pub mod variational;

@@ -365,7 +365,33 @@ fn is_missing_derivative(e: &Error) -> bool {
     matches!(e, Error::InvalidParameter { name, .. } if name.starts_with("HybridSystem::"))
 }
 
-/// The Jacobian of the n-step map at `x`.
+/// The smallest central-difference step the integrator's accuracy supports, as a multiple of its tolerance:
+/// each stride is accurate to about `max(rtol, atol)`, so a difference quotient over `2h` carries an error of
+/// about `tol / h`; `h ≥ MIN_DIFFERENCE_STEP_PER_TOL · tol` keeps that below 1e-3 (for the default tolerance
+/// 1e-10: h ≥ 1e-7). Fixed-step RK4 has no tolerance and is not checked.
+pub const MIN_DIFFERENCE_STEP_PER_TOL: f64 = 1e3;
+
+/// [`Error::InvalidParameter`] for a central-difference step below what the integrator supports (see
+/// [`MIN_DIFFERENCE_STEP_PER_TOL`]).
+pub fn check_difference_step(h: f64, ode: &OdeOptions) -> Result<()> {
+    if let crate::ode::Method::Rk4 { .. } = ode.method {
+        return Ok(());
+    }
+    let min = MIN_DIFFERENCE_STEP_PER_TOL * ode.rtol.max(ode.atol);
+    if h < min {
+        return Err(Error::InvalidParameter {
+            name: "JacobianMethod::CentralDifference::h".into(),
+            value: h,
+            reason:
+                "below 1000 × the integrator tolerance max(rtol, atol): the differences would be \
+                     integration error (refine the tolerances or raise h)",
+        });
+    }
+    Ok(())
+}
+
+/// The Jacobian of the n-step map at `x`; a central-difference step `h` must pass
+/// [`check_difference_step`].
 pub fn stride_jacobian<W: Walker<N>, const N: usize>(
     w: &W,
     x: &SVec<N>,
@@ -376,6 +402,7 @@ pub fn stride_jacobian<W: Walker<N>, const N: usize>(
     match method {
         JacobianMethod::CentralDifference { h } => {
             positive("JacobianMethod::CentralDifference::h", h)?;
+            check_difference_step(h, &opts.ode)?;
             let mut j = SMat::<N>::zeros();
             for k in 0..N {
                 let mut xp = *x;
@@ -513,6 +540,7 @@ pub fn fixed_point<W: Walker<N>, const N: usize>(
     fp: &FixedPointOptions,
     opts: &StrideOptions,
 ) -> Result<Gait<N>> {
+    w.gait_exists()?;
     check_state("guess", guess.as_slice())?;
     positive("FixedPointOptions::tol", fp.tol)?;
     if fp.period == 0 {
@@ -641,7 +669,10 @@ pub struct Walk<const N: usize> {
     pub fall: Option<Fall<N>>,
 }
 
-/// Simulates `n_steps` steps from `x0` (just after a heel strike), recording `output`.
+/// Simulates `n_steps` steps from `x0` (just after a heel strike), recording `output` (at most
+/// [`crate::hybrid::MAX_SAMPLES`] samples: more is [`Error::TooLarge`], as is memory the system refuses).
+/// Storage grows with the steps actually taken, so a large `n_steps` costs nothing up front; a long walk
+/// stops at `opts.ode.interrupt` ([`Error::Interrupted`]).
 pub fn walk<W: Walker<N>, const N: usize>(
     w: &W,
     x0: &SVec<N>,
@@ -652,8 +683,11 @@ pub fn walk<W: Walker<N>, const N: usize>(
     check_state("x0", x0.as_slice())?;
     opts.validate()?;
     let mut integ = Integrator::<SVec<N>>::new(opts.ode)?;
-    let mut rec = Recorder::<WalkMode, N>::new(output);
-    let mut steps = Vec::with_capacity(n_steps);
+    if let Output::Every(dt) = output {
+        positive("Output::Every", dt)?;
+    }
+    let mut rec = Recorder::<WalkMode, N>::new(output, crate::hybrid::MAX_SAMPLES);
+    let mut steps = Vec::new();
     let mut x = *x0;
     let mut t = 0.0;
     let mut stats = Stats::default();
@@ -671,11 +705,13 @@ pub fn walk<W: Walker<N>, const N: usize>(
             &mut integ,
             &mut rec,
         )?;
+        rec.check()?;
         rec.skip_mode_once = true;
         stats += end.stats;
         let out = classify(w, &x, &end);
         match out {
             StrideOutcome::Step(s) => {
+                crate::error::try_reserve(&mut steps, 1, "walk steps")?;
                 steps.push(StepRecord {
                     t_strike: end.t,
                     step_time: end.t - t,

@@ -156,7 +156,7 @@ fn finite_difference_and_variational_jacobians_agree() {
     .unwrap();
     check_jacobians(&pw, &gp.x, "powered biped");
     let r = RimlessWheel::new(RimlessParams::default()).unwrap();
-    check_jacobians(&r, &r.fixed_point_closed_form().0, "rimless wheel");
+    check_jacobians(&r, &r.fixed_point_closed_form().unwrap().0, "rimless wheel");
 }
 
 /// A gait of a biped using every parameter, reached by homotopy from the paper's slope case.
@@ -442,7 +442,7 @@ fn rimless_wheel_matches_its_closed_form() {
             ..RimlessParams::default()
         })
         .unwrap();
-        let (x_star, lambda) = r.fixed_point_closed_form();
+        let (x_star, lambda) = r.fixed_point_closed_form().unwrap();
         let g = fixed_point(
             &r,
             &r.guess(),

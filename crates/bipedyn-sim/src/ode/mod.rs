@@ -135,6 +135,10 @@ pub struct OdeOptions {
     pub h_min: f64,
     /// Largest number of attempted steps in one call of [`Integrator::integrate`] or one hybrid phase.
     pub max_steps: usize,
+    /// Checked before every step attempt: once raised, the integration stops with [`Error::Interrupted`]
+    /// (default: never; see [`crate::interrupt`]). Not serialised.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub interrupt: crate::interrupt::Interrupt,
 }
 
 impl Default for OdeOptions {
@@ -148,6 +152,7 @@ impl Default for OdeOptions {
             h_max: f64::INFINITY,
             h_min: 1e-14,
             max_steps: 100_000,
+            interrupt: crate::interrupt::Interrupt::never(),
         }
     }
 }
@@ -352,7 +357,8 @@ impl<Y: OdeState> Integrator<Y> {
 
     /// Advances by one accepted step, not beyond `t_end` (> t). Rejected attempts are retried with a smaller
     /// step. Errors: [`Error::StepSizeTooSmall`] (including a state that stays non-finite),
-    /// [`Error::MaxSteps`] after `max_steps` attempts within this call.
+    /// [`Error::MaxSteps`] after `max_steps` attempts within this call, [`Error::Interrupted`] once
+    /// `OdeOptions::interrupt` is raised.
     pub fn step<S: OdeSystem<Y> + ?Sized>(&mut self, sys: &S, t_end: f64) -> Result<()> {
         let remaining = t_end - self.t;
         if remaining.is_nan() || remaining <= 0.0 {
@@ -365,6 +371,9 @@ impl<Y: OdeState> Integrator<Y> {
         let (rtol, atol) = (self.opts.rtol, self.opts.atol);
         let mut attempts = 0usize;
         loop {
+            if self.opts.interrupt.is_raised() {
+                return Err(Error::Interrupted { t: self.t });
+            }
             attempts += 1;
             if attempts > self.opts.max_steps {
                 return Err(Error::MaxSteps {

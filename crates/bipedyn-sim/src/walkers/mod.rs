@@ -99,6 +99,11 @@ pub trait Walker<const N: usize>:
     }
     /// A rough guess of the state just after heel strike on a period-one gait.
     fn guess(&self) -> SVec<N>;
+    /// Whether a gait can exist at all with these parameters; [`crate::stride::fixed_point`] asks before
+    /// iterating, so that a walker without a gait is reported as such (not as a bad guess). Default: yes.
+    fn gait_exists(&self) -> Result<()> {
+        Ok(())
+    }
     /// The ground slope γ.
     fn slope(&self) -> f64;
     /// The same walker on slope `gamma` (validated).

@@ -103,13 +103,16 @@ impl RimlessWheel {
         &self.params
     }
     /// The closed-form fixed point `[α, θ̇*]` (θ̇* < 0) and the nonzero eigenvalue `cos²(2α)` of the stride map.
-    pub fn fixed_point_closed_form(&self) -> (SVec<2>, f64) {
+    /// [`Error::InvalidParameter`] (`RimlessParams::gamma`) on a slope that is not downhill (γ ≤ 0): the
+    /// wheel loses energy at every impact and gains none, so no gait exists there.
+    pub fn fixed_point_closed_form(&self) -> Result<(SVec<2>, f64)> {
+        self.gait_exists()?;
         let RimlessParams { l, g, gamma, .. } = self.params;
         let a = self.params.alpha();
         let c = cos(2.0 * a);
         let k = 4.0 * (g / l) * sin(a) * sin(gamma);
         let w2 = c * c * k / (1.0 - c * c);
-        (SVec::<2>::new(a, -sqrt(w2)), c * c)
+        Ok((SVec::<2>::new(a, -sqrt(w2)), c * c))
     }
 }
 
@@ -193,8 +196,23 @@ impl Walker<2> for RimlessWheel {
         Some(0.5 * x[1] * x[1] + self.params.g / self.params.l * cos(x[0] - self.params.gamma))
     }
     fn guess(&self) -> SVec<2> {
-        let (fp, _) = self.fixed_point_closed_form();
-        SVec::<2>::new(fp[0], 1.2 * fp[1])
+        match self.fixed_point_closed_form() {
+            Ok((fp, _)) => SVec::<2>::new(fp[0], 1.2 * fp[1]),
+            // No gait on this slope (`gait_exists` says so): a finite state rolling forward at unit rate.
+            Err(_) => SVec::<2>::new(self.params.alpha(), -1.0),
+        }
+    }
+    fn gait_exists(&self) -> Result<()> {
+        if self.params.gamma > 0.0 {
+            Ok(())
+        } else {
+            Err(Error::InvalidParameter {
+                name: "RimlessParams::gamma".into(),
+                value: self.params.gamma,
+                reason:
+                    "no gait exists unless the slope is downhill (> 0): every impact loses energy",
+            })
+        }
     }
     fn slope(&self) -> f64 {
         self.params.gamma

@@ -35,6 +35,9 @@ from __future__ import annotations
 
 from . import _native
 from ._errors import (
+    ArgumentOverflow,
+    ArgumentTypeError,
+    ArgumentValueError,
     BipedynError,
     Fell,
     IndexOutOfRange,
@@ -51,6 +54,7 @@ from ._errors import (
     UnknownName,
     Unreachable,
     Unstable,
+    TooLarge,
     UrdfError,
 )
 from ._native import (
@@ -133,6 +137,10 @@ __all__ = [
     "Unstable",
     "Fell",
     "IntegrationError",
+    "TooLarge",
+    "ArgumentTypeError",
+    "ArgumentValueError",
+    "ArgumentOverflow",
 ]
 
 

@@ -28,6 +28,10 @@ __all__ = [
     "Unstable",
     "Fell",
     "IntegrationError",
+    "TooLarge",
+    "ArgumentTypeError",
+    "ArgumentValueError",
+    "ArgumentOverflow",
 ]
 
 
@@ -107,3 +111,21 @@ class Fell(BipedynError):
 class IntegrationError(BipedynError, RuntimeError):
     """The integrator's step size fell below its floor, its step budget ran out, or too many events happened in
     one phase (chattering) (attribute ``t``)."""
+
+
+
+class TooLarge(BipedynError, MemoryError):
+    """A size asked for (samples, strides, records) exceeds a stated bound or the memory available
+    (attributes ``what``, ``requested``, ``limit``: the bound, or None when the allocator refused)."""
+
+
+class ArgumentTypeError(BipedynError, TypeError):
+    """An argument of the wrong type (a string where a number is expected, a complex array, ...)."""
+
+
+class ArgumentValueError(BipedynError, ValueError):
+    """An argument that cannot be converted to what is expected (e.g. ``"a"`` inside a number array)."""
+
+
+class ArgumentOverflow(BipedynError, OverflowError):
+    """An integer argument out of the range of its type (e.g. a negative count, ``2**63``)."""

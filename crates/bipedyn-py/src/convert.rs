@@ -5,10 +5,32 @@
 use bipedyn_core::na::{Dim, Matrix, RawStorage};
 use bipedyn_core::SE3;
 use numpy::ndarray::{Array2, Array3};
-use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayLikeDyn};
+use numpy::{
+    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayDescrMethods,
+    PyArrayLikeDyn, PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 
-use crate::errors::size_mismatch;
+use crate::errors::{conversion_error, err, size_mismatch, Kind};
+
+/// Any array-like as a float64 array (numpy's `asarray(x, dtype=float)` rules): complex arrays are refused
+/// (numpy would drop the imaginary part), and conversion errors are `BipedynError` subclasses.
+pub fn float_array<'py>(
+    ob: &Bound<'py, PyAny>,
+    what: &str,
+) -> PyResult<PyArrayLikeDyn<'py, f64, AllowTypeChange>> {
+    if let Ok(a) = ob.cast::<numpy::PyUntypedArray>() {
+        let kind = a.dtype().kind();
+        if kind == b'c' {
+            return Err(err(
+                Kind::ArgumentType,
+                format!("{what}: a complex array was given; bipedyn takes real numbers"),
+            ));
+        }
+    }
+    ob.extract::<PyArrayLikeDyn<'py, f64, AllowTypeChange>>()
+        .map_err(|e| conversion_error(ob.py(), e))
+}
 
 /// Shape of an array as numpy prints it, e.g. `(2, 3)`.
 pub fn shape_str(shape: &[usize]) -> String {
@@ -27,7 +49,7 @@ pub fn shape_str(shape: &[usize]) -> String {
 
 /// A 1-D float array of any length.
 pub fn vec1(ob: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<f64>> {
-    let a: PyArrayLikeDyn<'_, f64, AllowTypeChange> = ob.extract()?;
+    let a = float_array(ob, what)?;
     let view = a.as_array();
     if view.ndim() != 1 {
         return Err(size_mismatch(
@@ -67,7 +89,7 @@ pub fn mat2(
     what: &str,
     cols: Option<usize>,
 ) -> PyResult<(usize, usize, Vec<f64>)> {
-    let a: PyArrayLikeDyn<'_, f64, AllowTypeChange> = ob.extract()?;
+    let a = float_array(ob, what)?;
     let view = a.as_array();
     let bad = |expected: String| {
         size_mismatch(
@@ -127,7 +149,7 @@ pub fn poses<'py>(py: Python<'py>, ms: &[SE3]) -> Bound<'py, PyArray3<f64>> {
 
 /// A 4 × 4 homogeneous matrix given by the user, checked to be a finite rigid transform.
 pub fn se3_from(ob: &Bound<'_, PyAny>, what: &str) -> PyResult<SE3> {
-    let a: PyArrayLikeDyn<'_, f64, AllowTypeChange> = ob.extract()?;
+    let a = float_array(ob, what)?;
     let view = a.as_array();
     if view.shape() != [4, 4] {
         return Err(size_mismatch(

@@ -470,7 +470,7 @@ impl PyModel {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
-        dt: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] dt: f64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         guard(|| {
             let (q, v) = (self.q(q)?, self.v(v, "v")?);

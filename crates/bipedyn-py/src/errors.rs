@@ -54,16 +54,50 @@ pub enum Kind {
     /// `IntegrationError(BipedynError, RuntimeError)`: the integrator's step size underflowed or its step
     /// budget ran out.
     Integration,
+    /// `TooLarge(BipedynError, MemoryError)`: a size asked for exceeds a stated bound or the memory.
+    TooLarge,
+    /// `ArgumentTypeError(BipedynError, TypeError)`: an argument of the wrong type.
+    ArgumentType,
+    /// `ArgumentValueError(BipedynError, ValueError)`: an argument that cannot be converted.
+    ArgumentValue,
+    /// `ArgumentOverflow(BipedynError, OverflowError)`: an integer argument out of its type's range.
+    ArgumentOverflow,
 }
 
 impl Kind {
-    const COUNT: usize = 17;
+    const COUNT: usize = 21;
+
+    /// Every kind, in declaration order (the tests raise each one).
+    pub const ALL: [Kind; Kind::COUNT] = [
+        Kind::Base,
+        Kind::InvalidParameter,
+        Kind::SizeMismatch,
+        Kind::NonFinite,
+        Kind::JointLimit,
+        Kind::NotConverged,
+        Kind::Unreachable,
+        Kind::UnknownName,
+        Kind::IndexOutOfRange,
+        Kind::InvalidModel,
+        Kind::InvalidInertia,
+        Kind::Urdf,
+        Kind::Singular,
+        Kind::Serde,
+        Kind::Unstable,
+        Kind::Fell,
+        Kind::Integration,
+        Kind::TooLarge,
+        Kind::ArgumentType,
+        Kind::ArgumentValue,
+        Kind::ArgumentOverflow,
+    ];
 
     fn index(self) -> usize {
         self as usize
     }
 
-    fn class_name(self) -> &'static str {
+    /// The class name in `bipedyn._errors`.
+    pub fn class_name(self) -> &'static str {
         match self {
             Kind::Base => "BipedynError",
             Kind::InvalidParameter => "InvalidParameter",
@@ -82,6 +116,10 @@ impl Kind {
             Kind::Unstable => "Unstable",
             Kind::Fell => "Fell",
             Kind::Integration => "IntegrationError",
+            Kind::TooLarge => "TooLarge",
+            Kind::ArgumentType => "ArgumentTypeError",
+            Kind::ArgumentValue => "ArgumentValueError",
+            Kind::ArgumentOverflow => "ArgumentOverflow",
         }
     }
 }
@@ -314,4 +352,63 @@ pub fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
         Ok(r) => r,
         Err(payload) => Err(internal_error(payload.as_ref())),
     }
+}
+
+/// An argument-conversion error of pyo3 or numpy (a bare `TypeError`, `ValueError`, `OverflowError` or
+/// `MemoryError`) as the matching `BipedynError` subclass, which is also that built-in exception; the original
+/// is kept as `__cause__`. Anything else (a `BipedynError`, `KeyboardInterrupt`) passes through unchanged.
+pub fn conversion_error(py: Python<'_>, e: PyErr) -> PyErr {
+    use pyo3::exceptions::{PyMemoryError, PyOverflowError, PyTypeError, PyValueError};
+    let base = match class(py, Kind::Base) {
+        Ok(b) => b,
+        Err(_) => return e,
+    };
+    if e.is_instance(py, base) {
+        return e;
+    }
+    // OverflowError is an ArithmeticError, MemoryError neither: test the specific classes first.
+    let kind = if e.is_instance_of::<PyOverflowError>(py) {
+        Kind::ArgumentOverflow
+    } else if e.is_instance_of::<PyMemoryError>(py) {
+        Kind::TooLarge
+    } else if e.is_instance_of::<PyTypeError>(py) {
+        Kind::ArgumentType
+    } else if e.is_instance_of::<PyValueError>(py) {
+        Kind::ArgumentValue
+    } else {
+        return e;
+    };
+    let msg = e.value(py).str().map(|s| s.to_string()).unwrap_or_default();
+    let new = make(py, kind, &msg, &[]);
+    new.set_cause(py, Some(e));
+    new
+}
+
+/// Raises the exception of `kind` (a hidden test hook: `_raise_for_tests(name)` raises the class `name`
+/// with its default attributes, so a test can check every entry of the table).
+pub fn raise_kind(name: &str) -> PyResult<()> {
+    match Kind::ALL.iter().find(|k| k.class_name() == name) {
+        Some(k) => Err(err(*k, format!("test of {name}"))),
+        None => Err(err(Kind::ArgumentValue, format!("no error class {name:?}"))),
+    }
+}
+
+/// The class names of every kind, in the table's order.
+pub fn kind_names() -> Vec<&'static str> {
+    Kind::ALL.iter().map(|k| k.class_name()).collect()
+}
+
+/// Extracts an argument of a binding (used as `#[pyo3(from_py_with = crate::errors::arg)]` on every scalar
+/// parameter): pyo3's own conversion, with its errors mapped by [`conversion_error`] — the one place where
+/// `m.fk(q, frame=2**63)` or `max_iter=-1` become `BipedynError` subclasses.
+pub fn arg<'py, T: pyo3::conversion::FromPyObjectOwned<'py>>(
+    ob: &Bound<'py, PyAny>,
+) -> PyResult<T> {
+    ob.extract::<T>()
+        .map_err(|e| conversion_error(ob.py(), e.into()))
+}
+
+/// `ArgumentTypeError` (a `BipedynError` and a `TypeError`) with message `msg`.
+pub fn type_error(msg: impl AsRef<str>) -> PyErr {
+    err(Kind::ArgumentType, msg)
 }

@@ -64,7 +64,7 @@ impl PyIkResult {
 }
 
 fn target_from(ob: &Bound<'_, PyAny>) -> PyResult<IkTarget> {
-    let a: numpy::PyArrayLikeDyn<'_, f64, numpy::AllowTypeChange> = ob.extract()?;
+    let a = convert::float_array(ob, "target")?;
     let shape = a.as_array().shape().to_vec();
     drop(a);
     match shape.as_slice() {
@@ -105,15 +105,15 @@ impl PyModel {
         frame: &Bound<'_, PyAny>,
         target: &Bound<'_, PyAny>,
         q0: Option<&Bound<'_, PyAny>>,
-        tolerance: f64,
-        max_iterations: usize,
-        damping: f64,
-        position_weight: f64,
-        orientation_weight: f64,
-        max_step: f64,
-        respect_limits: bool,
-        max_restarts: usize,
-        restart_seed: u64,
+        #[pyo3(from_py_with = crate::errors::arg)] tolerance: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] max_iterations: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] damping: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] position_weight: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] orientation_weight: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] max_step: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] respect_limits: bool,
+        #[pyo3(from_py_with = crate::errors::arg)] max_restarts: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] restart_seed: u64,
     ) -> PyResult<PyIkResult> {
         guard(|| {
             let f = self.frame_index(frame)?;
@@ -280,7 +280,11 @@ impl PyLegIk {
     }
 
     /// Every solution branch for the sole pose ``target`` (4, 4) at waist angle ``waist`` (rad).
-    fn solve(&self, waist: f64, target: &Bound<'_, PyAny>) -> PyResult<Vec<PyLegSolution>> {
+    fn solve(
+        &self,
+        #[pyo3(from_py_with = crate::errors::arg)] waist: f64,
+        target: &Bound<'_, PyAny>,
+    ) -> PyResult<Vec<PyLegSolution>> {
         guard(|| {
             let t = convert::se3_from(target, "target")?;
             Ok(solutions(&self.ik.solve(waist, &t).py()?))
@@ -290,7 +294,7 @@ impl PyLegIk {
     /// Every solution branch for the sole ``position`` (3,) and unit sole ``normal`` (3,), torso frame.
     fn solve_normal(
         &self,
-        waist: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] waist: f64,
         position: &Bound<'_, PyAny>,
         normal: &Bound<'_, PyAny>,
     ) -> PyResult<Vec<PyLegSolution>> {
@@ -306,7 +310,7 @@ impl PyLegIk {
     fn forward<'py>(
         &self,
         py: Python<'py>,
-        waist: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] waist: f64,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         guard(|| {
@@ -328,7 +332,7 @@ impl PyLegIk {
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
-        waist: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] waist: f64,
         solution: PyRef<'py, PyLegSolution>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         guard(|| {

@@ -14,6 +14,7 @@ mod model;
 mod params;
 mod urdf;
 mod walkers;
+mod watch;
 
 use pyo3::prelude::*;
 
@@ -36,6 +37,18 @@ fn _panic_in_thread_for_tests(py: Python<'_>, message: &str) -> PyResult<()> {
         });
         Ok(())
     })
+}
+
+/// Raises the `bipedyn._errors` class `name` from Rust (a hidden test hook for the error table).
+#[pyfunction]
+fn _raise_for_tests(name: &str) -> PyResult<()> {
+    errors::raise_kind(name)
+}
+
+/// The class names of the error table, in order (a hidden test hook).
+#[pyfunction]
+fn _error_kinds_for_tests() -> Vec<&'static str> {
+    errors::kind_names()
 }
 
 /// The compiled module.
@@ -69,6 +82,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<gait::PyWalkResult>()?;
     m.add_function(wrap_pyfunction!(gait::plan_walk, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
+    m.add_function(wrap_pyfunction!(_raise_for_tests, m)?)?;
+    m.add_function(wrap_pyfunction!(_error_kinds_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_in_thread_for_tests, m)?)?;
     Ok(())
 }

@@ -10,7 +10,6 @@ use bipedyn_core::{
     ReferenceFrame, SE3,
 };
 use numpy::{PyArray1, PyArray2, PyArray3};
-use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
@@ -74,18 +73,15 @@ impl PyModel {
         if let Ok(s) = frame.cast::<PyString>() {
             return self.model.frame_id(&s.to_cow()?).py();
         }
-        let i: i64 = frame
-            .extract()
-            .map_err(|_| PyTypeError::new_err("frame must be a frame name (str) or index (int)"))?;
+        if frame_like_is_int(frame).is_none() {
+            return Err(crate::errors::type_error(
+                "frame must be a frame name (str) or index (int)",
+            ));
+        }
+        let i: i64 = crate::errors::arg(frame)?;
         let n = self.model.frames().len();
         if i < 0 || i as usize >= n {
-            return Err(crate::errors::core_error(
-                &bipedyn_core::Error::IndexOutOfRange {
-                    kind: "frame",
-                    index: i.max(0) as usize,
-                    len: n,
-                },
-            ));
+            return Err(index_out_of_range("frame", i, n));
         }
         Ok(i as usize)
     }
@@ -95,21 +91,40 @@ impl PyModel {
         if let Ok(s) = joint.cast::<PyString>() {
             return self.model.joint_id(&s.to_cow()?).py();
         }
-        let i: i64 = joint
-            .extract()
-            .map_err(|_| PyTypeError::new_err("joint must be a joint name (str) or index (int)"))?;
+        if frame_like_is_int(joint).is_none() {
+            return Err(crate::errors::type_error(
+                "joint must be a joint name (str) or index (int)",
+            ));
+        }
+        let i: i64 = crate::errors::arg(joint)?;
         let n = self.model.njoints();
         if i < 0 || i as usize >= n {
-            return Err(crate::errors::core_error(
-                &bipedyn_core::Error::IndexOutOfRange {
-                    kind: "joint",
-                    index: i.max(0) as usize,
-                    len: n,
-                },
-            ));
+            return Err(index_out_of_range("joint", i, n));
         }
         Ok(i as usize)
     }
+}
+
+/// `Some(())` when `ob` is an int (a bool or float is not an index).
+fn frame_like_is_int(ob: &Bound<'_, PyAny>) -> Option<()> {
+    (ob.is_instance_of::<pyo3::types::PyInt>() && !ob.is_instance_of::<pyo3::types::PyBool>())
+        .then_some(())
+}
+
+/// `IndexOutOfRange` naming the index as given (negative indices included).
+fn index_out_of_range(kind: &'static str, index: i64, len: usize) -> PyErr {
+    Python::attach(|py| {
+        crate::errors::make(
+            py,
+            crate::errors::Kind::IndexOutOfRange,
+            &format!("{kind} index {index} out of range (model has {len})"),
+            &[
+                ("kind", crate::errors::obj(py, kind)),
+                ("index", crate::errors::obj(py, index)),
+                ("len", crate::errors::obj(py, len)),
+            ],
+        )
+    })
 }
 
 impl PyModel {
@@ -136,7 +151,7 @@ fn parse_joint_types(n: usize, types: Option<&Bound<'_, PyAny>>) -> PyResult<Vec
         s.to_cow()?.chars().map(|c| c.to_string()).collect()
     } else {
         t.extract().map_err(|_| {
-            PyTypeError::new_err("joint_types must be a str like 'RRP' or a list of str")
+            crate::errors::type_error("joint_types must be a str like 'RRP' or a list of str")
         })?
     };
     if items.len() != n {
@@ -274,7 +289,7 @@ impl PyModel {
             let is = match inertias {
                 None => vec![0.0; 9 * n],
                 Some(i) => {
-                    let a: numpy::PyArrayLikeDyn<'_, f64, numpy::AllowTypeChange> = i.extract()?;
+                    let a = crate::convert::float_array(i, "inertias")?;
                     let view = a.as_array();
                     if view.shape() != [n, 3, 3] {
                         return Err(size_mismatch(

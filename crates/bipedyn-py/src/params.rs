@@ -6,7 +6,6 @@
 
 use bipedyn_core::model::biped11::{Biped11Limits, Biped11Params, Segment};
 use bipedyn_core::{JointLimits, Real};
-use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -250,14 +249,14 @@ impl PyBiped11Limits {
             for (k, v) in kw.iter() {
                 let key: String = k.extract()?;
                 let Some(idx) = LIMIT_FIELDS.iter().position(|f| *f == key) else {
-                    return Err(PyTypeError::new_err(format!(
+                    return Err(crate::errors::type_error(format!(
                         "Biped11Limits: unknown field {}; fields are {}",
                         py_str(&key),
                         LIMIT_FIELDS.join(", ")
                     )));
                 };
                 let jl: PyRef<'_, PyJointLimits> = v.extract().map_err(|_| {
-                    PyTypeError::new_err(format!("Biped11Limits.{key} must be a JointLimits"))
+                    crate::errors::type_error(format!("Biped11Limits.{key} must be a JointLimits"))
                 })?;
                 *limits_field(&mut l, idx) = jl.0;
             }
@@ -416,25 +415,25 @@ impl PyBiped11Params {
             for (k, v) in kw.iter() {
                 let key: String = k.extract()?;
                 if key == "name" {
-                    p.name = v
-                        .extract()
-                        .map_err(|_| PyTypeError::new_err("Biped11Params.name must be a str"))?;
+                    p.name = v.extract().map_err(|_| {
+                        crate::errors::type_error("Biped11Params.name must be a str")
+                    })?;
                 } else if key == "limits" {
                     let l: PyRef<'_, PyBiped11Limits> = v.extract().map_err(|_| {
-                        PyTypeError::new_err("Biped11Params.limits must be a Biped11Limits")
+                        crate::errors::type_error("Biped11Params.limits must be a Biped11Limits")
                     })?;
                     p.limits = l.0;
                 } else if let Some(i) = FLOAT_FIELDS.iter().position(|f| *f == key) {
                     *float_field(&mut p, i) = v.extract().map_err(|_| {
-                        PyTypeError::new_err(format!("Biped11Params.{key} must be a float"))
+                        crate::errors::type_error(format!("Biped11Params.{key} must be a float"))
                     })?;
                 } else if let Some(i) = SEGMENT_FIELDS.iter().position(|f| *f == key) {
                     let s: PyRef<'_, PySegment> = v.extract().map_err(|_| {
-                        PyTypeError::new_err(format!("Biped11Params.{key} must be a Segment"))
+                        crate::errors::type_error(format!("Biped11Params.{key} must be a Segment"))
                     })?;
                     *segment_field(&mut p, i) = s.0;
                 } else {
-                    return Err(PyTypeError::new_err(format!(
+                    return Err(crate::errors::type_error(format!(
                         "Biped11Params: unknown field {}; fields are name, {}, {}, limits",
                         py_str(&key),
                         FLOAT_FIELDS.join(", "),

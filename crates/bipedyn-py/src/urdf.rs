@@ -26,7 +26,11 @@ impl PyModel {
     /// unsupported documents, `InvalidInertia` for unphysical links.
     #[staticmethod]
     #[pyo3(signature = (text, *, floating_base=false, root_link=None))]
-    fn from_urdf(text: &str, floating_base: bool, root_link: Option<String>) -> PyResult<PyModel> {
+    fn from_urdf(
+        text: &str,
+        #[pyo3(from_py_with = crate::errors::arg)] floating_base: bool,
+        root_link: Option<String>,
+    ) -> PyResult<PyModel> {
         guard(|| {
             let m = bipedyn_core::urdf::from_str(text, &options(floating_base, root_link)).py()?;
             Ok(PyModel::new(m, None))
@@ -38,7 +42,7 @@ impl PyModel {
     #[pyo3(signature = (path, *, floating_base=false, root_link=None))]
     fn from_urdf_file(
         path: std::path::PathBuf,
-        floating_base: bool,
+        #[pyo3(from_py_with = crate::errors::arg)] floating_base: bool,
         root_link: Option<String>,
     ) -> PyResult<PyModel> {
         guard(|| {

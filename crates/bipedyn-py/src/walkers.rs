@@ -85,6 +85,19 @@ pub fn sim_error(e: &bipedyn_sim::Error) -> PyErr {
                     ("kind", obj(py, fall_name(*kind))),
                 ],
             ),
+            E::TooLarge {
+                what,
+                requested,
+                limit,
+            } => r(
+                Kind::TooLarge,
+                vec![
+                    ("what", obj(py, *what)),
+                    ("requested", obj(py, *requested)),
+                    ("limit", obj(py, *limit)),
+                ],
+            ),
+            E::Interrupted { t } => r(Kind::Base, vec![("t", obj(py, *t))]),
             E::Core(c) => crate::errors::core_error(c),
             #[allow(unreachable_patterns)]
             _ => r(Kind::Base, Vec::new()),
@@ -141,7 +154,11 @@ pub struct PyHipPd(pub HipPd);
 impl PyHipPd {
     #[new]
     #[pyo3(signature = (*, p=0.2, d=0.4, q3_ref=-0.4))]
-    fn new(p: f64, d: f64, q3_ref: f64) -> PyResult<Self> {
+    fn new(
+        #[pyo3(from_py_with = crate::errors::arg)] p: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] d: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] q3_ref: f64,
+    ) -> PyResult<Self> {
         guard(|| {
             let c = HipPd { p, d, q3_ref };
             c.validate().py()?;
@@ -164,15 +181,16 @@ impl PyHipPd {
         self.0.q3_ref
     }
     /// The hip torque in ``phase`` (0 = HipSwing, 1 = HipFree) at state ``x`` = (q1, u1, q3, u3).
-    fn torque(&self, phase: u8, x: &Bound<'_, PyAny>) -> PyResult<f64> {
+    fn torque(
+        &self,
+        #[pyo3(from_py_with = crate::errors::arg)] phase: u8,
+        x: &Bound<'_, PyAny>,
+    ) -> PyResult<f64> {
         guard(|| {
             let x = convert::vec_n(x, "x", 4)?;
-            Ok(self.0.torque(
-                phase,
-                &SVec::<4>::from_column_slice(&x),
-                0.0,
-                &BipedParams::default(),
-            ))
+            self.0
+                .torque_checked(phase, &SVec::<4>::from_column_slice(&x))
+                .py()
         })
     }
     fn __repr__(&self) -> String {
@@ -491,12 +509,12 @@ impl PyStrideOptions {
     #[pyo3(signature = (*, method="dop853", rtol=1e-10, atol=1e-10, h=None, t_max=20.0, event_tol=1e-12, max_steps=100000))]
     fn new(
         method: &str,
-        rtol: f64,
-        atol: f64,
-        h: Option<f64>,
-        t_max: f64,
-        event_tol: f64,
-        max_steps: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] rtol: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] atol: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] h: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] t_max: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] event_tol: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] max_steps: usize,
     ) -> PyResult<Self> {
         guard(|| {
             let mut o = StrideOptions::default();
@@ -805,19 +823,17 @@ fn simulate_impl<W: Walker<N> + Geometry<N>, const N: usize>(
 ) -> bipedyn_sim::Result<SimData<N>> {
     let output = match dt {
         None => Output::Steps,
-        Some(dt) => {
-            // Enough sample times for `steps` strides of at most t_max each (extra times are never reached).
-            let n = ((steps.max(1) as f64 * opts.t_max) / dt).ceil().min(5.0e6) as usize + 1;
-            Output::Times((0..n).map(|k| k as f64 * dt).collect())
-        }
+        Some(dt) => Output::Every(dt),
     };
     let walk = stride::walk(w, x0, steps, output, opts)?;
     // Contact position of each step: the sum of the previous step lengths; within a step the contact rolls
     // by r (q1_start − q1).
     let r = w.foot_radius();
     let tr = &walk.trajectory;
-    let mut points = Vec::with_capacity(tr.t.len());
-    let mut step_index = Vec::with_capacity(tr.t.len());
+    let mut points = Vec::new();
+    bipedyn_sim::error::try_reserve(&mut points, tr.t.len(), "drawing points")?;
+    let mut step_index = Vec::new();
+    bipedyn_sim::error::try_reserve(&mut step_index, tr.t.len(), "step indices")?;
     let mut k = 0usize;
     let mut base = 0.0;
     let mut q1_start = x0[0];
@@ -1003,7 +1019,11 @@ impl PyStrideBatch {
 // Batches: work shared by an atomic counter among scoped threads; the calling thread keeps the GIL only to
 // update the progress bar and to check for KeyboardInterrupt.
 
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use bipedyn_sim::interrupt::Interrupt;
+
+use crate::watch::watched;
 
 fn n_threads(requested: Option<usize>, n: usize, parallel: bool) -> PyResult<usize> {
     let avail = std::thread::available_parallelism()
@@ -1023,92 +1043,52 @@ fn n_threads(requested: Option<usize>, n: usize, parallel: bool) -> PyResult<usi
     Ok(if parallel { t.min(n).max(1) } else { 1 })
 }
 
-/// Runs `job(i)` for i in 0..n on `threads` threads, the GIL released; returns the results in order. With
-/// `progress`, a tqdm bar (imported lazily) is advanced from the calling thread. A panic in a worker is
-/// re-raised in the caller (and turned into a `BipedynError` by the guard).
+/// Runs `job(i, interrupt)` for i in 0..n on `threads` threads, the GIL released ([`watched`]); returns the
+/// results in order. With `progress`, a tqdm bar counts the jobs done. On Ctrl-C the jobs stop within one
+/// integrator step and the `KeyboardInterrupt` is raised. A panic in a worker becomes a `BipedynError`.
 fn run_batch<T: Send>(
     py: Python<'_>,
     n: usize,
     threads: usize,
     progress: bool,
     desc: &str,
-    job: &(dyn Fn(usize) -> T + Sync),
+    job: &(dyn Fn(usize, Interrupt) -> T + Sync),
 ) -> PyResult<Vec<T>> {
     let next = AtomicUsize::new(0);
-    let done = AtomicUsize::new(0);
-    let cancel = AtomicBool::new(false);
-    let bar = if progress {
-        let tqdm = py.import("tqdm")?.getattr("tqdm")?;
-        let kw = PyDict::new(py);
-        kw.set_item("total", n)?;
-        kw.set_item("desc", desc)?;
-        Some(tqdm.call((), Some(&kw))?)
-    } else {
-        None
-    };
-    let mut interrupted: Option<PyErr> = None;
-    let mut results: Vec<(usize, T)> = Vec::with_capacity(n);
-    let worker = || {
-        let mut out = Vec::new();
-        loop {
-            if cancel.load(Ordering::Relaxed) {
-                break;
-            }
-            let i = next.fetch_add(1, Ordering::Relaxed);
-            if i >= n {
-                break;
-            }
-            out.push((i, job(i)));
-            done.fetch_add(1, Ordering::Relaxed);
-        }
-        out
-    };
-    std::thread::scope(|s| {
-        let handles: Vec<_> = (0..threads).map(|_| s.spawn(worker)).collect();
-        let mut shown = 0usize;
-        loop {
-            let finished = py.detach(|| {
-                let start = std::time::Instant::now();
-                while start.elapsed() < std::time::Duration::from_millis(100) {
-                    if handles.iter().all(|h| h.is_finished()) {
-                        return true;
-                    }
-                    std::thread::sleep(std::time::Duration::from_millis(2));
+    let mut results = watched(py, progress.then_some((n, desc)), |watch| {
+        let worker = || {
+            let mut out = Vec::new();
+            while !watch.interrupt.is_raised() {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                if i >= n {
+                    break;
                 }
-                handles.iter().all(|h| h.is_finished())
-            });
-            let d = done.load(Ordering::Relaxed);
-            if let Some(b) = &bar {
-                if d > shown {
-                    let _ = b.call_method1("update", (d - shown,));
-                    shown = d;
+                out.push((i, job(i, watch.interrupt)));
+                watch.done.fetch_add(1, Ordering::Relaxed);
+            }
+            out
+        };
+        std::thread::scope(|s| {
+            let handles: Vec<_> = (0..threads).map(|_| s.spawn(worker)).collect();
+            let mut all: Vec<(usize, T)> = Vec::with_capacity(n);
+            for h in handles {
+                match h.join() {
+                    Ok(mut v) => all.append(&mut v),
+                    Err(payload) => std::panic::resume_unwind(payload),
                 }
             }
-            if interrupted.is_none() {
-                if let Err(e) = py.check_signals() {
-                    cancel.store(true, Ordering::Relaxed);
-                    interrupted = Some(e);
-                }
-            }
-            if finished {
-                break;
-            }
-        }
-        for h in handles {
-            match h.join() {
-                Ok(mut v) => results.append(&mut v),
-                Err(payload) => std::panic::resume_unwind(payload),
-            }
-        }
-    });
-    if let Some(b) = &bar {
-        b.call_method0("close")?;
-    }
-    if let Some(e) = interrupted {
-        return Err(e);
-    }
+            all
+        })
+    })?;
     results.sort_by_key(|(i, _)| *i);
     Ok(results.into_iter().map(|(_, r)| r).collect())
+}
+
+/// `opts` with the interrupt of a watched call.
+fn with_interrupt(opts: &StrideOptions, interrupt: Interrupt) -> StrideOptions {
+    let mut o = *opts;
+    o.ode.interrupt = interrupt;
+    o
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -1319,7 +1299,7 @@ impl PyWalker {
         &self,
         py: Python<'py>,
         x: &Bound<'py, PyAny>,
-        n: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] n: usize,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         guard(|| {
             with_walker!(&self.w, w, N => {
@@ -1327,7 +1307,7 @@ impl PyWalker {
                 if n == 0 {
                     return Err(invalid_parameter("n", 0.0, "must be ≥ 1"));
                 }
-                let m = self.check(stride::stride_n(w, &x, n, &self.opts))?;
+                let m = self.check(watched(py, None, |wt| stride::stride_n(w, &x, n, &with_interrupt(&self.opts, wt.interrupt)))?)?;
                 let s = m.last.into_step("stride_n").py()?;
                 Ok(arr1(py, s.x.as_slice()))
             })
@@ -1342,9 +1322,9 @@ impl PyWalker {
         &self,
         py: Python<'py>,
         x: &Bound<'py, PyAny>,
-        h: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] h: f64,
         method: &str,
-        n: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] n: usize,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         guard(|| {
             with_walker!(&self.w, w, N => {
@@ -1353,7 +1333,7 @@ impl PyWalker {
                 if n == 0 {
                     return Err(invalid_parameter("n", 0.0, "must be ≥ 1"));
                 }
-                let j = self.check(py.detach(|| stride::stride_jacobian(w, &x, n, m, &self.opts)))?;
+                let j = self.check(watched(py, None, |wt| stride::stride_jacobian(w, &x, n, m, &with_interrupt(&self.opts, wt.interrupt)))?)?;
                 Ok(smat(py, &j))
             })
         })
@@ -1366,9 +1346,9 @@ impl PyWalker {
         &self,
         py: Python<'py>,
         x: &Bound<'py, PyAny>,
-        h: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] h: f64,
         method: &str,
-        n: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] n: usize,
     ) -> PyResult<Bound<'py, PyArray1<numpy::Complex64>>> {
         guard(|| {
             with_walker!(&self.w, w, N => {
@@ -1377,7 +1357,7 @@ impl PyWalker {
                 if n == 0 {
                     return Err(invalid_parameter("n", 0.0, "must be ≥ 1"));
                 }
-                let j = self.check(py.detach(|| stride::stride_jacobian(w, &x, n, m, &self.opts)))?;
+                let j = self.check(watched(py, None, |wt| stride::stride_jacobian(w, &x, n, m, &with_interrupt(&self.opts, wt.interrupt)))?)?;
                 let ev = stride::eigenvalues(&j).py()?;
                 Ok(complex_array(py, &ev))
             })
@@ -1392,12 +1372,12 @@ impl PyWalker {
         &self,
         py: Python<'_>,
         guess: Option<&Bound<'_, PyAny>>,
-        period: usize,
-        tol: f64,
-        max_iter: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] period: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] tol: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] max_iter: usize,
         jacobian: &str,
-        h: f64,
-        margin: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] h: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] margin: f64,
     ) -> PyResult<PyGait> {
         guard(|| {
             with_walker!(&self.w, w, N => {
@@ -1416,7 +1396,7 @@ impl PyWalker {
                     margin,
                     ..FixedPointOptions::default()
                 };
-                let g = self.check(py.detach(|| stride::fixed_point(w, &x, &fp, &self.opts)))?;
+                let g = self.check(watched(py, None, |wt| stride::fixed_point(w, &x, &fp, &with_interrupt(&self.opts, wt.interrupt)))?)?;
                 Ok(gait_obj(py, &g))
             })
         })
@@ -1431,13 +1411,13 @@ impl PyWalker {
         &self,
         py: Python<'_>,
         x0: &Bound<'_, PyAny>,
-        gamma_end: f64,
-        points: usize,
-        period: usize,
-        tol: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] gamma_end: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] points: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] period: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] tol: f64,
         jacobian: &str,
-        bisections: usize,
-        progress: bool,
+        #[pyo3(from_py_with = crate::errors::arg)] bisections: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] progress: bool,
     ) -> PyResult<PyBranch> {
         guard(|| {
             with_walker!(&self.w, w, N => {
@@ -1450,21 +1430,10 @@ impl PyWalker {
                     stride: self.opts,
                     bisections,
                 };
-                let bar = if progress { Some(tqdm_bar(py, points, "continuation")?) } else { None };
-                let mut last = 0usize;
-                let mut cb = |i: usize, _n: usize| {
-                    if let Some(b) = &bar {
-                        Python::attach(|py| {
-                            let _ = b.bind(py).call_method1("update", (i.saturating_sub(last),));
-                        });
-                        last = i;
-                    }
-                };
-                let branch = self.check(py.detach(|| continue_in_slope(w, &x, &o, &mut cb)));
-                if let Some(b) = &bar {
-                    b.bind(py).call_method0("close")?;
-                }
-                let branch = branch?;
+                let branch = self.check(watched(py, progress.then_some((points, "continuation")), |wt| {
+                    let o = ContinuationOptions { stride: with_interrupt(&o.stride, wt.interrupt), ..o };
+                    continue_in_slope(w, &x, &o, &mut |i, _| wt.done.store(i, Ordering::Relaxed))
+                })?)?;
                 let p = &branch.points;
                 let np_ = p.len();
                 let eig = Array2::from_shape_fn((np_, N), |(i, j)| {
@@ -1501,11 +1470,11 @@ impl PyWalker {
         py: Python<'_>,
         gammas: &Bound<'_, PyAny>,
         x0: Option<&Bound<'_, PyAny>>,
-        transient: usize,
-        record: usize,
-        period_tol: f64,
-        max_period: usize,
-        progress: bool,
+        #[pyo3(from_py_with = crate::errors::arg)] transient: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] record: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] period_tol: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] max_period: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] progress: bool,
     ) -> PyResult<PyDiagram> {
         guard(|| {
             with_walker!(&self.w, w, N => {
@@ -1520,19 +1489,10 @@ impl PyWalker {
                     None => first.guess(),
                 };
                 let o = DiagramOptions { gammas: gs.clone(), transient, record, period_tol, max_period, stride: self.opts };
-                let bar = if progress { Some(tqdm_bar(py, gs.len(), "bifurcation diagram")?) } else { None };
-                let mut cb = |_i: usize, _n: usize| {
-                    if let Some(b) = &bar {
-                        Python::attach(|py| {
-                            let _ = b.bind(py).call_method1("update", (1,));
-                        });
-                    }
-                };
-                let cols = self.check(py.detach(|| bifurcation_diagram(w, &x, &o, &mut cb)));
-                if let Some(b) = &bar {
-                    b.bind(py).call_method0("close")?;
-                }
-                let cols = cols?;
+                let cols = self.check(watched(py, progress.then_some((gs.len(), "bifurcation diagram")), |wt| {
+                    let o = DiagramOptions { stride: with_interrupt(&o.stride, wt.interrupt), ..o };
+                    bifurcation_diagram(w, &x, &o, &mut |i, _| wt.done.store(i, Ordering::Relaxed))
+                })?)?;
                 let sa = Array2::from_shape_fn((cols.len(), record), |(i, j)| cols[i].stance_angles.get(j).copied().unwrap_or(f64::NAN));
                 Ok(PyDiagram {
                     gamma: Array1::from_iter(cols.iter().map(|c| c.gamma)).into_pyarray(py).unbind(),
@@ -1553,8 +1513,8 @@ impl PyWalker {
         &self,
         py: Python<'_>,
         x0: &Bound<'_, PyAny>,
-        steps: usize,
-        dt: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] steps: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] dt: Option<f64>,
     ) -> PyResult<PySimulation> {
         guard(|| {
             if let Some(dt) = dt {
@@ -1564,7 +1524,7 @@ impl PyWalker {
             }
             with_walker!(&self.w, w, N => {
                 let x = self.x::<N>(x0, "x0")?;
-                let d = self.check(py.detach(|| simulate_impl(w, &x, steps, dt, &self.opts)))?;
+                let d = self.check(watched(py, None, |wt| simulate_impl(w, &x, steps, dt, &with_interrupt(&self.opts, wt.interrupt)))?)?;
                 sim_obj(py, d, point_names(&self.w))
             })
         })
@@ -1577,11 +1537,12 @@ impl PyWalker {
         &self,
         py: Python<'py>,
         x: &Bound<'py, PyAny>,
-        contact: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] contact: f64,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         guard(|| {
             with_walker!(&self.w, w, N => {
                 let x = self.x::<N>(x, "x")?;
+                bipedyn_sim::error::finite("contact", contact).py()?;
                 let p = w.points(&x, contact);
                 Ok(Array2::from_shape_fn((p.len(), 2), |(i, j)| p[i][j]).into_pyarray(py))
             })
@@ -1597,9 +1558,9 @@ impl PyWalker {
         &self,
         py: Python<'_>,
         X: &Bound<'_, PyAny>,
-        n: usize,
-        threads: Option<usize>,
-        progress: bool,
+        #[pyo3(from_py_with = crate::errors::arg)] n: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] threads: Option<usize>,
+        #[pyo3(from_py_with = crate::errors::arg)] progress: bool,
     ) -> PyResult<PyStrideBatch> {
         guard(|| {
             with_walker!(&self.w, w, N => {
@@ -1612,9 +1573,9 @@ impl PyWalker {
                 }
                 let th = n_threads(threads, rows_n, self.w.parallel())?;
                 let opts = self.opts;
-                let job = |i: usize| {
+                let job = |i: usize, interrupt: Interrupt| {
                     let x = SVec::<N>::from_column_slice(&data[i * N..(i + 1) * N]);
-                    stride::stride_n(w, &x, n, &opts)
+                    stride::stride_n(w, &x, n, &with_interrupt(&opts, interrupt))
                 };
                 let res = run_batch(py, rows_n, th, progress, "strides", &job)?;
                 if let Some(e) = self.w.python_error() {
@@ -1656,10 +1617,10 @@ impl PyWalker {
         &self,
         py: Python<'_>,
         X: &Bound<'_, PyAny>,
-        steps: usize,
-        dt: Option<f64>,
-        threads: Option<usize>,
-        progress: bool,
+        #[pyo3(from_py_with = crate::errors::arg)] steps: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] dt: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] threads: Option<usize>,
+        #[pyo3(from_py_with = crate::errors::arg)] progress: bool,
     ) -> PyResult<Vec<PySimulation>> {
         guard(|| {
             if let Some(dt) = dt {
@@ -1674,9 +1635,9 @@ impl PyWalker {
                 }
                 let th = n_threads(threads, rows_n, self.w.parallel())?;
                 let opts = self.opts;
-                let job = |i: usize| {
+                let job = |i: usize, interrupt: Interrupt| {
                     let x = SVec::<N>::from_column_slice(&data[i * N..(i + 1) * N]);
-                    simulate_impl(w, &x, steps, dt, &opts)
+                    simulate_impl(w, &x, steps, dt, &with_interrupt(&opts, interrupt))
                 };
                 let res = run_batch(py, rows_n, th, progress, "simulations", &job)?;
                 if let Some(e) = self.w.python_error() {
@@ -1688,7 +1649,10 @@ impl PyWalker {
     }
 
     /// The same walker on slope ``gamma`` (validated).
-    fn with_slope(slf: &Bound<'_, Self>, gamma: f64) -> PyResult<Py<PyAny>> {
+    fn with_slope(
+        slf: &Bound<'_, Self>,
+        #[pyo3(from_py_with = crate::errors::arg)] gamma: f64,
+    ) -> PyResult<Py<PyAny>> {
         guard(|| {
             let me = slf.get();
             let w = me.w.with_slope(gamma)?;
@@ -1729,7 +1693,7 @@ impl PyWalker {
         &self,
         py: Python<'_>,
         x: &Bound<'_, PyAny>,
-        n: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] n: usize,
     ) -> PyResult<f64> {
         guard(|| {
             with_walker!(&self.w, w, N => {
@@ -1760,14 +1724,6 @@ impl PyWalker {
             .collect();
         format!("{}({})", self.class, args.join(", "))
     }
-}
-
-fn tqdm_bar(py: Python<'_>, total: usize, desc: &str) -> PyResult<Py<PyAny>> {
-    let tqdm = py.import("tqdm")?.getattr("tqdm")?;
-    let kw = PyDict::new(py);
-    kw.set_item("total", total)?;
-    kw.set_item("desc", desc)?;
-    Ok(tqdm.call((), Some(&kw))?.unbind())
 }
 
 fn biped_params_dict(d: &Bound<'_, PyDict>, p: &BipedParams) -> PyResult<()> {
@@ -1819,7 +1775,7 @@ impl PySimplestWalker {
     #[new]
     #[pyo3(signature = (*, gamma=0.009, options=None))]
     fn new(
-        gamma: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] gamma: f64,
         options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         guard(|| {
@@ -1846,13 +1802,13 @@ impl PyCompassGait {
     #[new]
     #[pyo3(signature = (*, m_h=10.0, m=5.0, a=0.5, b=0.5, g=9.81, gamma=0.05235987755982988, scuff_angle=0.05, options=None))]
     fn new(
-        m_h: f64,
-        m: f64,
-        a: f64,
-        b: f64,
-        g: f64,
-        gamma: f64,
-        scuff_angle: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] m_h: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] m: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] a: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] b: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] g: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] gamma: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] scuff_angle: f64,
         options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         guard(|| {
@@ -1903,17 +1859,17 @@ impl PyBiped {
     #[pyo3(signature = (*, M=1000.0, m=1.0, I=0.0, l=1.0, c=1.0, w=0.0, r=0.0, d=0.0, g=1.0, gamma=0.009, scuff_angle=0.05, controller=None, options=None))]
     #[allow(non_snake_case)]
     fn new(
-        M: f64,
-        m: f64,
-        I: f64,
-        l: f64,
-        c: f64,
-        w: f64,
-        r: f64,
-        d: f64,
-        g: f64,
-        gamma: f64,
-        scuff_angle: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] M: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] m: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] I: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] l: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] c: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] w: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] r: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] d: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] g: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] gamma: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] scuff_angle: f64,
         controller: Option<&Bound<'_, PyAny>>,
         options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<PyClassInitializer<Self>> {
@@ -1967,7 +1923,7 @@ impl PyBiped {
                         };
                         AnyWalker::Callable(Biped::new(p, ctl).py()?)
                     } else {
-                        return Err(pyo3::exceptions::PyTypeError::new_err(
+                        return Err(crate::errors::type_error(
                             "controller must be None, a HipPD or a callable f(t, x) -> torque",
                         ));
                     }
@@ -2058,10 +2014,10 @@ impl PyRimlessWheel {
     #[new]
     #[pyo3(signature = (*, spokes=8, l=1.0, g=1.0, gamma=0.1, options=None))]
     fn new(
-        spokes: u32,
-        l: f64,
-        g: f64,
-        gamma: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] spokes: u32,
+        #[pyo3(from_py_with = crate::errors::arg)] l: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] g: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] gamma: f64,
         options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         guard(|| {
@@ -2093,7 +2049,7 @@ impl PyRimlessWheel {
         let base = slf.as_super();
         match &base.w {
             AnyWalker::Rimless(r) => {
-                let (x, e) = r.fixed_point_closed_form();
+                let (x, e) = r.fixed_point_closed_form().py()?;
                 Ok((arr1(py, x.as_slice()), e))
             }
             _ => Err(crate::errors::err(

@@ -521,7 +521,7 @@ impl LegIk {
     }
 
     /// Writes the waist angle and a solution's five angles into a full configuration `q` (length `nq` of the
-    /// model the leg was read from).
+    /// model the leg was read from). A non-finite waist angle or solution is [`Error::NonFinite`].
     pub fn write_q(&self, waist: Real, solution: &LegSolution, q: &mut [Real]) -> Result<()> {
         let needed = self
             .idx_q
@@ -538,6 +538,14 @@ impl LegIk {
                 got: q.len(),
             });
         }
+        if !waist.is_finite() {
+            return Err(Error::NonFinite {
+                what: "waist",
+                index: 0,
+                value: waist,
+            });
+        }
+        crate::error::check_finite("solution.q", &solution.q)?;
         q[self.waist_idx_q] = waist;
         for k in 0..5 {
             q[self.idx_q[k]] = solution.q[k];

@@ -38,6 +38,8 @@ __all__ = [
     "plan_walk",
     "_panic_for_tests",
     "_panic_in_thread_for_tests",
+    "_raise_for_tests",
+    "_error_kinds_for_tests",
 ]
 
 _FloatArray = npt.NDArray[np.float64]
@@ -707,20 +709,20 @@ class Walker:
 
 @final
 class SimplestWalker(Walker):
-    def __new__(cls, *, gamma: float = 0.009, options: Optional[StrideOptions] = None) -> SimplestWalker: ...
+    def __new__(cls, *, gamma: Optional[float] = None, options: Optional[StrideOptions] = None) -> SimplestWalker: ...
 
 @final
 class CompassGait(Walker):
     def __new__(
         cls,
         *,
-        m_h: float = 10.0,
-        m: float = 5.0,
-        a: float = 0.5,
-        b: float = 0.5,
-        g: float = 9.81,
-        gamma: float = 0.05235987755982988,
-        scuff_angle: float = 0.05,
+        m_h: Optional[float] = None,
+        m: Optional[float] = None,
+        a: Optional[float] = None,
+        b: Optional[float] = None,
+        g: Optional[float] = None,
+        gamma: Optional[float] = None,
+        scuff_angle: Optional[float] = None,
         options: Optional[StrideOptions] = None,
     ) -> CompassGait: ...
 
@@ -729,17 +731,17 @@ class Biped(Walker):
     def __new__(
         cls,
         *,
-        M: float = 1000.0,
-        m: float = 1.0,
-        I: float = 0.0,
-        l: float = 1.0,
-        c: float = 1.0,
-        w: float = 0.0,
-        r: float = 0.0,
-        d: float = 0.0,
-        g: float = 1.0,
-        gamma: float = 0.009,
-        scuff_angle: float = 0.05,
+        M: Optional[float] = None,
+        m: Optional[float] = None,
+        I: Optional[float] = None,
+        l: Optional[float] = None,
+        c: Optional[float] = None,
+        w: Optional[float] = None,
+        r: Optional[float] = None,
+        d: Optional[float] = None,
+        g: Optional[float] = None,
+        gamma: Optional[float] = None,
+        scuff_angle: Optional[float] = None,
         controller: Union[None, HipPD, Callable[[float, _FloatArray], float]] = None,
         options: Optional[StrideOptions] = None,
     ) -> Biped: ...
@@ -758,10 +760,10 @@ class RimlessWheel(Walker):
     def __new__(
         cls,
         *,
-        spokes: int = 8,
-        l: float = 1.0,
-        g: float = 1.0,
-        gamma: float = 0.1,
+        spokes: Optional[int] = None,
+        l: Optional[float] = None,
+        g: Optional[float] = None,
+        gamma: Optional[float] = None,
         options: Optional[StrideOptions] = None,
     ) -> RimlessWheel: ...
     def fixed_point_closed_form(self) -> tuple[_FloatArray, float]: ...
@@ -863,3 +865,5 @@ def plan_walk(params: WalkParams) -> WalkResult: ...
 
 def _panic_for_tests(message: str) -> None: ...
 def _panic_in_thread_for_tests(message: str) -> None: ...
+def _raise_for_tests(name: str) -> None: ...
+def _error_kinds_for_tests() -> list[str]: ...

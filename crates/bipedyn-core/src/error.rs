@@ -115,6 +115,12 @@ pub enum Error {
         /// What is violated, with the numbers.
         reason: String,
     },
+    /// A long computation was cancelled through its [`Interrupt`](crate::interrupt::Interrupt).
+    #[error("{during}: interrupted")]
+    Interrupted {
+        /// What was running (`"gait planning"`, `"torque profile"`).
+        during: &'static str,
+    },
     /// (De)serialisation failed.
     #[error("serialisation: {reason}")]
     Serde {

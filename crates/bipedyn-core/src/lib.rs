@@ -34,6 +34,7 @@ pub mod algorithm;
 pub mod data;
 pub mod error;
 pub mod gait;
+pub mod interrupt;
 pub mod math;
 pub mod model;
 #[cfg(feature = "serde")]

@@ -458,7 +458,15 @@ impl PyModel {
     ) -> PyResult<PyTorqueProfile> {
         guard(|| {
             let traj = trajectory(&self.model, t, q, v, a)?;
-            let p = bipedyn_core::torque_profile(&self.model, &mut self.data(), &traj).py()?;
+            let p = crate::watch::watched(py, None, |wt| {
+                bipedyn_core::algorithm::torque_profile::torque_profile_interruptible(
+                    &self.model,
+                    &mut self.data(),
+                    &traj,
+                    wt.interrupt,
+                )
+            })?
+            .py()?;
             profile_to_py(py, &p)
         })
     }

@@ -297,6 +297,7 @@ pub fn core_error(e: &Error) -> PyErr {
             Error::Urdf { reason } => (Kind::Urdf, vec![("reason", obj(py, reason.as_str()))]),
             Error::Singular { what } => (Kind::Singular, vec![("what", obj(py, what.as_str()))]),
             Error::Serde { reason } => (Kind::Serde, vec![("reason", obj(py, reason.as_str()))]),
+            Error::Interrupted { during } => (Kind::Base, vec![("during", obj(py, *during))]),
             Error::Unstable { time, reason } => (
                 Kind::Unstable,
                 vec![

@@ -414,7 +414,14 @@ fn convert(py: Python<'_>, w: Walk, p: PyWalkParams) -> PyResult<PyWalkResult> {
 pub fn plan_walk(py: Python<'_>, params: PyRef<'_, PyWalkParams>) -> PyResult<PyWalkResult> {
     guard(|| {
         let p: PyWalkParams = (*params).clone();
-        let walk = py.detach(|| plan(&p.biped, &p.params)).py()?;
+        let walk = crate::watch::watched(py, None, |wt| {
+            let params = bipedyn_core::gait::plan::WalkParams {
+                interrupt: wt.interrupt,
+                ..p.params.clone()
+            };
+            plan(&p.biped, &params)
+        })?
+        .py()?;
         convert(py, walk, p)
     })
 }

@@ -1064,7 +1064,9 @@ fn run_batch<T: Send>(
                     break;
                 }
                 out.push((i, job(i, watch.interrupt)));
-                watch.done.fetch_add(1, Ordering::Relaxed);
+                if !watch.interrupt.is_raised() {
+                    watch.done.fetch_add(1, Ordering::Relaxed);
+                }
             }
             out
         };
@@ -1773,12 +1775,14 @@ pub struct PySimplestWalker;
 #[pymethods]
 impl PySimplestWalker {
     #[new]
-    #[pyo3(signature = (*, gamma=0.009, options=None))]
+    #[pyo3(signature = (*, gamma=None, options=None))]
     fn new(
-        #[pyo3(from_py_with = crate::errors::arg)] gamma: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] gamma: Option<f64>,
         options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         guard(|| {
+            let defaults = SimplestParams::default();
+            let gamma = gamma.unwrap_or(defaults.gamma);
             let w = SimplestWalker::new(SimplestParams { gamma }).py()?;
             Ok(PyClassInitializer::from(PyWalker::new(
                 AnyWalker::Simplest(w),
@@ -1800,18 +1804,26 @@ pub struct PyCompassGait;
 #[pymethods]
 impl PyCompassGait {
     #[new]
-    #[pyo3(signature = (*, m_h=10.0, m=5.0, a=0.5, b=0.5, g=9.81, gamma=0.05235987755982988, scuff_angle=0.05, options=None))]
+    #[pyo3(signature = (*, m_h=None, m=None, a=None, b=None, g=None, gamma=None, scuff_angle=None, options=None))]
     fn new(
-        #[pyo3(from_py_with = crate::errors::arg)] m_h: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] m: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] a: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] b: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] g: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] gamma: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] scuff_angle: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] m_h: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] m: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] a: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] b: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] g: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] gamma: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] scuff_angle: Option<f64>,
         options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         guard(|| {
+            let defaults = CompassParams::default();
+            let m_h = m_h.unwrap_or(defaults.m_h);
+            let m = m.unwrap_or(defaults.m);
+            let a = a.unwrap_or(defaults.a);
+            let b = b.unwrap_or(defaults.b);
+            let g = g.unwrap_or(defaults.g);
+            let gamma = gamma.unwrap_or(defaults.gamma);
+            let scuff_angle = scuff_angle.unwrap_or(defaults.scuff_angle);
             let w = CompassGait::new(CompassParams {
                 m_h,
                 m,
@@ -1856,24 +1868,36 @@ pub struct PyBiped;
 #[pymethods]
 impl PyBiped {
     #[new]
-    #[pyo3(signature = (*, M=1000.0, m=1.0, I=0.0, l=1.0, c=1.0, w=0.0, r=0.0, d=0.0, g=1.0, gamma=0.009, scuff_angle=0.05, controller=None, options=None))]
+    #[pyo3(signature = (*, M=None, m=None, I=None, l=None, c=None, w=None, r=None, d=None, g=None, gamma=None, scuff_angle=None, controller=None, options=None))]
     #[allow(non_snake_case)]
     fn new(
-        #[pyo3(from_py_with = crate::errors::arg)] M: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] m: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] I: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] l: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] c: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] w: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] r: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] d: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] g: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] gamma: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] scuff_angle: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] M: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] m: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] I: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] l: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] c: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] w: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] r: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] d: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] g: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] gamma: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] scuff_angle: Option<f64>,
         controller: Option<&Bound<'_, PyAny>>,
         options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         guard(|| {
+            let defaults = BipedParams::default();
+            let M = M.unwrap_or(defaults.M);
+            let m = m.unwrap_or(defaults.m);
+            let I = I.unwrap_or(defaults.I);
+            let l = l.unwrap_or(defaults.l);
+            let c = c.unwrap_or(defaults.c);
+            let w = w.unwrap_or(defaults.w);
+            let r = r.unwrap_or(defaults.r);
+            let d = d.unwrap_or(defaults.d);
+            let g = g.unwrap_or(defaults.g);
+            let gamma = gamma.unwrap_or(defaults.gamma);
+            let scuff_angle = scuff_angle.unwrap_or(defaults.scuff_angle);
             let p = BipedParams {
                 M,
                 m,
@@ -2004,7 +2028,8 @@ impl PyBiped {
 }
 
 /// The rimless wheel (McGeer 1990; Coleman, Chatterjee & Ruina 1997): ``spokes`` massless spokes of length
-/// ``l`` around a point mass, gravity ``g``, slope ``gamma``; state ``[theta, theta_dot]``.
+/// ``l`` around a point mass, gravity ``g``, slope ``gamma``; state ``[theta, theta_dot]``. Defaults (those of
+/// the Rust `RimlessParams::default()`, as for every walker here): 10 spokes, l = g = 1, γ = 0.08.
 /// `fixed_point_closed_form()` gives the exact gait for checking.
 #[pyclass(extends = PyWalker, frozen, name = "RimlessWheel", module = "bipedyn._native")]
 pub struct PyRimlessWheel;
@@ -2012,15 +2037,20 @@ pub struct PyRimlessWheel;
 #[pymethods]
 impl PyRimlessWheel {
     #[new]
-    #[pyo3(signature = (*, spokes=8, l=1.0, g=1.0, gamma=0.1, options=None))]
+    #[pyo3(signature = (*, spokes=None, l=None, g=None, gamma=None, options=None))]
     fn new(
-        #[pyo3(from_py_with = crate::errors::arg)] spokes: u32,
-        #[pyo3(from_py_with = crate::errors::arg)] l: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] g: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] gamma: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] spokes: Option<u32>,
+        #[pyo3(from_py_with = crate::errors::arg)] l: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] g: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] gamma: Option<f64>,
         options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         guard(|| {
+            let defaults = RimlessParams::default();
+            let spokes = spokes.unwrap_or(defaults.spokes);
+            let l = l.unwrap_or(defaults.l);
+            let g = g.unwrap_or(defaults.g);
+            let gamma = gamma.unwrap_or(defaults.gamma);
             let w = RimlessWheel::new(RimlessParams {
                 spokes,
                 l,

@@ -1,67 +1,7 @@
-//! Cancellation of long computations (Ctrl-C in the Python bindings, a deadline in an application).
-//!
-//! An [`Interrupt`] is a cheap, `Copy` handle on a flag that another thread may raise. It travels inside
-//! [`crate::ode::OdeOptions`] (field `interrupt`), so every integration — a stride, a fixed-point Newton
-//! iteration, a Jacobian column, a continuation, a bifurcation diagram, a recorded walk — checks it once per
-//! integrator step (one relaxed atomic load, a few nanoseconds against the ~1 µs of a DOP853 step) and stops
-//! with [`crate::Error::Interrupted`]. The default handle is never raised.
-//!
-//! The flag is `'static` (a `static AtomicBool` of the application): the handle stays `Copy`, `Send` and
-//! `Sync` like the options that carry it, and works without `std`.
-//!
-//! ```
-//! use core::sync::atomic::{AtomicBool, Ordering};
-//! use bipedyn_sim::interrupt::Interrupt;
-//!
-//! static STOP: AtomicBool = AtomicBool::new(false);
-//! let i = Interrupt::on(&STOP);
-//! assert!(!i.is_raised());
-//! STOP.store(true, Ordering::Relaxed);
-//! assert!(i.is_raised());
-//! assert!(!Interrupt::never().is_raised());
-//! ```
+//! Cancellation of long computations: the [`Interrupt`] handle of bipedyn-core, carried by
+//! [`crate::ode::OdeOptions::interrupt`] and checked before every integrator step attempt (a few nanoseconds
+//! against the ~1 µs of a DOP853 step), so every stride, fixed-point iteration, Jacobian column,
+//! continuation, bifurcation diagram and recorded walk stops with [`crate::Error::Interrupted`] once it is
+//! raised.
 
-use core::sync::atomic::{AtomicBool, Ordering};
-
-/// A handle on a cancellation flag (see the module doc).
-#[derive(Clone, Copy, Default)]
-pub struct Interrupt(Option<&'static AtomicBool>);
-
-impl Interrupt {
-    /// A handle that is never raised (the default).
-    pub const fn never() -> Self {
-        Self(None)
-    }
-    /// A handle on `flag`: raised while `flag` is true.
-    pub const fn on(flag: &'static AtomicBool) -> Self {
-        Self(Some(flag))
-    }
-    /// Whether the computation should stop now.
-    #[inline]
-    pub fn is_raised(&self) -> bool {
-        match self.0 {
-            Some(f) => f.load(Ordering::Relaxed),
-            None => false,
-        }
-    }
-}
-
-impl PartialEq for Interrupt {
-    /// Two handles are equal when they watch the same flag.
-    fn eq(&self, other: &Self) -> bool {
-        match (self.0, other.0) {
-            (None, None) => true,
-            (Some(a), Some(b)) => core::ptr::eq(a, b),
-            _ => false,
-        }
-    }
-}
-
-impl core::fmt::Debug for Interrupt {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        match self.0 {
-            None => f.write_str("Interrupt::never()"),
-            Some(_) => f.write_str("Interrupt::on(..)"),
-        }
-    }
-}
+pub use bipedyn_core::interrupt::Interrupt;

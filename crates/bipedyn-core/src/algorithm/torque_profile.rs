@@ -383,11 +383,32 @@ pub fn torque_profile(
     data: &mut Data,
     trajectory: &JointTrajectory,
 ) -> Result<TorqueProfile> {
+    torque_profile_interruptible(
+        model,
+        data,
+        trajectory,
+        crate::interrupt::Interrupt::never(),
+    )
+}
+
+/// [`torque_profile`] that checks `interrupt` every 256 samples and stops with [`Error::Interrupted`] once
+/// it is raised (a long trajectory under Ctrl-C).
+pub fn torque_profile_interruptible(
+    model: &Model,
+    data: &mut Data,
+    trajectory: &JointTrajectory,
+    interrupt: crate::interrupt::Interrupt,
+) -> Result<TorqueProfile> {
     trajectory.check_model(model)?;
     let nv = model.nv();
     let n = trajectory.len();
     let mut torque = vec![0.0; n * nv];
     for s in 0..n {
+        if s % 256 == 0 && interrupt.is_raised() {
+            return Err(crate::error::Error::Interrupted {
+                during: "torque profile",
+            });
+        }
         rnea_unchecked(
             model,
             data,

@@ -86,6 +86,16 @@ pub fn walk_dynamics_into(
     plan: &WalkPlan,
     out: &mut WalkDynamics,
 ) -> Result<()> {
+    walk_dynamics_by(biped, plan, out, crate::interrupt::Interrupt::never())
+}
+
+/// [`walk_dynamics_into`] checking `interrupt` at every sample ([`Error::Interrupted`]).
+fn walk_dynamics_by(
+    biped: &Biped11Params,
+    plan: &WalkPlan,
+    out: &mut WalkDynamics,
+    interrupt: crate::interrupt::Interrupt,
+) -> Result<()> {
     let mut fixed = biped.build()?;
     let mut data = Data::new(&fixed);
     let (lf, rf) = (fixed.frame_id(LEFT_SOLE)?, fixed.frame_id(RIGHT_SOLE)?);
@@ -159,6 +169,11 @@ pub fn walk_dynamics_into(
     let mut gen = alloc::vec![0.0; nv];
     let mut margins = MarginCache::new();
     for i in 0..n {
+        if interrupt.is_raised() {
+            return Err(Error::Interrupted {
+                during: "gait dynamics",
+            });
+        }
         let t = plan.torso[i];
         let r = t.rotation;
         // The torso translates without turning: in its frame the walk is the fixed-base biped11 under the
@@ -333,7 +348,7 @@ pub fn plan(biped: &Biped11Params, params: &WalkParams) -> Result<Walk> {
 /// that memory to the system and it has to be faulted in again (about 640 page faults per plan).
 pub fn plan_into(biped: &Biped11Params, params: &WalkParams, walk: &mut Walk) -> Result<()> {
     plan_walk_into(biped, params, &mut walk.plan)?;
-    walk_dynamics_into(biped, &walk.plan, &mut walk.dynamics)?;
+    walk_dynamics_by(biped, &walk.plan, &mut walk.dynamics, params.interrupt)?;
     let dynamics = &walk.dynamics;
     if dynamics.min_margin < params.zmp_margin {
         return Err(Error::Unstable {

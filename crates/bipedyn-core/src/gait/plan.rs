@@ -62,6 +62,10 @@ pub struct WalkParams {
     pub zmp_margin: Real,
     /// Preview-control weights and horizon.
     pub preview: PreviewOptions,
+    /// Checked at every sample of the planner: once raised, planning stops with [`Error::Interrupted`]
+    /// (default: never). Not serialised.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub interrupt: crate::interrupt::Interrupt,
 }
 
 impl WalkParams {
@@ -84,6 +88,7 @@ impl WalkParams {
             settle_time: PreviewOptions::default().horizon,
             zmp_margin: (0.005 * leg / 0.8).min(0.005),
             preview: PreviewOptions::default(),
+            interrupt: crate::interrupt::Interrupt::never(),
         }
     }
 

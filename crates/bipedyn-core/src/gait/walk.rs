@@ -311,6 +311,11 @@ pub fn plan_walk(biped: &Biped11Params, params: &WalkParams) -> Result<WalkPlan>
     Ok(out)
 }
 
+/// The most samples a planned walk may have (`WalkParams::duration() × sample_rate`): a plan keeps about
+/// 1.2 kB per sample (kinematics and dynamics), so this bounds one plan to about 1.2 GB; more is
+/// [`Error::InvalidParameter`] before anything is allocated.
+pub const MAX_WALK_SAMPLES: usize = 1_000_000;
+
 /// [`plan_walk`] into `out`, reusing the storage of its vectors (every field is overwritten; on error the
 /// contents are unspecified): planning again into the same `WalkPlan` allocates nothing large.
 pub fn plan_walk_into(
@@ -330,6 +335,16 @@ fn plan_walk_by(
     out: &mut WalkPlan,
 ) -> Result<()> {
     params.validate(biped)?;
+    let samples = params.duration() * params.sample_rate;
+    if samples > MAX_WALK_SAMPLES as Real {
+        return Err(Error::InvalidParameter {
+            name: "WalkParams.sample_rate".into(),
+            value: params.sample_rate,
+            reason: "the walk (duration × sample_rate) would exceed MAX_WALK_SAMPLES = 1 million samples \
+                     (about 1.2 kB each with the dynamics, and as much again in Python): plan fewer steps \
+                     or sample less often",
+        });
+    }
     let model = biped.build()?;
     let mut data = Data::new(&model);
     let legs = [
@@ -423,6 +438,11 @@ fn plan_walk_by(
         });
     }
     for i in 0..n {
+        if params.interrupt.is_raised() {
+            return Err(Error::Interrupted {
+                during: "gait planning",
+            });
+        }
         let target = task.com[i];
         // Warm start: the CoM-to-torso offset extrapolated through the last eight samples (degree 7). At 200 Hz
         // this lands within COM_TOLERANCE at 63 % of the samples of the default 10-step walk, and one Newton

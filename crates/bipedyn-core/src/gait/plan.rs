@@ -418,7 +418,17 @@ pub fn plan_task_space_into(
     let mut zy = Vec::with_capacity(n);
     let mut last_corners: Option<(usize, [Point2; 8])> = None;
     let mut hull = [[0.0; 2]; 16];
+    // Feet placed by the swings landed so far (`landed` of them): the swing index only grows with time, so
+    // each landing is applied once (re-walking all landed swings at every sample made planning quadratic in
+    // the number of steps: 4 s for 5,000 steps).
+    let mut landed = 0usize;
+    let (mut placed_left, mut placed_right) = (footsteps[0].position, footsteps[1].position);
     for i in 0..n {
+        if i % 1024 == 0 && params.interrupt.is_raised() {
+            return Err(Error::Interrupted {
+                during: "gait planning",
+            });
+        }
         let t = i as Real * dt;
         // Which swing are we in (0 = before the first)?
         let rel = t - t_first;
@@ -437,12 +447,16 @@ pub fn plan_task_space_into(
         } else {
             // Swings that have landed so far.
             let k = ((rel / params.step_period) as usize + 1).min(n_swings + 1);
-            for fs in &footsteps[2..2 + (k - 1).min(n_swings)] {
+            while landed < (k - 1).min(n_swings) {
+                let fs = &footsteps[2 + landed];
                 match fs.foot {
-                    Support::Left => left = fs.position,
-                    _ => right = fs.position,
+                    Support::Left => placed_left = fs.position,
+                    _ => placed_right = fs.position,
                 }
+                landed += 1;
             }
+            left = placed_left;
+            right = placed_right;
             if k > n_swings {
                 // Closing phase: the ZMP moves from the last stance foot back between the feet, then quiet
                 // standing.

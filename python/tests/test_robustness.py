@@ -95,6 +95,14 @@ def test_nan_and_bad_phases_are_refused() -> None:
         w.bifurcation_diagram([0.009], transient=2, record=4, period_tol=float("nan"))
 
 
+def test_results_that_overflow_are_errors(biped: bd.Model) -> None:
+    # Found by test_properties: finite inputs whose result is not finite.
+    with pytest.raises(bd.NonFinite, match="integrate result"):
+        biped.integrate(np.full(11, 1e308), np.full(11, 1e308), 1.0)
+    with pytest.raises(bd.NonFinite, match="energy"):
+        bd.SimplestWalker().energy(np.full(4, 1.9e154))
+
+
 def test_leg_ik_write_q_refuses_a_nan_waist(biped: bd.Model) -> None:
     leg = bd.LegIk(biped, "left")
     q = np.zeros(11)

@@ -1242,7 +1242,7 @@ impl PyWalker {
         guard(|| {
             with_walker!(&self.w, w, N => {
                 let x = self.x::<N>(x, "x")?;
-                Ok(w.energy(&x))
+                stride::energy_checked(w, &x).py()
             })
         })
     }

@@ -645,6 +645,20 @@ fn fall_kind<W: Walker<N>, const N: usize>(
     })
 }
 
+/// [`Walker::energy`] with its input and result checked: a non-finite state is [`Error::NonFinite`]
+/// (`"x"`), and so is an energy that overflows (`"energy"`, e.g. from a state of 1e154).
+pub fn energy_checked<W: Walker<N>, const N: usize>(w: &W, x: &SVec<N>) -> Result<Option<f64>> {
+    check_state("x", x.as_slice())?;
+    match w.energy(x) {
+        Some(e) if !e.is_finite() => Err(Error::NonFinite {
+            what: "energy",
+            index: 0,
+            value: e,
+        }),
+        e => Ok(e),
+    }
+}
+
 /// One recorded step of [`walk`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepRecord<const N: usize> {

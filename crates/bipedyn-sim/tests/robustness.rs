@@ -171,3 +171,14 @@ fn hip_pd_torque_checks_its_phase_and_state() {
         Err(Error::NonFinite { index: 1, .. })
     ));
 }
+
+#[test]
+fn an_energy_that_overflows_is_an_error() {
+    let (w, x) = simplest();
+    assert!(energy_checked(&w, &x).unwrap().unwrap().is_finite());
+    let huge = SVec::<4>::from_element(1.9e154);
+    assert!(matches!(
+        energy_checked(&w, &huge),
+        Err(Error::NonFinite { what: "energy", .. })
+    ));
+}

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from typing import Any, Optional
 
+from ._errors import ArgumentTypeError
 from ._native import Biped11Params, WalkParams, WalkResult, plan_walk
 
 __all__ = ["WalkParams", "WalkResult", "plan", "SUPPORT_NAMES"]
@@ -58,7 +59,7 @@ def plan(biped: Optional[Biped11Params] = None, params: Optional[WalkParams] = N
     """
     if params is not None:
         if biped is not None:
-            raise TypeError("give either params or biped, not both (WalkParams carries its biped)")
+            raise ArgumentTypeError("give either params or biped, not both (WalkParams carries its biped)")
         if walk_params:
             params = params.replace(**walk_params)
     else:

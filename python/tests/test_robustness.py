@@ -65,6 +65,12 @@ def test_new_classes_are_also_builtins(cls: type, builtin: type) -> None:
         (lambda m: bd.SimplestWalker().stride_n([0.2, -0.2, 0.4, 0.0], "3"), bd.ArgumentTypeError),
         (lambda m: bd.SimplestWalker(gamma="steep"), bd.ArgumentTypeError),
         (lambda m: bd.RimlessWheel(spokes=-3), bd.ArgumentOverflow),
+        (lambda m: m.frame_id(3), bd.ArgumentTypeError),
+        (lambda m: bd.LegIk("model", "left"), bd.ArgumentTypeError),
+        (lambda m: bd.SimplestWalker(options="fast"), bd.ArgumentTypeError),
+        (lambda m: bd.gait.plan(params=3), bd.ArgumentTypeError),
+        (lambda m: bd.gait.plan(bd.Biped11Params(), bd.WalkParams()), bd.ArgumentTypeError),
+        (lambda m: bd.Model.from_urdf(5), bd.ArgumentTypeError),
     ],
 )
 def test_conversion_errors_are_bipedyn_errors(biped: bd.Model, call: Callable[[bd.Model], Any], cls: type) -> None:
@@ -233,7 +239,7 @@ def test_ctrl_c_stops_a_long_walker_call(name: str, simplest: tuple[bd.SimplestW
 
 def test_ctrl_c_stops_gait_planning() -> None:
     latency = interrupted_after(lambda: bd.gait.plan(steps=5000))
-    assert latency < LATENCY
+    assert latency < LATENCY, f"KeyboardInterrupt {latency:.3f} s after SIGINT"
 
 
 def test_ctrl_c_stops_a_torque_profile(biped: bd.Model) -> None:
@@ -241,7 +247,7 @@ def test_ctrl_c_stops_a_torque_profile(biped: bd.Model) -> None:
     t = np.linspace(0.0, 100.0, n)
     q = np.zeros((n, 11))
     latency = interrupted_after(lambda: biped.torque_profile(t, q, q, q), delay=0.5)
-    assert latency < LATENCY
+    assert latency < LATENCY, f"KeyboardInterrupt {latency:.3f} s after SIGINT"
 
 
 def test_after_an_interrupt_the_next_call_runs(simplest: tuple[bd.SimplestWalker, np.ndarray]) -> None:

@@ -140,7 +140,7 @@ impl PyWalkParams {
     #[pyo3(signature = (biped=None, **kwargs))]
     fn py_new(
         py: Python<'_>,
-        biped: Option<PyRef<'_, PyBiped11Params>>,
+        #[pyo3(from_py_with = crate::errors::arg)] biped: Option<PyRef<'_, PyBiped11Params>>,
         kwargs: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         guard(|| Self::build(py, biped_of(biped), kwargs))
@@ -150,7 +150,10 @@ impl PyWalkParams {
     /// 0.9 s·√(l / 0.8 m), 20 % double support, pelvis at 92 % of the straight-leg height, 6 steps, 200 Hz,
     /// 1.6 s settling, 5 mm ZMP margin (l = thigh + shank).
     #[staticmethod]
-    fn for_biped(py: Python<'_>, params: PyRef<'_, PyBiped11Params>) -> PyResult<Self> {
+    fn for_biped(
+        py: Python<'_>,
+        #[pyo3(from_py_with = crate::errors::arg)] params: PyRef<'_, PyBiped11Params>,
+    ) -> PyResult<Self> {
         guard(|| Self::build(py, params.0.clone(), None))
     }
 
@@ -411,7 +414,10 @@ fn convert(py: Python<'_>, w: Walk, p: PyWalkParams) -> PyResult<PyWalkResult> {
 /// (with ``time``) when the full-model ZMP comes closer than ``params.zmp_margin`` to the edge of the support
 /// polygon, `Unreachable` when a sole pose is out of reach. Returns a `WalkResult`.
 #[pyfunction]
-pub fn plan_walk(py: Python<'_>, params: PyRef<'_, PyWalkParams>) -> PyResult<PyWalkResult> {
+pub fn plan_walk(
+    py: Python<'_>,
+    #[pyo3(from_py_with = crate::errors::arg)] params: PyRef<'_, PyWalkParams>,
+) -> PyResult<PyWalkResult> {
     guard(|| {
         let p: PyWalkParams = (*params).clone();
         let walk = crate::watch::watched(py, None, |wt| {

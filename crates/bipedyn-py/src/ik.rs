@@ -231,7 +231,11 @@ fn leg_q(ob: &Bound<'_, PyAny>) -> PyResult<[f64; 5]> {
 impl PyLegIk {
     #[new]
     #[pyo3(signature = (model, side))]
-    fn new(model: PyRef<'_, PyModel>, side: &str) -> PyResult<Self> {
+    fn new(
+        #[pyo3(from_py_with = crate::errors::arg)] model: PyRef<'_, PyModel>,
+        #[pyo3(from_py_with = crate::errors::arg)] side: pyo3::pybacked::PyBackedStr,
+    ) -> PyResult<Self> {
+        let side: &str = &side;
         guard(|| {
             let side = match side {
                 "left" => LegSide::Left,
@@ -333,7 +337,7 @@ impl PyLegIk {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         #[pyo3(from_py_with = crate::errors::arg)] waist: f64,
-        solution: PyRef<'py, PyLegSolution>,
+        #[pyo3(from_py_with = crate::errors::arg)] solution: PyRef<'py, PyLegSolution>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         guard(|| {
             let mut q = convert::vec1(q, "q")?;

@@ -21,14 +21,21 @@ use pyo3::prelude::*;
 /// Raises a Rust panic inside a guarded binding: a hidden test hook proving that no panic reaches Python
 /// (the caller sees `BipedynError("internal error: …")`).
 #[pyfunction]
-fn _panic_for_tests(message: &str) -> PyResult<()> {
+fn _panic_for_tests(
+    #[pyo3(from_py_with = crate::errors::arg)] message: pyo3::pybacked::PyBackedStr,
+) -> PyResult<()> {
+    let message: &str = &message;
     errors::guard(|| -> PyResult<()> { panic!("{message}") })
 }
 
 /// Raises a Rust panic inside a guarded binding while the GIL is released (in a worker thread of a scoped
 /// batch), as a batch failure would.
 #[pyfunction]
-fn _panic_in_thread_for_tests(py: Python<'_>, message: &str) -> PyResult<()> {
+fn _panic_in_thread_for_tests(
+    py: Python<'_>,
+    #[pyo3(from_py_with = crate::errors::arg)] message: pyo3::pybacked::PyBackedStr,
+) -> PyResult<()> {
+    let message: &str = &message;
     errors::guard(|| {
         py.detach(|| {
             std::thread::scope(|s| {
@@ -41,7 +48,10 @@ fn _panic_in_thread_for_tests(py: Python<'_>, message: &str) -> PyResult<()> {
 
 /// Raises the `bipedyn._errors` class `name` from Rust (a hidden test hook for the error table).
 #[pyfunction]
-fn _raise_for_tests(name: &str) -> PyResult<()> {
+fn _raise_for_tests(
+    #[pyo3(from_py_with = crate::errors::arg)] name: pyo3::pybacked::PyBackedStr,
+) -> PyResult<()> {
+    let name: &str = &name;
     errors::raise_kind(name)
 }
 

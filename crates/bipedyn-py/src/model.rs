@@ -192,7 +192,9 @@ impl PyModel {
     /// The paper's 11-DOF biped built from ``params`` (default: a 1.75 m, 70 kg human).
     #[staticmethod]
     #[pyo3(signature = (params=None))]
-    fn biped11(params: Option<PyRef<'_, PyBiped11Params>>) -> PyResult<Self> {
+    fn biped11(
+        #[pyo3(from_py_with = crate::errors::arg)] params: Option<PyRef<'_, PyBiped11Params>>,
+    ) -> PyResult<Self> {
         guard(|| match params {
             Some(p) => Self::from_biped11(&p.0),
             None => Self::from_biped11(&Biped11Params::default()),
@@ -231,7 +233,7 @@ impl PyModel {
     #[pyo3(signature = (table, *, convention, joint_types=None, names=None, lower=None, upper=None, masses=None, coms=None, inertias=None, name="dh", base=None))]
     fn from_dh(
         table: &Bound<'_, PyAny>,
-        convention: &str,
+        #[pyo3(from_py_with = crate::errors::arg)] convention: pyo3::pybacked::PyBackedStr,
         joint_types: Option<&Bound<'_, PyAny>>,
         names: Option<Vec<String>>,
         lower: Option<&Bound<'_, PyAny>>,
@@ -242,6 +244,7 @@ impl PyModel {
         name: &str,
         base: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
+        let convention: &str = &convention;
         guard(|| {
             let conv = match convention {
                 "modified" => DhConvention::Modified,
@@ -472,11 +475,19 @@ impl PyModel {
     }
 
     /// Index of the frame called ``name``.
-    fn frame_id(&self, name: &str) -> PyResult<usize> {
+    fn frame_id(
+        &self,
+        #[pyo3(from_py_with = crate::errors::arg)] name: pyo3::pybacked::PyBackedStr,
+    ) -> PyResult<usize> {
+        let name: &str = &name;
         guard(|| self.model.frame_id(name).py())
     }
     /// Index of the joint called ``name``.
-    fn joint_id(&self, name: &str) -> PyResult<usize> {
+    fn joint_id(
+        &self,
+        #[pyo3(from_py_with = crate::errors::arg)] name: pyo3::pybacked::PyBackedStr,
+    ) -> PyResult<usize> {
+        let name: &str = &name;
         guard(|| self.model.joint_id(name).py())
     }
 
@@ -601,8 +612,9 @@ impl PyModel {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: &Bound<'py, PyAny>,
-        reference: &str,
+        #[pyo3(from_py_with = crate::errors::arg)] reference: pyo3::pybacked::PyBackedStr,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let reference: &str = &reference;
         guard(|| {
             let q = vec1(q, "q")?;
             let f = self.frame_index(frame)?;
@@ -623,8 +635,9 @@ impl PyModel {
         q: &Bound<'py, PyAny>,
         joint: &Bound<'py, PyAny>,
         point: &Bound<'py, PyAny>,
-        reference: &str,
+        #[pyo3(from_py_with = crate::errors::arg)] reference: pyo3::pybacked::PyBackedStr,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let reference: &str = &reference;
         guard(|| {
             let q = vec1(q, "q")?;
             let j = self.joint_index(joint)?;
@@ -645,8 +658,9 @@ impl PyModel {
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
         frame: &Bound<'py, PyAny>,
-        reference: &str,
+        #[pyo3(from_py_with = crate::errors::arg)] reference: pyo3::pybacked::PyBackedStr,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let reference: &str = &reference;
         guard(|| {
             let q = vec1(q, "q")?;
             let v = vec1(v, "v")?;

@@ -521,7 +521,10 @@ impl PyBiped11Params {
 
     /// Parameters from JSON text written by `to_json` (validated). Raises `SerdeError` for malformed text.
     #[staticmethod]
-    fn from_json(text: &str) -> PyResult<Self> {
+    fn from_json(
+        #[pyo3(from_py_with = crate::errors::arg)] text: pyo3::pybacked::PyBackedStr,
+    ) -> PyResult<Self> {
+        let text: &str = &text;
         guard(|| {
             let p: Biped11Params = serde_json::from_str(text).map_err(|e| {
                 crate::errors::err(crate::errors::Kind::Serde, format!("serialisation: {e}"))

@@ -27,10 +27,11 @@ impl PyModel {
     #[staticmethod]
     #[pyo3(signature = (text, *, floating_base=false, root_link=None))]
     fn from_urdf(
-        text: &str,
+        #[pyo3(from_py_with = crate::errors::arg)] text: pyo3::pybacked::PyBackedStr,
         #[pyo3(from_py_with = crate::errors::arg)] floating_base: bool,
         root_link: Option<String>,
     ) -> PyResult<PyModel> {
+        let text: &str = &text;
         guard(|| {
             let m = bipedyn_core::urdf::from_str(text, &options(floating_base, root_link)).py()?;
             Ok(PyModel::new(m, None))
@@ -68,7 +69,10 @@ impl PyModel {
 
     /// A model from JSON written by `to_json` (every model check runs again). Raises `SerdeError`.
     #[staticmethod]
-    fn from_json(text: &str) -> PyResult<PyModel> {
+    fn from_json(
+        #[pyo3(from_py_with = crate::errors::arg)] text: pyo3::pybacked::PyBackedStr,
+    ) -> PyResult<PyModel> {
+        let text: &str = &text;
         guard(|| {
             let m: Model = serde_json::from_str(text)
                 .map_err(|e| err(Kind::Serde, format!("serialisation: {e}")))?;

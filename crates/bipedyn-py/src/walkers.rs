@@ -1677,7 +1677,7 @@ impl PyWalker {
     /// A copy with other integration options (a `StrideOptions`).
     fn with_options(
         slf: &Bound<'_, Self>,
-        options: PyRef<'_, PyStrideOptions>,
+        #[pyo3(from_py_with = crate::errors::arg)] options: PyRef<'_, PyStrideOptions>,
     ) -> PyResult<Py<PyAny>> {
         let me = slf.get();
         let base = PyWalker {
@@ -1778,7 +1778,7 @@ impl PySimplestWalker {
     #[pyo3(signature = (*, gamma=None, options=None))]
     fn new(
         #[pyo3(from_py_with = crate::errors::arg)] gamma: Option<f64>,
-        options: Option<PyRef<'_, PyStrideOptions>>,
+        #[pyo3(from_py_with = crate::errors::arg)] options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         guard(|| {
             let defaults = SimplestParams::default();
@@ -1813,7 +1813,7 @@ impl PyCompassGait {
         #[pyo3(from_py_with = crate::errors::arg)] g: Option<f64>,
         #[pyo3(from_py_with = crate::errors::arg)] gamma: Option<f64>,
         #[pyo3(from_py_with = crate::errors::arg)] scuff_angle: Option<f64>,
-        options: Option<PyRef<'_, PyStrideOptions>>,
+        #[pyo3(from_py_with = crate::errors::arg)] options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         guard(|| {
             let defaults = CompassParams::default();
@@ -1883,7 +1883,7 @@ impl PyBiped {
         #[pyo3(from_py_with = crate::errors::arg)] gamma: Option<f64>,
         #[pyo3(from_py_with = crate::errors::arg)] scuff_angle: Option<f64>,
         controller: Option<&Bound<'_, PyAny>>,
-        options: Option<PyRef<'_, PyStrideOptions>>,
+        #[pyo3(from_py_with = crate::errors::arg)] options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         guard(|| {
             let defaults = BipedParams::default();
@@ -1966,7 +1966,7 @@ impl PyBiped {
     #[pyo3(signature = (*, options=None))]
     fn paper_slope(
         py: Python<'_>,
-        options: Option<PyRef<'_, PyStrideOptions>>,
+        #[pyo3(from_py_with = crate::errors::arg)] options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<Py<PyAny>> {
         let kw = PyDict::new(py);
         if let Some(o) = options {
@@ -1983,7 +1983,7 @@ impl PyBiped {
     fn paper_flat_ground(
         py: Python<'_>,
         controller: Option<&Bound<'_, PyAny>>,
-        options: Option<PyRef<'_, PyStrideOptions>>,
+        #[pyo3(from_py_with = crate::errors::arg)] options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<Py<PyAny>> {
         let p = BipedParams::flat_ground();
         let kw = PyDict::new(py);
@@ -2043,7 +2043,7 @@ impl PyRimlessWheel {
         #[pyo3(from_py_with = crate::errors::arg)] l: Option<f64>,
         #[pyo3(from_py_with = crate::errors::arg)] g: Option<f64>,
         #[pyo3(from_py_with = crate::errors::arg)] gamma: Option<f64>,
-        options: Option<PyRef<'_, PyStrideOptions>>,
+        #[pyo3(from_py_with = crate::errors::arg)] options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         guard(|| {
             let defaults = RimlessParams::default();

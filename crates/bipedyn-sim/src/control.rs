@@ -95,7 +95,7 @@ impl Default for HipPd {
 
 impl HipPd {
     /// The torque of [`Controller::torque`] with its inputs checked: `phase` must be [`HIP_SWING`] or
-    /// [`HIP_FREE`], and the state finite ([`Error::InvalidParameter`], [`Error::NonFinite`]).
+    /// [`HIP_FREE`], and the state finite ([`crate::Error::InvalidParameter`], [`crate::Error::NonFinite`]).
     pub fn torque_checked(&self, phase: u8, x: &SVec<4>) -> Result<f64> {
         if phase > HIP_FREE {
             return Err(crate::Error::InvalidParameter {

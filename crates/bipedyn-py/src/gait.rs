@@ -335,6 +335,11 @@ fn convert(py: Python<'_>, w: Walk, p: PyWalkParams) -> PyResult<PyWalkResult> {
     let task = &k.task;
     let polygons = PyList::empty(py);
     for i in 0..task.support_polygon_index.len() {
+        // One array per sample (900 k for 5,000 steps, seconds of work with the GIL held): stay
+        // interruptible.
+        if i % 4096 == 0 {
+            py.check_signals()?;
+        }
         polygons.append(table(py, task.support_polygon(i)))?;
     }
     let side = |s: Support| match s {

@@ -238,9 +238,9 @@ def test_ctrl_c_stops_a_long_walker_call(name: str, simplest: tuple[bd.SimplestW
 
 
 @pytest.mark.xfail(
-    reason="known defect: KeyboardInterrupt arrives 0.02-0.32 s after SIGINT in gait.plan(steps=5000), "
-    "growing with the work done (measured in the release wheel); an uninterruptible phase or cleanup "
-    "remains to be found",
+    reason="known defect: in the release wheel KeyboardInterrupt arrives within 0.02 s while the planner "
+    "runs, but up to 0.28 s late when SIGINT lands in the last ~0.6 s of gait.plan(steps=5000), while "
+    "the 933,747-sample result is converted to Python objects with the GIL held",
     strict=False,
 )
 def test_ctrl_c_stops_gait_planning() -> None:

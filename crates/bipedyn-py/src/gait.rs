@@ -330,7 +330,7 @@ fn table<const K: usize>(py: Python<'_>, rows: &[[f64; K]]) -> Py<PyArray2<f64>>
         .unbind()
 }
 
-fn convert(py: Python<'_>, w: Walk, p: PyWalkParams) -> PyResult<PyWalkResult> {
+fn convert(py: Python<'_>, w: &Walk, p: PyWalkParams) -> PyResult<PyWalkResult> {
     let (k, d) = (&w.plan, &w.dynamics);
     let task = &k.task;
     let polygons = PyList::empty(py);
@@ -384,28 +384,70 @@ fn convert(py: Python<'_>, w: Walk, p: PyWalkParams) -> PyResult<PyWalkResult> {
         support: Array1::from(support).into_pyarray(py).unbind(),
         support_names: ["double", "left", "right"].map(String::from).to_vec(),
         joint_names: JOINT_NAMES.iter().map(|s| s.to_string()).collect(),
-        q: table(py, &k.q),
-        qd: table(py, &k.qd),
-        qdd: table(py, &k.qdd),
-        torso: poses(py, &k.torso).unbind(),
-        left_sole: poses(py, &task.left_sole).unbind(),
-        right_sole: poses(py, &task.right_sole).unbind(),
-        com: table(py, &k.com),
-        com_ref: table(py, &task.com),
+        q: {
+            py.check_signals()?;
+            table(py, &k.q)
+        },
+        qd: {
+            py.check_signals()?;
+            table(py, &k.qd)
+        },
+        qdd: {
+            py.check_signals()?;
+            table(py, &k.qdd)
+        },
+        torso: {
+            py.check_signals()?;
+            poses(py, &k.torso).unbind()
+        },
+        left_sole: {
+            py.check_signals()?;
+            poses(py, &task.left_sole).unbind()
+        },
+        right_sole: {
+            py.check_signals()?;
+            poses(py, &task.right_sole).unbind()
+        },
+        com: {
+            py.check_signals()?;
+            table(py, &k.com)
+        },
+        com_ref: {
+            py.check_signals()?;
+            table(py, &task.com)
+        },
         com_height: task.com_height,
-        zmp: table(py, &d.zmp),
-        zmp_ref: table(py, &task.zmp_reference),
-        cart_zmp: table(py, &task.cart_zmp),
+        zmp: {
+            py.check_signals()?;
+            table(py, &d.zmp)
+        },
+        zmp_ref: {
+            py.check_signals()?;
+            table(py, &task.zmp_reference)
+        },
+        cart_zmp: {
+            py.check_signals()?;
+            table(py, &task.cart_zmp)
+        },
         zmp_margin: a1(&d.zmp_margin),
         min_margin: d.min_margin,
         min_margin_time: d.min_margin_time,
         support_polygons: polygons.unbind(),
         footsteps: footsteps.unbind(),
-        torque: table(py, &d.torque),
+        torque: {
+            py.check_signals()?;
+            table(py, &d.torque)
+        },
         vertical_force: a1(&d.vertical_force),
         left_load: a1(&d.left_load),
-        left_wrench: table(py, &d.left_wrench),
-        right_wrench: table(py, &d.right_wrench),
+        left_wrench: {
+            py.check_signals()?;
+            table(py, &d.left_wrench)
+        },
+        right_wrench: {
+            py.check_signals()?;
+            table(py, &d.right_wrench)
+        },
         wrench_residual: d.wrench_residual,
         servo: Py::new(py, profile_to_py(py, &d.profile)?)?,
         limit_violations: violations.unbind(),
@@ -425,14 +467,21 @@ pub fn plan_walk(
 ) -> PyResult<PyWalkResult> {
     guard(|| {
         let p: PyWalkParams = (*params).clone();
-        let walk = crate::watch::watched(py, None, |wt| {
-            let params = bipedyn_core::gait::plan::WalkParams {
-                interrupt: wt.interrupt,
-                ..p.params.clone()
-            };
-            plan(&p.biped, &params)
+        let (biped, params) = (p.biped.clone(), p.params.clone());
+        let walk = crate::watch::watched_detached(py, move |interrupt| {
+            plan(
+                &biped,
+                &WalkParams {
+                    interrupt,
+                    ..params
+                },
+            )
         })?
         .py()?;
-        convert(py, walk, p)
+        let result = convert(py, &walk, p);
+        // A long walk holds a gigabyte: returning it to the system takes ~0.2 s, which the caller (and a
+        // Ctrl-C) need not wait for.
+        std::thread::spawn(move || drop(walk));
+        result
     })
 }

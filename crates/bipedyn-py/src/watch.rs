@@ -137,3 +137,54 @@ pub fn watched<T: Send>(
         Ok(Err(payload)) | Err(payload) => Err(internal_error(payload.as_ref())),
     }
 }
+
+/// [`watched`] for a computation that owns its inputs, on a detached thread: on Ctrl-C the caller raises
+/// the interrupt and returns at once, without waiting for the worker to unwind — a gait plan interrupted
+/// late spends ~0.2 s returning a gigabyte of partial results to the system, which the user need not wait
+/// for. No progress bar.
+pub fn watched_detached<T: Send + 'static>(
+    py: Python<'_>,
+    work: impl FnOnce(Interrupt) -> T + Send + 'static,
+) -> PyResult<T> {
+    let main = is_main_thread(py)?;
+    let interrupt = if main {
+        MAIN_FLAG.store(false, Ordering::SeqCst);
+        Interrupt::on(&MAIN_FLAG)
+    } else {
+        Interrupt::never()
+    };
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        let r = catch_unwind(AssertUnwindSafe(|| work(interrupt)));
+        let _ = tx.send(r);
+    });
+    let rx = std::sync::Mutex::new(rx);
+    loop {
+        let got = py.detach(|| {
+            let rx = rx.lock().unwrap_or_else(|e| e.into_inner());
+            match rx.recv_timeout(TICK) {
+                Ok(r) => Some(Some(r)),
+                Err(mpsc::RecvTimeoutError::Timeout) => None,
+                // The worker died without sending (cannot happen: the panic is caught).
+                Err(mpsc::RecvTimeoutError::Disconnected) => Some(None),
+            }
+        });
+        match got {
+            Some(Some(Ok(v))) => return Ok(v),
+            Some(Some(Err(payload))) => return Err(internal_error(payload.as_ref())),
+            Some(None) => {
+                return Err(crate::errors::err(
+                    crate::errors::Kind::Base,
+                    "internal error: worker lost",
+                ))
+            }
+            None => {}
+        }
+        if let Err(e) = py.check_signals() {
+            if main {
+                MAIN_FLAG.store(true, Ordering::SeqCst);
+            }
+            return Err(e);
+        }
+    }
+}

@@ -452,6 +452,16 @@ pub fn summarize_profile_into(
     profile: &mut TorqueProfile,
     speed: &[Real],
 ) -> Result<()> {
+    summarize_profile_with(model, profile, speed, crate::interrupt::Interrupt::never())
+}
+
+/// [`summarize_profile_into`] checking `interrupt` before each joint ([`Error::Interrupted`]).
+pub(crate) fn summarize_profile_with(
+    model: &Model,
+    profile: &mut TorqueProfile,
+    speed: &[Real],
+    interrupt: crate::interrupt::Interrupt,
+) -> Result<()> {
     let nv = model.nv();
     profile.nv = nv;
     let TorqueProfile {
@@ -482,6 +492,11 @@ pub fn summarize_profile_into(
     peaks.clear();
     violations.clear();
     for k in 0..nv {
+        if interrupt.is_raised() {
+            return Err(Error::Interrupted {
+                during: "torque profile summary",
+            });
+        }
         let mut p = JointPeaks {
             joint: dof_name(model, k),
             dof: k,

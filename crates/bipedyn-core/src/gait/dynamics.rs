@@ -35,7 +35,7 @@ use super::plan::{Support, WalkParams};
 use super::support::{MarginCache, Point2};
 use super::walk::{plan_walk_into, WalkPlan, NQ};
 use crate::algorithm::rnea::rnea_unchecked;
-use crate::algorithm::torque_profile::{summarize_profile_into, TorqueProfile};
+use crate::algorithm::torque_profile::TorqueProfile;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::math::JointIndex;
@@ -288,7 +288,12 @@ fn walk_dynamics_by(
         out.right_wrench.push(wr);
         out.torque.push(tj);
     }
-    summarize_profile_into(&fixed, &mut out.profile, plan.qd.as_flattened())?;
+    crate::algorithm::torque_profile::summarize_profile_with(
+        &fixed,
+        &mut out.profile,
+        plan.qd.as_flattened(),
+        interrupt,
+    )?;
     Ok(())
 }
 

@@ -147,6 +147,12 @@ pub enum Error {
         /// The value found.
         value: f64,
     },
+    /// A long computation was cancelled through its [`Interrupt`](crate::interrupt::Interrupt).
+    #[error("{during}: interrupted")]
+    Interrupted {
+        /// What was running (`"gait planning"`, `"torque profile"`).
+        during: &'static str,
+    },
     /// (De)serialisation failed.
     #[error("serialisation: {reason}")]
     Serde {

@@ -521,7 +521,15 @@ impl PyModel {
         guard(|| {
             let traj = trajectory(&self.model, t, q, v, a)?;
             let Some(support) = support else {
-                let p = bipedyn_core::torque_profile(&self.model, &mut self.data(), &traj).py()?;
+                let p = crate::watch::watched(py, None, |wt| {
+                    bipedyn_core::algorithm::torque_profile::torque_profile_interruptible(
+                        &self.model,
+                        &mut self.data(),
+                        &traj,
+                        wt.interrupt,
+                    )
+                })?
+                .py()?;
                 return profile_to_py(py, &p, None);
             };
             let stance = supports(support, traj.len())?;
@@ -532,7 +540,10 @@ impl PyModel {
                      Biped11Params (Model.biped11 or Biped11Params.build)",
                 ));
             };
-            let r = supported_torque_profile(params, &traj, &stance).py()?;
+            let r = crate::watch::watched(py, None, |_| {
+                supported_torque_profile(params, &traj, &stance)
+            })?
+            .py()?;
             profile_to_py(py, &r.profile, Some((&r.support, &r.left_load)))
         })
     }
@@ -544,7 +555,7 @@ impl PyModel {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
-        dt: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] dt: f64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         guard(|| {
             let (q, v) = (self.q(q)?, self.v(v, "v")?);
@@ -578,7 +589,7 @@ impl PyModel {
     fn with_free_flyer(&self, name: &str) -> PyResult<PyModel> {
         guard(|| {
             let m = bipedyn_core::add_free_flyer(&self.model, name).py()?;
-            Ok(PyModel::new(m, None))
+            PyModel::new(m, None)
         })
     }
 
@@ -604,7 +615,7 @@ impl PyModel {
             };
             let (m, map) = bipedyn_core::reroot(&self.model, f, g).py()?;
             Ok((
-                PyModel::new(m, None),
+                PyModel::new(m, None)?,
                 map.q_index.clone(),
                 arr1(py, &map.q_sign),
             ))

@@ -69,7 +69,7 @@ impl PyIkResult {
 }
 
 fn target_from(ob: &Bound<'_, PyAny>) -> PyResult<IkTarget> {
-    let a: numpy::PyArrayLikeDyn<'_, f64, numpy::AllowTypeChange> = ob.extract()?;
+    let a = convert::float_array(ob, "target")?;
     let shape = a.as_array().shape().to_vec();
     drop(a);
     match shape.as_slice() {
@@ -110,15 +110,15 @@ impl PyModel {
         frame: &Bound<'_, PyAny>,
         target: &Bound<'_, PyAny>,
         q0: Option<&Bound<'_, PyAny>>,
-        tolerance: f64,
-        max_iterations: usize,
-        damping: f64,
-        position_weight: f64,
-        orientation_weight: f64,
-        max_step: f64,
-        respect_limits: bool,
-        max_restarts: usize,
-        restart_seed: u64,
+        #[pyo3(from_py_with = crate::errors::arg)] tolerance: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] max_iterations: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] damping: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] position_weight: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] orientation_weight: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] max_step: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] respect_limits: bool,
+        #[pyo3(from_py_with = crate::errors::arg)] max_restarts: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] restart_seed: u64,
     ) -> PyResult<PyIkResult> {
         guard(|| {
             let f = self.frame_index(frame)?;
@@ -236,7 +236,11 @@ fn leg_q(ob: &Bound<'_, PyAny>) -> PyResult<[f64; 5]> {
 impl PyLegIk {
     #[new]
     #[pyo3(signature = (model, side))]
-    fn new(model: PyRef<'_, PyModel>, side: &str) -> PyResult<Self> {
+    fn new(
+        #[pyo3(from_py_with = crate::errors::arg)] model: PyRef<'_, PyModel>,
+        #[pyo3(from_py_with = crate::errors::arg)] side: pyo3::pybacked::PyBackedStr,
+    ) -> PyResult<Self> {
+        let side: &str = &side;
         guard(|| {
             let side = match side {
                 "left" => LegSide::Left,
@@ -285,7 +289,11 @@ impl PyLegIk {
     }
 
     /// Every solution branch for the sole pose ``target`` (4, 4) at waist angle ``waist`` (rad).
-    fn solve(&self, waist: f64, target: &Bound<'_, PyAny>) -> PyResult<Vec<PyLegSolution>> {
+    fn solve(
+        &self,
+        #[pyo3(from_py_with = crate::errors::arg)] waist: f64,
+        target: &Bound<'_, PyAny>,
+    ) -> PyResult<Vec<PyLegSolution>> {
         guard(|| {
             let t = convert::se3_from(target, "target")?;
             Ok(solutions(&self.ik.solve(waist, &t).py()?))
@@ -295,7 +303,7 @@ impl PyLegIk {
     /// Every solution branch for the sole ``position`` (3,) and unit sole ``normal`` (3,), torso frame.
     fn solve_normal(
         &self,
-        waist: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] waist: f64,
         position: &Bound<'_, PyAny>,
         normal: &Bound<'_, PyAny>,
     ) -> PyResult<Vec<PyLegSolution>> {
@@ -311,7 +319,7 @@ impl PyLegIk {
     fn forward<'py>(
         &self,
         py: Python<'py>,
-        waist: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] waist: f64,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         guard(|| {
@@ -333,8 +341,8 @@ impl PyLegIk {
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
-        waist: f64,
-        solution: PyRef<'py, PyLegSolution>,
+        #[pyo3(from_py_with = crate::errors::arg)] waist: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] solution: PyRef<'py, PyLegSolution>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         guard(|| {
             let mut q = convert::vec1(q, "q")?;

@@ -14,20 +14,28 @@ mod model;
 mod params;
 mod urdf;
 mod walkers;
+mod watch;
 
 use pyo3::prelude::*;
 
 /// Raises a Rust panic inside a guarded binding: a hidden test hook proving that no panic reaches Python
 /// (the caller sees `BipedynError("internal error: …")`).
 #[pyfunction]
-fn _panic_for_tests(message: &str) -> PyResult<()> {
+fn _panic_for_tests(
+    #[pyo3(from_py_with = crate::errors::arg)] message: pyo3::pybacked::PyBackedStr,
+) -> PyResult<()> {
+    let message: &str = &message;
     errors::guard(|| -> PyResult<()> { panic!("{message}") })
 }
 
 /// Raises a Rust panic inside a guarded binding while the GIL is released (in a worker thread of a scoped
 /// batch), as a batch failure would.
 #[pyfunction]
-fn _panic_in_thread_for_tests(py: Python<'_>, message: &str) -> PyResult<()> {
+fn _panic_in_thread_for_tests(
+    py: Python<'_>,
+    #[pyo3(from_py_with = crate::errors::arg)] message: pyo3::pybacked::PyBackedStr,
+) -> PyResult<()> {
+    let message: &str = &message;
     errors::guard(|| {
         py.detach(|| {
             std::thread::scope(|s| {
@@ -36,6 +44,21 @@ fn _panic_in_thread_for_tests(py: Python<'_>, message: &str) -> PyResult<()> {
         });
         Ok(())
     })
+}
+
+/// Raises the `bipedyn._errors` class `name` from Rust (a hidden test hook for the error table).
+#[pyfunction]
+fn _raise_for_tests(
+    #[pyo3(from_py_with = crate::errors::arg)] name: pyo3::pybacked::PyBackedStr,
+) -> PyResult<()> {
+    let name: &str = &name;
+    errors::raise_kind(name)
+}
+
+/// The class names of the error table, in order (a hidden test hook).
+#[pyfunction]
+fn _error_kinds_for_tests() -> Vec<&'static str> {
+    errors::kind_names()
 }
 
 /// The compiled module.
@@ -69,6 +92,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<gait::PyWalkResult>()?;
     m.add_function(wrap_pyfunction!(gait::plan_walk, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
+    m.add_function(wrap_pyfunction!(_raise_for_tests, m)?)?;
+    m.add_function(wrap_pyfunction!(_error_kinds_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_in_thread_for_tests, m)?)?;
     Ok(())
 }

@@ -10,7 +10,6 @@ use bipedyn_core::{
     ReferenceFrame, SE3,
 };
 use numpy::{PyArray1, PyArray2, PyArray3};
-use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
@@ -50,17 +49,19 @@ fn kind_name(k: FrameKind) -> &'static str {
 }
 
 impl PyModel {
-    pub(crate) fn new(model: Model, params: Option<Biped11Params>) -> Self {
-        let data = Data::new(&model);
-        Self {
+    /// The Python model with its workspace; a workspace that cannot be allocated is a `TooLarge`
+    /// (`MemoryError`), not an abort.
+    pub(crate) fn new(model: Model, params: Option<Biped11Params>) -> PyResult<Self> {
+        let data = Data::try_new(&model).py()?;
+        Ok(Self {
             model: Arc::new(model),
             data: Mutex::new(data),
             params,
-        }
+        })
     }
 
     pub(crate) fn from_biped11(p: &Biped11Params) -> PyResult<Self> {
-        Ok(Self::new(p.build().py()?, Some(p.clone())))
+        Self::new(p.build().py()?, Some(p.clone()))
     }
 
     /// The workspace (a poisoned lock only means an earlier call panicked; Data is scratch space, every
@@ -74,18 +75,15 @@ impl PyModel {
         if let Ok(s) = frame.cast::<PyString>() {
             return self.model.frame_id(&s.to_cow()?).py();
         }
-        let i: i64 = frame
-            .extract()
-            .map_err(|_| PyTypeError::new_err("frame must be a frame name (str) or index (int)"))?;
+        if frame_like_is_int(frame).is_none() {
+            return Err(crate::errors::type_error(
+                "frame must be a frame name (str) or index (int)",
+            ));
+        }
+        let i: i64 = crate::errors::arg(frame)?;
         let n = self.model.frames().len();
         if i < 0 || i as usize >= n {
-            return Err(crate::errors::core_error(
-                &bipedyn_core::Error::IndexOutOfRange {
-                    kind: "frame",
-                    index: i.max(0) as usize,
-                    len: n,
-                },
-            ));
+            return Err(index_out_of_range("frame", i, n));
         }
         Ok(i as usize)
     }
@@ -95,21 +93,40 @@ impl PyModel {
         if let Ok(s) = joint.cast::<PyString>() {
             return self.model.joint_id(&s.to_cow()?).py();
         }
-        let i: i64 = joint
-            .extract()
-            .map_err(|_| PyTypeError::new_err("joint must be a joint name (str) or index (int)"))?;
+        if frame_like_is_int(joint).is_none() {
+            return Err(crate::errors::type_error(
+                "joint must be a joint name (str) or index (int)",
+            ));
+        }
+        let i: i64 = crate::errors::arg(joint)?;
         let n = self.model.njoints();
         if i < 0 || i as usize >= n {
-            return Err(crate::errors::core_error(
-                &bipedyn_core::Error::IndexOutOfRange {
-                    kind: "joint",
-                    index: i.max(0) as usize,
-                    len: n,
-                },
-            ));
+            return Err(index_out_of_range("joint", i, n));
         }
         Ok(i as usize)
     }
+}
+
+/// `Some(())` when `ob` is an int (a bool or float is not an index).
+fn frame_like_is_int(ob: &Bound<'_, PyAny>) -> Option<()> {
+    (ob.is_instance_of::<pyo3::types::PyInt>() && !ob.is_instance_of::<pyo3::types::PyBool>())
+        .then_some(())
+}
+
+/// `IndexOutOfRange` naming the index as given (negative indices included).
+fn index_out_of_range(kind: &'static str, index: i64, len: usize) -> PyErr {
+    Python::attach(|py| {
+        crate::errors::make(
+            py,
+            crate::errors::Kind::IndexOutOfRange,
+            &format!("{kind} index {index} out of range (model has {len})"),
+            &[
+                ("kind", crate::errors::obj(py, kind)),
+                ("index", crate::errors::obj(py, index)),
+                ("len", crate::errors::obj(py, len)),
+            ],
+        )
+    })
 }
 
 impl PyModel {
@@ -136,7 +153,7 @@ fn parse_joint_types(n: usize, types: Option<&Bound<'_, PyAny>>) -> PyResult<Vec
         s.to_cow()?.chars().map(|c| c.to_string()).collect()
     } else {
         t.extract().map_err(|_| {
-            PyTypeError::new_err("joint_types must be a str like 'RRP' or a list of str")
+            crate::errors::type_error("joint_types must be a str like 'RRP' or a list of str")
         })?
     };
     if items.len() != n {
@@ -177,7 +194,9 @@ impl PyModel {
     /// The paper's 11-DOF biped built from ``params`` (default: a 1.75 m, 70 kg human).
     #[staticmethod]
     #[pyo3(signature = (params=None))]
-    fn biped11(params: Option<PyRef<'_, PyBiped11Params>>) -> PyResult<Self> {
+    fn biped11(
+        #[pyo3(from_py_with = crate::errors::arg)] params: Option<PyRef<'_, PyBiped11Params>>,
+    ) -> PyResult<Self> {
         guard(|| match params {
             Some(p) => Self::from_biped11(&p.0),
             None => Self::from_biped11(&Biped11Params::default()),
@@ -217,7 +236,7 @@ impl PyModel {
     #[pyo3(signature = (table, *, convention, joint_types=None, names=None, lower=None, upper=None, masses=None, coms=None, inertias=None, name="dh", base=None))]
     fn from_dh(
         table: &Bound<'_, PyAny>,
-        convention: &str,
+        #[pyo3(from_py_with = crate::errors::arg)] convention: pyo3::pybacked::PyBackedStr,
         joint_types: Option<&Bound<'_, PyAny>>,
         names: Option<Vec<String>>,
         lower: Option<&Bound<'_, PyAny>>,
@@ -228,6 +247,7 @@ impl PyModel {
         name: &str,
         base: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
+        let convention: &str = &convention;
         guard(|| {
             let conv = match convention {
                 "modified" => DhConvention::Modified,
@@ -275,7 +295,7 @@ impl PyModel {
             let is = match inertias {
                 None => vec![0.0; 9 * n],
                 Some(i) => {
-                    let a: numpy::PyArrayLikeDyn<'_, f64, numpy::AllowTypeChange> = i.extract()?;
+                    let a = crate::convert::float_array(i, "inertias")?;
                     let view = a.as_array();
                     if view.shape() != [n, 3, 3] {
                         return Err(size_mismatch(
@@ -310,7 +330,7 @@ impl PyModel {
                 );
             }
             let model = bipedyn_core::model::dh::chain_model(name, conv, base, &rows).py()?;
-            Ok(Self::new(model, None))
+            Self::new(model, None)
         })
     }
 
@@ -452,16 +472,24 @@ impl PyModel {
         guard(|| {
             let g = vec3(g, "gravity")?;
             let m = (*self.model).clone().with_gravity(Vector3::from(g)).py()?;
-            Ok(Self::new(m, self.params.clone()))
+            Self::new(m, self.params.clone())
         })
     }
 
     /// Index of the frame called ``name``.
-    fn frame_id(&self, name: &str) -> PyResult<usize> {
+    fn frame_id(
+        &self,
+        #[pyo3(from_py_with = crate::errors::arg)] name: pyo3::pybacked::PyBackedStr,
+    ) -> PyResult<usize> {
+        let name: &str = &name;
         guard(|| self.model.frame_id(name).py())
     }
     /// Index of the joint called ``name``.
-    fn joint_id(&self, name: &str) -> PyResult<usize> {
+    fn joint_id(
+        &self,
+        #[pyo3(from_py_with = crate::errors::arg)] name: pyo3::pybacked::PyBackedStr,
+    ) -> PyResult<usize> {
+        let name: &str = &name;
         guard(|| self.model.joint_id(name).py())
     }
 
@@ -586,8 +614,9 @@ impl PyModel {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: &Bound<'py, PyAny>,
-        reference: &str,
+        #[pyo3(from_py_with = crate::errors::arg)] reference: pyo3::pybacked::PyBackedStr,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let reference: &str = &reference;
         guard(|| {
             let q = vec1(q, "q")?;
             let f = self.frame_index(frame)?;
@@ -608,8 +637,9 @@ impl PyModel {
         q: &Bound<'py, PyAny>,
         joint: &Bound<'py, PyAny>,
         point: &Bound<'py, PyAny>,
-        reference: &str,
+        #[pyo3(from_py_with = crate::errors::arg)] reference: pyo3::pybacked::PyBackedStr,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let reference: &str = &reference;
         guard(|| {
             let q = vec1(q, "q")?;
             let j = self.joint_index(joint)?;
@@ -630,8 +660,9 @@ impl PyModel {
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
         frame: &Bound<'py, PyAny>,
-        reference: &str,
+        #[pyo3(from_py_with = crate::errors::arg)] reference: pyo3::pybacked::PyBackedStr,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let reference: &str = &reference;
         guard(|| {
             let q = vec1(q, "q")?;
             let v = vec1(v, "v")?;

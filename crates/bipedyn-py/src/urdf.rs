@@ -26,10 +26,15 @@ impl PyModel {
     /// unsupported documents, `InvalidInertia` for unphysical links.
     #[staticmethod]
     #[pyo3(signature = (text, *, floating_base=false, root_link=None))]
-    fn from_urdf(text: &str, floating_base: bool, root_link: Option<String>) -> PyResult<PyModel> {
+    fn from_urdf(
+        #[pyo3(from_py_with = crate::errors::arg)] text: pyo3::pybacked::PyBackedStr,
+        #[pyo3(from_py_with = crate::errors::arg)] floating_base: bool,
+        root_link: Option<String>,
+    ) -> PyResult<PyModel> {
+        let text: &str = &text;
         guard(|| {
             let m = bipedyn_core::urdf::from_str(text, &options(floating_base, root_link)).py()?;
-            Ok(PyModel::new(m, None))
+            PyModel::new(m, None)
         })
     }
 
@@ -38,13 +43,13 @@ impl PyModel {
     #[pyo3(signature = (path, *, floating_base=false, root_link=None))]
     fn from_urdf_file(
         path: std::path::PathBuf,
-        floating_base: bool,
+        #[pyo3(from_py_with = crate::errors::arg)] floating_base: bool,
         root_link: Option<String>,
     ) -> PyResult<PyModel> {
         guard(|| {
             let m =
                 bipedyn_core::urdf::from_file(&path, &options(floating_base, root_link)).py()?;
-            Ok(PyModel::new(m, None))
+            PyModel::new(m, None)
         })
     }
 
@@ -64,11 +69,14 @@ impl PyModel {
 
     /// A model from JSON written by `to_json` (every model check runs again). Raises `SerdeError`.
     #[staticmethod]
-    fn from_json(text: &str) -> PyResult<PyModel> {
+    fn from_json(
+        #[pyo3(from_py_with = crate::errors::arg)] text: pyo3::pybacked::PyBackedStr,
+    ) -> PyResult<PyModel> {
+        let text: &str = &text;
         guard(|| {
             let m: Model = serde_json::from_str(text)
                 .map_err(|e| err(Kind::Serde, format!("serialisation: {e}")))?;
-            Ok(PyModel::new(m, None))
+            PyModel::new(m, None)
         })
     }
 }

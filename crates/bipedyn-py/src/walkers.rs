@@ -86,6 +86,19 @@ pub fn sim_error(e: &bipedyn_sim::Error) -> PyErr {
                     ("kind", obj(py, fall_name(*kind))),
                 ],
             ),
+            E::TooLarge {
+                what,
+                requested,
+                limit,
+            } => r(
+                Kind::TooLarge,
+                vec![
+                    ("what", obj(py, *what)),
+                    ("requested", obj(py, *requested)),
+                    ("limit", obj(py, *limit)),
+                ],
+            ),
+            E::Interrupted { t } => r(Kind::Base, vec![("t", obj(py, *t))]),
             E::Core(c) => crate::errors::core_error(c),
             #[allow(unreachable_patterns)]
             _ => r(Kind::Base, Vec::new()),
@@ -144,10 +157,19 @@ pub struct PyHipPd(pub HipPd);
 #[pymethods]
 impl PyHipPd {
     #[new]
-    #[pyo3(signature = (*, p=-0.2, d=-0.4, q3_ref=-0.4))]
-    fn new(p: f64, d: f64, q3_ref: f64) -> PyResult<Self> {
+    #[pyo3(signature = (*, p=None, d=None, q3_ref=None))]
+    fn new(
+        #[pyo3(from_py_with = crate::errors::arg)] p: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] d: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] q3_ref: Option<f64>,
+    ) -> PyResult<Self> {
         guard(|| {
-            let c = HipPd { p, d, q3_ref };
+            let dflt = HipPd::default();
+            let c = HipPd {
+                p: p.unwrap_or(dflt.p),
+                d: d.unwrap_or(dflt.d),
+                q3_ref: q3_ref.unwrap_or(dflt.q3_ref),
+            };
             c.validate().py()?;
             Ok(Self(c))
         })
@@ -169,15 +191,16 @@ impl PyHipPd {
     }
     /// The generalised force of q3 (``−T_h``, the paper's torque with bipedyn's sign) in ``phase``
     /// (0 = HipSwing, 1 = HipFree) at state ``x`` = (q1, u1, q3, u3).
-    fn torque(&self, phase: u8, x: &Bound<'_, PyAny>) -> PyResult<f64> {
+    fn torque(
+        &self,
+        #[pyo3(from_py_with = crate::errors::arg)] phase: u8,
+        x: &Bound<'_, PyAny>,
+    ) -> PyResult<f64> {
         guard(|| {
             let x = convert::vec_n(x, "x", 4)?;
-            Ok(self.0.torque(
-                phase,
-                &SVec::<4>::from_column_slice(&x),
-                0.0,
-                &BipedParams::default(),
-            ))
+            self.0
+                .torque_checked(phase, &SVec::<4>::from_column_slice(&x))
+                .py()
         })
     }
     fn __repr__(&self) -> String {
@@ -496,12 +519,12 @@ impl PyStrideOptions {
     #[pyo3(signature = (*, method="dop853", rtol=1e-10, atol=1e-10, h=None, t_max=20.0, event_tol=1e-12, max_steps=100000))]
     fn new(
         method: &str,
-        rtol: f64,
-        atol: f64,
-        h: Option<f64>,
-        t_max: f64,
-        event_tol: f64,
-        max_steps: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] rtol: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] atol: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] h: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] t_max: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] event_tol: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] max_steps: usize,
     ) -> PyResult<Self> {
         guard(|| {
             let mut o = StrideOptions::default();
@@ -810,19 +833,17 @@ fn simulate_impl<W: Walker<N> + Geometry<N>, const N: usize>(
 ) -> bipedyn_sim::Result<SimData<N>> {
     let output = match dt {
         None => Output::Steps,
-        Some(dt) => {
-            // Enough sample times for `steps` strides of at most t_max each (extra times are never reached).
-            let n = ((steps.max(1) as f64 * opts.t_max) / dt).ceil().min(5.0e6) as usize + 1;
-            Output::Times((0..n).map(|k| k as f64 * dt).collect())
-        }
+        Some(dt) => Output::Every(dt),
     };
     let walk = stride::walk(w, x0, steps, output, opts)?;
     // Contact position of each step: the sum of the previous step lengths; within a step the contact rolls
     // by r (q1_start − q1).
     let r = w.foot_radius();
     let tr = &walk.trajectory;
-    let mut points = Vec::with_capacity(tr.t.len());
-    let mut step_index = Vec::with_capacity(tr.t.len());
+    let mut points = Vec::new();
+    bipedyn_sim::error::try_reserve(&mut points, tr.t.len(), "drawing points")?;
+    let mut step_index = Vec::new();
+    bipedyn_sim::error::try_reserve(&mut step_index, tr.t.len(), "step indices")?;
     let mut k = 0usize;
     let mut base = 0.0;
     let mut q1_start = x0[0];
@@ -1015,7 +1036,11 @@ impl PyStrideBatch {
 // Batches: work shared by an atomic counter among scoped threads; the calling thread keeps the GIL only to
 // update the progress bar and to check for KeyboardInterrupt.
 
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use bipedyn_sim::interrupt::Interrupt;
+
+use crate::watch::watched;
 
 fn n_threads(requested: Option<usize>, n: usize, parallel: bool) -> PyResult<usize> {
     let avail = std::thread::available_parallelism()
@@ -1035,92 +1060,54 @@ fn n_threads(requested: Option<usize>, n: usize, parallel: bool) -> PyResult<usi
     Ok(if parallel { t.min(n).max(1) } else { 1 })
 }
 
-/// Runs `job(i)` for i in 0..n on `threads` threads, the GIL released; returns the results in order. With
-/// `progress`, a tqdm bar (imported lazily) is advanced from the calling thread. A panic in a worker is
-/// re-raised in the caller (and turned into a `BipedynError` by the guard).
+/// Runs `job(i, interrupt)` for i in 0..n on `threads` threads, the GIL released ([`watched`]); returns the
+/// results in order. With `progress`, a tqdm bar counts the jobs done. On Ctrl-C the jobs stop within one
+/// integrator step and the `KeyboardInterrupt` is raised. A panic in a worker becomes a `BipedynError`.
 fn run_batch<T: Send>(
     py: Python<'_>,
     n: usize,
     threads: usize,
     progress: bool,
     desc: &str,
-    job: &(dyn Fn(usize) -> T + Sync),
+    job: &(dyn Fn(usize, Interrupt) -> T + Sync),
 ) -> PyResult<Vec<T>> {
     let next = AtomicUsize::new(0);
-    let done = AtomicUsize::new(0);
-    let cancel = AtomicBool::new(false);
-    let bar = if progress {
-        let tqdm = py.import("tqdm")?.getattr("tqdm")?;
-        let kw = PyDict::new(py);
-        kw.set_item("total", n)?;
-        kw.set_item("desc", desc)?;
-        Some(tqdm.call((), Some(&kw))?)
-    } else {
-        None
-    };
-    let mut interrupted: Option<PyErr> = None;
-    let mut results: Vec<(usize, T)> = Vec::with_capacity(n);
-    let worker = || {
-        let mut out = Vec::new();
-        loop {
-            if cancel.load(Ordering::Relaxed) {
-                break;
-            }
-            let i = next.fetch_add(1, Ordering::Relaxed);
-            if i >= n {
-                break;
-            }
-            out.push((i, job(i)));
-            done.fetch_add(1, Ordering::Relaxed);
-        }
-        out
-    };
-    std::thread::scope(|s| {
-        let handles: Vec<_> = (0..threads).map(|_| s.spawn(worker)).collect();
-        let mut shown = 0usize;
-        loop {
-            let finished = py.detach(|| {
-                let start = std::time::Instant::now();
-                while start.elapsed() < std::time::Duration::from_millis(100) {
-                    if handles.iter().all(|h| h.is_finished()) {
-                        return true;
-                    }
-                    std::thread::sleep(std::time::Duration::from_millis(2));
+    let mut results = watched(py, progress.then_some((n, desc)), |watch| {
+        let worker = || {
+            let mut out = Vec::new();
+            while !watch.interrupt.is_raised() {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                if i >= n {
+                    break;
                 }
-                handles.iter().all(|h| h.is_finished())
-            });
-            let d = done.load(Ordering::Relaxed);
-            if let Some(b) = &bar {
-                if d > shown {
-                    let _ = b.call_method1("update", (d - shown,));
-                    shown = d;
+                out.push((i, job(i, watch.interrupt)));
+                if !watch.interrupt.is_raised() {
+                    watch.done.fetch_add(1, Ordering::Relaxed);
                 }
             }
-            if interrupted.is_none() {
-                if let Err(e) = py.check_signals() {
-                    cancel.store(true, Ordering::Relaxed);
-                    interrupted = Some(e);
+            out
+        };
+        std::thread::scope(|s| {
+            let handles: Vec<_> = (0..threads).map(|_| s.spawn(worker)).collect();
+            let mut all: Vec<(usize, T)> = Vec::with_capacity(n);
+            for h in handles {
+                match h.join() {
+                    Ok(mut v) => all.append(&mut v),
+                    Err(payload) => std::panic::resume_unwind(payload),
                 }
             }
-            if finished {
-                break;
-            }
-        }
-        for h in handles {
-            match h.join() {
-                Ok(mut v) => results.append(&mut v),
-                Err(payload) => std::panic::resume_unwind(payload),
-            }
-        }
-    });
-    if let Some(b) = &bar {
-        b.call_method0("close")?;
-    }
-    if let Some(e) = interrupted {
-        return Err(e);
-    }
+            all
+        })
+    })?;
     results.sort_by_key(|(i, _)| *i);
     Ok(results.into_iter().map(|(_, r)| r).collect())
+}
+
+/// `opts` with the interrupt of a watched call.
+fn with_interrupt(opts: &StrideOptions, interrupt: Interrupt) -> StrideOptions {
+    let mut o = *opts;
+    o.ode.interrupt = interrupt;
+    o
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -1272,7 +1259,7 @@ impl PyWalker {
         guard(|| {
             with_walker!(&self.w, w, N => {
                 let x = self.x::<N>(x, "x")?;
-                Ok(w.energy(&x))
+                stride::energy_checked(w, &x).py()
             })
         })
     }
@@ -1331,7 +1318,7 @@ impl PyWalker {
         &self,
         py: Python<'py>,
         x: &Bound<'py, PyAny>,
-        n: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] n: usize,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         guard(|| {
             with_walker!(&self.w, w, N => {
@@ -1339,7 +1326,7 @@ impl PyWalker {
                 if n == 0 {
                     return Err(invalid_parameter("n", 0.0, "must be ≥ 1"));
                 }
-                let m = self.check(stride::stride_n(w, &x, n, &self.opts))?;
+                let m = self.check(watched(py, None, |wt| stride::stride_n(w, &x, n, &with_interrupt(&self.opts, wt.interrupt)))?)?;
                 let s = m.last.into_step("stride_n").py()?;
                 Ok(arr1(py, s.x.as_slice()))
             })
@@ -1354,9 +1341,9 @@ impl PyWalker {
         &self,
         py: Python<'py>,
         x: &Bound<'py, PyAny>,
-        h: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] h: f64,
         method: &str,
-        n: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] n: usize,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         guard(|| {
             with_walker!(&self.w, w, N => {
@@ -1365,7 +1352,7 @@ impl PyWalker {
                 if n == 0 {
                     return Err(invalid_parameter("n", 0.0, "must be ≥ 1"));
                 }
-                let j = self.check(py.detach(|| stride::stride_jacobian(w, &x, n, m, &self.opts)))?;
+                let j = self.check(watched(py, None, |wt| stride::stride_jacobian(w, &x, n, m, &with_interrupt(&self.opts, wt.interrupt)))?)?;
                 Ok(smat(py, &j))
             })
         })
@@ -1378,9 +1365,9 @@ impl PyWalker {
         &self,
         py: Python<'py>,
         x: &Bound<'py, PyAny>,
-        h: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] h: f64,
         method: &str,
-        n: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] n: usize,
     ) -> PyResult<Bound<'py, PyArray1<numpy::Complex64>>> {
         guard(|| {
             with_walker!(&self.w, w, N => {
@@ -1389,7 +1376,7 @@ impl PyWalker {
                 if n == 0 {
                     return Err(invalid_parameter("n", 0.0, "must be ≥ 1"));
                 }
-                let j = self.check(py.detach(|| stride::stride_jacobian(w, &x, n, m, &self.opts)))?;
+                let j = self.check(watched(py, None, |wt| stride::stride_jacobian(w, &x, n, m, &with_interrupt(&self.opts, wt.interrupt)))?)?;
                 let ev = stride::eigenvalues(&j).py()?;
                 Ok(complex_array(py, &ev))
             })
@@ -1404,12 +1391,12 @@ impl PyWalker {
         &self,
         py: Python<'_>,
         guess: Option<&Bound<'_, PyAny>>,
-        period: usize,
-        tol: f64,
-        max_iter: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] period: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] tol: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] max_iter: usize,
         jacobian: &str,
-        h: f64,
-        margin: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] h: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] margin: f64,
     ) -> PyResult<PyGait> {
         guard(|| {
             with_walker!(&self.w, w, N => {
@@ -1428,7 +1415,7 @@ impl PyWalker {
                     margin,
                     ..FixedPointOptions::default()
                 };
-                let g = self.check(py.detach(|| stride::fixed_point(w, &x, &fp, &self.opts)))?;
+                let g = self.check(watched(py, None, |wt| stride::fixed_point(w, &x, &fp, &with_interrupt(&self.opts, wt.interrupt)))?)?;
                 Ok(gait_obj(py, &g))
             })
         })
@@ -1443,13 +1430,13 @@ impl PyWalker {
         &self,
         py: Python<'_>,
         x0: &Bound<'_, PyAny>,
-        gamma_end: f64,
-        points: usize,
-        period: usize,
-        tol: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] gamma_end: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] points: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] period: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] tol: f64,
         jacobian: &str,
-        bisections: usize,
-        progress: bool,
+        #[pyo3(from_py_with = crate::errors::arg)] bisections: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] progress: bool,
     ) -> PyResult<PyBranch> {
         guard(|| {
             with_walker!(&self.w, w, N => {
@@ -1462,21 +1449,10 @@ impl PyWalker {
                     stride: self.opts,
                     bisections,
                 };
-                let bar = if progress { Some(tqdm_bar(py, points, "continuation")?) } else { None };
-                let mut last = 0usize;
-                let mut cb = |i: usize, _n: usize| {
-                    if let Some(b) = &bar {
-                        Python::attach(|py| {
-                            let _ = b.bind(py).call_method1("update", (i.saturating_sub(last),));
-                        });
-                        last = i;
-                    }
-                };
-                let branch = self.check(py.detach(|| continue_in_slope(w, &x, &o, &mut cb)));
-                if let Some(b) = &bar {
-                    b.bind(py).call_method0("close")?;
-                }
-                let branch = branch?;
+                let branch = self.check(watched(py, progress.then_some((points, "continuation")), |wt| {
+                    let o = ContinuationOptions { stride: with_interrupt(&o.stride, wt.interrupt), ..o };
+                    continue_in_slope(w, &x, &o, &mut |i, _| wt.done.store(i, Ordering::Relaxed))
+                })?)?;
                 let p = &branch.points;
                 let np_ = p.len();
                 let eig = Array2::from_shape_fn((np_, N), |(i, j)| {
@@ -1513,11 +1489,11 @@ impl PyWalker {
         py: Python<'_>,
         gammas: &Bound<'_, PyAny>,
         x0: Option<&Bound<'_, PyAny>>,
-        transient: usize,
-        record: usize,
-        period_tol: f64,
-        max_period: usize,
-        progress: bool,
+        #[pyo3(from_py_with = crate::errors::arg)] transient: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] record: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] period_tol: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] max_period: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] progress: bool,
     ) -> PyResult<PyDiagram> {
         guard(|| {
             with_walker!(&self.w, w, N => {
@@ -1532,19 +1508,10 @@ impl PyWalker {
                     None => first.guess(),
                 };
                 let o = DiagramOptions { gammas: gs.clone(), transient, record, period_tol, max_period, stride: self.opts };
-                let bar = if progress { Some(tqdm_bar(py, gs.len(), "bifurcation diagram")?) } else { None };
-                let mut cb = |_i: usize, _n: usize| {
-                    if let Some(b) = &bar {
-                        Python::attach(|py| {
-                            let _ = b.bind(py).call_method1("update", (1,));
-                        });
-                    }
-                };
-                let cols = self.check(py.detach(|| bifurcation_diagram(w, &x, &o, &mut cb)));
-                if let Some(b) = &bar {
-                    b.bind(py).call_method0("close")?;
-                }
-                let cols = cols?;
+                let cols = self.check(watched(py, progress.then_some((gs.len(), "bifurcation diagram")), |wt| {
+                    let o = DiagramOptions { stride: with_interrupt(&o.stride, wt.interrupt), ..o };
+                    bifurcation_diagram(w, &x, &o, &mut |i, _| wt.done.store(i, Ordering::Relaxed))
+                })?)?;
                 let sa = Array2::from_shape_fn((cols.len(), record), |(i, j)| cols[i].stance_angles.get(j).copied().unwrap_or(f64::NAN));
                 Ok(PyDiagram {
                     gamma: Array1::from_iter(cols.iter().map(|c| c.gamma)).into_pyarray(py).unbind(),
@@ -1575,8 +1542,8 @@ impl PyWalker {
         &self,
         py: Python<'_>,
         x0: &Bound<'_, PyAny>,
-        steps: usize,
-        dt: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] steps: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] dt: Option<f64>,
     ) -> PyResult<PySimulation> {
         guard(|| {
             if let Some(dt) = dt {
@@ -1586,7 +1553,7 @@ impl PyWalker {
             }
             with_walker!(&self.w, w, N => {
                 let x = self.x::<N>(x0, "x0")?;
-                let d = self.check(py.detach(|| simulate_impl(w, &x, steps, dt, &self.opts)))?;
+                let d = self.check(watched(py, None, |wt| simulate_impl(w, &x, steps, dt, &with_interrupt(&self.opts, wt.interrupt)))?)?;
                 sim_obj(py, d, point_names(&self.w))
             })
         })
@@ -1599,11 +1566,12 @@ impl PyWalker {
         &self,
         py: Python<'py>,
         x: &Bound<'py, PyAny>,
-        contact: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] contact: f64,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         guard(|| {
             with_walker!(&self.w, w, N => {
                 let x = self.x::<N>(x, "x")?;
+                bipedyn_sim::error::finite("contact", contact).py()?;
                 let p = w.points(&x, contact);
                 Ok(Array2::from_shape_fn((p.len(), 2), |(i, j)| p[i][j]).into_pyarray(py))
             })
@@ -1619,9 +1587,9 @@ impl PyWalker {
         &self,
         py: Python<'_>,
         X: &Bound<'_, PyAny>,
-        n: usize,
-        threads: Option<usize>,
-        progress: bool,
+        #[pyo3(from_py_with = crate::errors::arg)] n: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] threads: Option<usize>,
+        #[pyo3(from_py_with = crate::errors::arg)] progress: bool,
     ) -> PyResult<PyStrideBatch> {
         guard(|| {
             with_walker!(&self.w, w, N => {
@@ -1634,9 +1602,9 @@ impl PyWalker {
                 }
                 let th = n_threads(threads, rows_n, self.w.parallel())?;
                 let opts = self.opts;
-                let job = |i: usize| {
+                let job = |i: usize, interrupt: Interrupt| {
                     let x = SVec::<N>::from_column_slice(&data[i * N..(i + 1) * N]);
-                    stride::stride_n(w, &x, n, &opts)
+                    stride::stride_n(w, &x, n, &with_interrupt(&opts, interrupt))
                 };
                 let res = run_batch(py, rows_n, th, progress, "strides", &job)?;
                 if let Some(e) = self.w.python_error() {
@@ -1678,10 +1646,10 @@ impl PyWalker {
         &self,
         py: Python<'_>,
         X: &Bound<'_, PyAny>,
-        steps: usize,
-        dt: Option<f64>,
-        threads: Option<usize>,
-        progress: bool,
+        #[pyo3(from_py_with = crate::errors::arg)] steps: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] dt: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] threads: Option<usize>,
+        #[pyo3(from_py_with = crate::errors::arg)] progress: bool,
     ) -> PyResult<Vec<PySimulation>> {
         guard(|| {
             if let Some(dt) = dt {
@@ -1696,9 +1664,9 @@ impl PyWalker {
                 }
                 let th = n_threads(threads, rows_n, self.w.parallel())?;
                 let opts = self.opts;
-                let job = |i: usize| {
+                let job = |i: usize, interrupt: Interrupt| {
                     let x = SVec::<N>::from_column_slice(&data[i * N..(i + 1) * N]);
-                    simulate_impl(w, &x, steps, dt, &opts)
+                    simulate_impl(w, &x, steps, dt, &with_interrupt(&opts, interrupt))
                 };
                 let res = run_batch(py, rows_n, th, progress, "simulations", &job)?;
                 if let Some(e) = self.w.python_error() {
@@ -1710,7 +1678,10 @@ impl PyWalker {
     }
 
     /// The same walker on slope ``gamma`` (validated).
-    fn with_slope(slf: &Bound<'_, Self>, gamma: f64) -> PyResult<Py<PyAny>> {
+    fn with_slope(
+        slf: &Bound<'_, Self>,
+        #[pyo3(from_py_with = crate::errors::arg)] gamma: f64,
+    ) -> PyResult<Py<PyAny>> {
         guard(|| {
             let me = slf.get();
             let w = me.w.with_slope(gamma)?;
@@ -1733,7 +1704,7 @@ impl PyWalker {
     /// A copy with other integration options (a `StrideOptions`).
     fn with_options(
         slf: &Bound<'_, Self>,
-        options: PyRef<'_, PyStrideOptions>,
+        #[pyo3(from_py_with = crate::errors::arg)] options: PyRef<'_, PyStrideOptions>,
     ) -> PyResult<Py<PyAny>> {
         let me = slf.get();
         let base = PyWalker {
@@ -1751,7 +1722,7 @@ impl PyWalker {
         &self,
         py: Python<'_>,
         x: &Bound<'_, PyAny>,
-        n: usize,
+        #[pyo3(from_py_with = crate::errors::arg)] n: usize,
     ) -> PyResult<f64> {
         guard(|| {
             with_walker!(&self.w, w, N => {
@@ -1782,14 +1753,6 @@ impl PyWalker {
             .collect();
         format!("{}({})", self.class, args.join(", "))
     }
-}
-
-fn tqdm_bar(py: Python<'_>, total: usize, desc: &str) -> PyResult<Py<PyAny>> {
-    let tqdm = py.import("tqdm")?.getattr("tqdm")?;
-    let kw = PyDict::new(py);
-    kw.set_item("total", total)?;
-    kw.set_item("desc", desc)?;
-    Ok(tqdm.call((), Some(&kw))?.unbind())
 }
 
 fn biped_params_dict(d: &Bound<'_, PyDict>, p: &BipedParams) -> PyResult<()> {
@@ -1839,12 +1802,14 @@ pub struct PySimplestWalker;
 #[pymethods]
 impl PySimplestWalker {
     #[new]
-    #[pyo3(signature = (*, gamma=0.009, options=None))]
+    #[pyo3(signature = (*, gamma=None, options=None))]
     fn new(
-        gamma: f64,
-        options: Option<PyRef<'_, PyStrideOptions>>,
+        #[pyo3(from_py_with = crate::errors::arg)] gamma: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         guard(|| {
+            let defaults = SimplestParams::default();
+            let gamma = gamma.unwrap_or(defaults.gamma);
             let w = SimplestWalker::new(SimplestParams { gamma }).py()?;
             Ok(PyClassInitializer::from(PyWalker::new(
                 AnyWalker::Simplest(w),
@@ -1866,18 +1831,26 @@ pub struct PyCompassGait;
 #[pymethods]
 impl PyCompassGait {
     #[new]
-    #[pyo3(signature = (*, m_h=10.0, m=5.0, a=0.5, b=0.5, g=9.81, gamma=0.05235987755982988, scuff_angle=0.05, options=None))]
+    #[pyo3(signature = (*, m_h=None, m=None, a=None, b=None, g=None, gamma=None, scuff_angle=None, options=None))]
     fn new(
-        m_h: f64,
-        m: f64,
-        a: f64,
-        b: f64,
-        g: f64,
-        gamma: f64,
-        scuff_angle: f64,
-        options: Option<PyRef<'_, PyStrideOptions>>,
+        #[pyo3(from_py_with = crate::errors::arg)] m_h: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] m: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] a: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] b: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] g: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] gamma: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] scuff_angle: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         guard(|| {
+            let defaults = CompassParams::default();
+            let m_h = m_h.unwrap_or(defaults.m_h);
+            let m = m.unwrap_or(defaults.m);
+            let a = a.unwrap_or(defaults.a);
+            let b = b.unwrap_or(defaults.b);
+            let g = g.unwrap_or(defaults.g);
+            let gamma = gamma.unwrap_or(defaults.gamma);
+            let scuff_angle = scuff_angle.unwrap_or(defaults.scuff_angle);
             let w = CompassGait::new(CompassParams {
                 m_h,
                 m,
@@ -1922,24 +1895,36 @@ pub struct PyBiped;
 #[pymethods]
 impl PyBiped {
     #[new]
-    #[pyo3(signature = (*, M=1000.0, m=1.0, I=0.0, l=1.0, c=1.0, w=0.0, r=0.0, d=0.0, g=1.0, gamma=0.009, scuff_angle=0.05, controller=None, options=None))]
+    #[pyo3(signature = (*, M=None, m=None, I=None, l=None, c=None, w=None, r=None, d=None, g=None, gamma=None, scuff_angle=None, controller=None, options=None))]
     #[allow(non_snake_case)]
     fn new(
-        M: f64,
-        m: f64,
-        I: f64,
-        l: f64,
-        c: f64,
-        w: f64,
-        r: f64,
-        d: f64,
-        g: f64,
-        gamma: f64,
-        scuff_angle: f64,
+        #[pyo3(from_py_with = crate::errors::arg)] M: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] m: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] I: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] l: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] c: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] w: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] r: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] d: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] g: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] gamma: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] scuff_angle: Option<f64>,
         controller: Option<&Bound<'_, PyAny>>,
-        options: Option<PyRef<'_, PyStrideOptions>>,
+        #[pyo3(from_py_with = crate::errors::arg)] options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         guard(|| {
+            let defaults = BipedParams::default();
+            let M = M.unwrap_or(defaults.M);
+            let m = m.unwrap_or(defaults.m);
+            let I = I.unwrap_or(defaults.I);
+            let l = l.unwrap_or(defaults.l);
+            let c = c.unwrap_or(defaults.c);
+            let w = w.unwrap_or(defaults.w);
+            let r = r.unwrap_or(defaults.r);
+            let d = d.unwrap_or(defaults.d);
+            let g = g.unwrap_or(defaults.g);
+            let gamma = gamma.unwrap_or(defaults.gamma);
+            let scuff_angle = scuff_angle.unwrap_or(defaults.scuff_angle);
             let p = BipedParams {
                 M,
                 m,
@@ -1989,7 +1974,7 @@ impl PyBiped {
                         };
                         AnyWalker::Callable(Biped::new(p, ctl).py()?)
                     } else {
-                        return Err(pyo3::exceptions::PyTypeError::new_err(
+                        return Err(crate::errors::type_error(
                             "controller must be None, a HipPD or a callable f(t, x) -> torque",
                         ));
                     }
@@ -2008,7 +1993,7 @@ impl PyBiped {
     #[pyo3(signature = (*, options=None))]
     fn paper_slope(
         py: Python<'_>,
-        options: Option<PyRef<'_, PyStrideOptions>>,
+        #[pyo3(from_py_with = crate::errors::arg)] options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<Py<PyAny>> {
         let kw = PyDict::new(py);
         if let Some(o) = options {
@@ -2025,7 +2010,7 @@ impl PyBiped {
     fn paper_flat_ground(
         py: Python<'_>,
         controller: Option<&Bound<'_, PyAny>>,
-        options: Option<PyRef<'_, PyStrideOptions>>,
+        #[pyo3(from_py_with = crate::errors::arg)] options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<Py<PyAny>> {
         let p = BipedParams::flat_ground();
         let kw = PyDict::new(py);
@@ -2070,7 +2055,8 @@ impl PyBiped {
 }
 
 /// The rimless wheel (McGeer 1990; Coleman, Chatterjee & Ruina 1997): ``spokes`` massless spokes of length
-/// ``l`` around a point mass, gravity ``g``, slope ``gamma``; state ``[theta, theta_dot]``.
+/// ``l`` around a point mass, gravity ``g``, slope ``gamma``; state ``[theta, theta_dot]``. Defaults (those of
+/// the Rust `RimlessParams::default()`, as for every walker here): 10 spokes, l = g = 1, γ = 0.08.
 /// `fixed_point_closed_form()` gives the exact gait for checking.
 #[pyclass(extends = PyWalker, frozen, name = "RimlessWheel", module = "bipedyn._native")]
 pub struct PyRimlessWheel;
@@ -2078,15 +2064,20 @@ pub struct PyRimlessWheel;
 #[pymethods]
 impl PyRimlessWheel {
     #[new]
-    #[pyo3(signature = (*, spokes=8, l=1.0, g=1.0, gamma=0.1, options=None))]
+    #[pyo3(signature = (*, spokes=None, l=None, g=None, gamma=None, options=None))]
     fn new(
-        spokes: u32,
-        l: f64,
-        g: f64,
-        gamma: f64,
-        options: Option<PyRef<'_, PyStrideOptions>>,
+        #[pyo3(from_py_with = crate::errors::arg)] spokes: Option<u32>,
+        #[pyo3(from_py_with = crate::errors::arg)] l: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] g: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] gamma: Option<f64>,
+        #[pyo3(from_py_with = crate::errors::arg)] options: Option<PyRef<'_, PyStrideOptions>>,
     ) -> PyResult<PyClassInitializer<Self>> {
         guard(|| {
+            let defaults = RimlessParams::default();
+            let spokes = spokes.unwrap_or(defaults.spokes);
+            let l = l.unwrap_or(defaults.l);
+            let g = g.unwrap_or(defaults.g);
+            let gamma = gamma.unwrap_or(defaults.gamma);
             let w = RimlessWheel::new(RimlessParams {
                 spokes,
                 l,
@@ -2115,7 +2106,7 @@ impl PyRimlessWheel {
         let base = slf.as_super();
         match &base.w {
             AnyWalker::Rimless(r) => {
-                let (x, e) = r.fixed_point_closed_form();
+                let (x, e) = r.fixed_point_closed_form().py()?;
                 Ok((arr1(py, x.as_slice()), e))
             }
             _ => Err(crate::errors::err(

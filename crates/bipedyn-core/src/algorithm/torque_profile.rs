@@ -399,12 +399,33 @@ pub fn torque_profile(
     data: &mut Data,
     trajectory: &JointTrajectory,
 ) -> Result<TorqueProfile> {
+    torque_profile_interruptible(
+        model,
+        data,
+        trajectory,
+        crate::interrupt::Interrupt::never(),
+    )
+}
+
+/// [`torque_profile`] that checks `interrupt` every 256 samples and stops with [`Error::Interrupted`] once
+/// it is raised (a long trajectory under Ctrl-C).
+pub fn torque_profile_interruptible(
+    model: &Model,
+    data: &mut Data,
+    trajectory: &JointTrajectory,
+    interrupt: crate::interrupt::Interrupt,
+) -> Result<TorqueProfile> {
     data.check_model(model)?;
     trajectory.check_model(model)?;
     let nv = model.nv();
     let n = trajectory.len();
     let mut torque = vec![0.0; n * nv];
     for s in 0..n {
+        if s % 256 == 0 && interrupt.is_raised() {
+            return Err(crate::error::Error::Interrupted {
+                during: "torque profile",
+            });
+        }
         rnea_unchecked(
             model,
             data,
@@ -448,6 +469,16 @@ pub fn summarize_profile_into(
     profile: &mut TorqueProfile,
     speed: &[Real],
 ) -> Result<()> {
+    summarize_profile_with(model, profile, speed, crate::interrupt::Interrupt::never())
+}
+
+/// [`summarize_profile_into`] checking `interrupt` before each joint ([`Error::Interrupted`]).
+pub(crate) fn summarize_profile_with(
+    model: &Model,
+    profile: &mut TorqueProfile,
+    speed: &[Real],
+    interrupt: crate::interrupt::Interrupt,
+) -> Result<()> {
     let nv = model.nv();
     profile.nv = nv;
     let TorqueProfile {
@@ -478,6 +509,11 @@ pub fn summarize_profile_into(
     peaks.clear();
     violations.clear();
     for k in 0..nv {
+        if interrupt.is_raised() {
+            return Err(Error::Interrupted {
+                during: "torque profile summary",
+            });
+        }
         let mut p = JointPeaks {
             joint: dof_name(model, k),
             dof: k,

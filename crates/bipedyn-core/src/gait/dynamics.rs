@@ -35,7 +35,7 @@ use super::plan::{Support, WalkParams};
 use super::support::{MarginCache, Point2};
 use super::walk::{plan_walk_into, WalkPlan, NQ};
 use crate::algorithm::rnea::rnea_unchecked;
-use crate::algorithm::torque_profile::{summarize_profile_into, TorqueProfile};
+use crate::algorithm::torque_profile::TorqueProfile;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::math::JointIndex;
@@ -85,6 +85,16 @@ pub fn walk_dynamics_into(
     biped: &Biped11Params,
     plan: &WalkPlan,
     out: &mut WalkDynamics,
+) -> Result<()> {
+    walk_dynamics_by(biped, plan, out, crate::interrupt::Interrupt::never())
+}
+
+/// [`walk_dynamics_into`] checking `interrupt` at every sample ([`Error::Interrupted`]).
+fn walk_dynamics_by(
+    biped: &Biped11Params,
+    plan: &WalkPlan,
+    out: &mut WalkDynamics,
+    interrupt: crate::interrupt::Interrupt,
 ) -> Result<()> {
     let mut fixed = biped.build()?;
     let mut data = Data::new(&fixed);
@@ -159,6 +169,11 @@ pub fn walk_dynamics_into(
     let mut gen = alloc::vec![0.0; nv];
     let mut margins = MarginCache::new();
     for i in 0..n {
+        if interrupt.is_raised() {
+            return Err(Error::Interrupted {
+                during: "gait dynamics",
+            });
+        }
         let t = plan.torso[i];
         let r = t.rotation;
         // The torso translates without turning: in its frame the walk is the fixed-base biped11 under the
@@ -245,7 +260,12 @@ pub fn walk_dynamics_into(
         out.right_wrench.push(wr);
         out.torque.push(tj);
     }
-    summarize_profile_into(&fixed, &mut out.profile, plan.qd.as_flattened())?;
+    crate::algorithm::torque_profile::summarize_profile_with(
+        &fixed,
+        &mut out.profile,
+        plan.qd.as_flattened(),
+        interrupt,
+    )?;
     Ok(())
 }
 
@@ -369,7 +389,7 @@ pub fn plan(biped: &Biped11Params, params: &WalkParams) -> Result<Walk> {
 /// that memory to the system and it has to be faulted in again (about 640 page faults per plan).
 pub fn plan_into(biped: &Biped11Params, params: &WalkParams, walk: &mut Walk) -> Result<()> {
     plan_walk_into(biped, params, &mut walk.plan)?;
-    walk_dynamics_into(biped, &walk.plan, &mut walk.dynamics)?;
+    walk_dynamics_by(biped, &walk.plan, &mut walk.dynamics, params.interrupt)?;
     let dynamics = &walk.dynamics;
     if dynamics.min_margin < params.zmp_margin {
         return Err(Error::Unstable {

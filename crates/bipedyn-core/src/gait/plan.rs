@@ -80,6 +80,10 @@ pub struct WalkParams {
     pub zmp_margin: Real,
     /// Preview-control weights and horizon.
     pub preview: PreviewOptions,
+    /// Checked at every sample of the planner: once raised, planning stops with [`Error::Interrupted`]
+    /// (default: never). Not serialised.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub interrupt: crate::interrupt::Interrupt,
 }
 
 impl WalkParams {
@@ -115,6 +119,7 @@ impl WalkParams {
             settle_time: PreviewOptions::default().horizon,
             zmp_margin: (0.005 * leg / 0.8).min(0.005),
             preview: PreviewOptions::default(),
+            interrupt: crate::interrupt::Interrupt::never(),
         }
     }
 
@@ -459,7 +464,17 @@ pub fn plan_task_space_into(
     let mut zy = Vec::with_capacity(n);
     let mut last_corners: Option<(usize, [Point2; 8])> = None;
     let mut hull = [[0.0; 2]; 16];
+    // Feet placed by the swings landed so far (`landed` of them): the swing index only grows with time, so
+    // each landing is applied once (re-walking all landed swings at every sample made planning quadratic in
+    // the number of steps: 4 s for 5,000 steps).
+    let mut landed = 0usize;
+    let (mut placed_left, mut placed_right) = (footsteps[0].position, footsteps[1].position);
     for i in 0..n {
+        if i % 1024 == 0 && params.interrupt.is_raised() {
+            return Err(Error::Interrupted {
+                during: "gait planning",
+            });
+        }
         let t = i as Real * dt;
         // Which swing are we in (0 = before the first)?
         let rel = t - t_first;
@@ -478,12 +493,16 @@ pub fn plan_task_space_into(
         } else {
             // Swings that have landed so far.
             let k = ((rel / params.step_period) as usize + 1).min(n_swings + 1);
-            for fs in &footsteps[2..2 + (k - 1).min(n_swings)] {
+            while landed < (k - 1).min(n_swings) {
+                let fs = &footsteps[2 + landed];
                 match fs.foot {
-                    Support::Left => left = fs.position,
-                    _ => right = fs.position,
+                    Support::Left => placed_left = fs.position,
+                    _ => placed_right = fs.position,
                 }
+                landed += 1;
             }
+            left = placed_left;
+            right = placed_right;
             if k > n_swings {
                 // Closing phase: the ZMP moves from the last stance foot back between the ankles, then quiet
                 // standing — where the walk started (the same posture: the CoM over the ankles, no ankle

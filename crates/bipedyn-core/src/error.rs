@@ -4,6 +4,22 @@ use alloc::string::String;
 
 /// Everything that can go wrong in bipedyn-core. Each variant names the parameter, joint, link or frame at
 /// fault so that the message alone tells the user what to fix.
+/// A number as error messages show it: plainly in the everyday range, in exponent form beyond it (`1e300`
+/// rather than three hundred digits).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shown(pub f64);
+
+impl core::fmt::Display for Shown {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let a = self.0.abs();
+        if self.0 == 0.0 || !self.0.is_finite() || (1e-4..1e9).contains(&a) {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:e}", self.0)
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
@@ -28,7 +44,7 @@ pub enum Error {
         value: f64,
     },
     /// A model or algorithm parameter is out of its domain.
-    #[error("invalid parameter {name} = {value}: {reason}")]
+    #[error("invalid parameter {name} = {}: {reason}", Shown(*.value))]
     InvalidParameter {
         /// Parameter name (e.g. `"left_knee.mass"`, `"IkOptions::damping"`).
         name: String,

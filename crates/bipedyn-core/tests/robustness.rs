@@ -264,7 +264,9 @@ fn huge_lengths_and_masses_are_refused_at_build_time() {
     }
     .build()
     .unwrap_err();
-    assert!(invalid_param(&e).contains("translation"), "{e}");
+    // Blamed on the parameter the user gave, and the value shown as a number a person can read.
+    assert_eq!(invalid_param(&e), "Biped11Params.l4", "{e}");
+    assert!(e.to_string().contains("= 1e300:"), "{e}");
 }
 
 #[test]

@@ -11,7 +11,7 @@ use alloc::string::String;
 #[non_exhaustive]
 pub enum Error {
     /// A model, controller or solver parameter is out of its domain.
-    #[error("invalid parameter {name} = {value}: {reason}")]
+    #[error("invalid parameter {name} = {}: {reason}", bipedyn_core::error::Shown(*.value))]
     InvalidParameter {
         /// Parameter name (e.g. `"BipedParams::m"`, `"OdeOptions::rtol"`).
         name: String,

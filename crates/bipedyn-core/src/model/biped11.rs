@@ -454,6 +454,13 @@ impl Biped11Params {
                     reason: "must be finite and > 0",
                 });
             }
+            if x > crate::model::MAX_LENGTH {
+                return Err(Error::InvalidParameter {
+                    name: format!("Biped11Params.{name}"),
+                    value: x,
+                    reason: "longer than the bound MAX_LENGTH = 1e4 m",
+                });
+            }
         }
         for (name, x) in [
             ("ankle_height", self.ankle_height),

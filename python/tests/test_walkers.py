@@ -237,7 +237,9 @@ def test_paper_gains_with_the_paper_sign_walk_the_flat_ground() -> None:
     g = w.fixed_point()
     assert g.x[0] == pytest.approx(0.165057141585, abs=1e-8)
     assert max(abs(z) for z in g.eigenvalues) < 1.0
-    assert bd.HipPD().p == -0.2 and bd.HipPD().d == -0.4
+    # These are the defaults (from the Rust HipPd::default), and the default flat-ground walker walks with them.
+    assert (bd.HipPD().p, bd.HipPD().d, bd.HipPD().q3_ref) == (0.1, 0.5, 0.0)
+    assert bd.Biped.paper_flat_ground().fixed_point().x[0] == pytest.approx(0.165057141585, abs=1e-8)
 
 
 def test_hip_pd_and_python_callable_controller_agree() -> None:

@@ -78,11 +78,13 @@ impl Controller for NoTorque {
 /// flat-ground gait: `HipPd { p: 0.1, d: 0.5, q3_ref: 0.0 }` walks [`BipedParams::flat_ground`] with
 /// `q1* ≈ 0.165`, step time ≈ 2.525, spectral radius ≈ 0.71 (test `paper_gains_with_the_paper_sign_walk`).
 ///
-/// The paper gives neither gains nor the reference; the defaults `P = −0.2`, `D = −0.4`, `q3_ref = −0.4`
-/// (ours, from a scan of gains; the reference behind the stance leg, so the swing leg is pushed forward until
-/// it passes −0.4) give the most stable period-one gait we found of the paper's flat-ground walker:
-/// `q1* ≈ 0.188`, step time ≈ 2.58, step length ≈ 0.45, spectral radius ≈ 0.51 (test
-/// `powered_walker_default_gait_is_stable`).
+/// The paper gives neither gains nor the reference; the defaults `P = 0.1`, `D = 0.5`, `q3_ref = 0` (ours,
+/// from a scan of positive gains: the swing leg pulled towards the stance leg and damped on the stance-leg rate)
+/// give a stable period-one gait of the paper's flat-ground walker ([`BipedParams::flat_ground`]):
+/// `q1* ≈ 0.165`, step time ≈ 2.525, step length ≈ 0.395, spectral radius ≈ 0.71 (test
+/// `powered_walker_default_gait_is_stable`). Negative gains are allowed too: `P = −0.2, D = −0.4,
+/// q3_ref = −0.4` pushes the swing leg forward until it passes −0.4 and gives a longer, more stable step
+/// (`q1* ≈ 0.188`, step ≈ 0.45, spectral radius ≈ 0.51).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
@@ -99,9 +101,9 @@ pub struct HipPd {
 impl Default for HipPd {
     fn default() -> Self {
         Self {
-            p: -0.2,
-            d: -0.4,
-            q3_ref: -0.4,
+            p: 0.1,
+            d: 0.5,
+            q3_ref: 0.0,
         }
     }
 }

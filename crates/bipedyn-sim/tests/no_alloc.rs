@@ -33,7 +33,7 @@ fn stride_maps_do_not_allocate() {
     let pw = PoweredBiped::paper_flat_ground().unwrap();
     let x = SVec::<4>::new(0.2003109, -0.1998325, 0.4006218, -0.015823);
     let xb = SVec::<4>::new(0.2, -0.2, 0.4, -0.016);
-    let xp = SVec::<4>::new(0.188, -0.228, 0.376, -0.098);
+    let xp = SVec::<4>::new(0.165, -0.205, 0.330, -0.065);
     let before = ALLOCS.load(Ordering::SeqCst);
     for _ in 0..3 {
         stride(&w, &x, &opts)

@@ -489,9 +489,17 @@ fn powered_walker_default_gait_is_stable() {
     .unwrap();
     assert_eq!(g.stability, Stability::Stable, "{:?}", g.eigenvalues);
     assert!(g.period_length > 0.3 && g.period_time > 1.0, "{g:?}");
-    // The same gait as before the paper's sign convention (defaults negated with it).
-    assert!((g.x[0] - 0.188227006102).abs() < 1e-8, "{:?}", g.x);
-    assert!((g.period_time - 2.5805000511).abs() < 1e-7, "{g:?}");
+    // The defaults are the paper's law with positive gains (P = 0.1, D = 0.5, q3_ref = 0).
+    assert_eq!(
+        pw.controller(),
+        &HipPd {
+            p: 0.1,
+            d: 0.5,
+            q3_ref: 0.0
+        }
+    );
+    assert!((g.x[0] - 0.165057141585).abs() < 1e-8, "{:?}", g.x);
+    assert!((g.period_time - 2.5254831546).abs() < 1e-7, "{g:?}");
     // the state machine switches once per step: HipSwing → HipFree → heel strike
     let w = walk(&pw, &g.x, 3, Output::None, &StrideOptions::default()).unwrap();
     let names: Vec<&str> = w
@@ -525,7 +533,8 @@ fn the_paper_pd_law_is_what_the_controller_computes() {
 #[test]
 fn paper_gains_with_the_paper_sign_walk() {
     // Issue 10 item 2: positive gains stabilise in the paper's convention (with the old sign these fell,
-    // the swing foot below the ground at t ≈ 2.11).
+    // the swing foot below the ground at t ≈ 2.11); and the pushing controller with negative gains walks
+    // too, with the gait the defaults gave before the sign change.
     let pw = PoweredBiped::new(
         BipedParams::flat_ground(),
         HipPd {
@@ -547,6 +556,25 @@ fn paper_gains_with_the_paper_sign_walk() {
     assert!((g.period_time - 2.5254831546).abs() < 1e-7, "{g:?}");
     let w = walk(&pw, &g.x, 5, Output::None, &StrideOptions::default()).unwrap();
     assert!(w.fall.is_none() && w.steps.len() == 5, "{:?}", w.fall);
+    let push = PoweredBiped::new(
+        BipedParams::flat_ground(),
+        HipPd {
+            p: -0.2,
+            d: -0.4,
+            q3_ref: -0.4,
+        },
+    )
+    .unwrap();
+    let g = fixed_point(
+        &push,
+        &push.guess(),
+        &FixedPointOptions::default(),
+        &StrideOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(g.stability, Stability::Stable, "{:?}", g.eigenvalues);
+    assert!((g.x[0] - 0.188227006102).abs() < 1e-8, "{:?}", g.x);
+    assert!((g.period_time - 2.5805000511).abs() < 1e-7, "{g:?}");
 }
 
 #[test]

@@ -3,15 +3,28 @@
 #![allow(unsafe_code)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+// Allocations of this thread only: the test harness's own threads (its output, on a loaded machine
+// late enough to fall inside the measured window) must not count.
+thread_local! {
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocs() -> usize {
+    ALLOCS.with(|c| c.get())
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        ALLOCS.with(|c| c.set(c.get() + 1));
         unsafe { System.alloc(l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, new_size: usize) -> *mut u8 {
+        ALLOCS.with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(p, l, new_size) }
     }
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
         unsafe { System.dealloc(p, l) }
@@ -34,7 +47,7 @@ fn stride_maps_do_not_allocate() {
     let x = SVec::<4>::new(0.2003109, -0.1998325, 0.4006218, -0.015823);
     let xb = SVec::<4>::new(0.2, -0.2, 0.4, -0.016);
     let xp = SVec::<4>::new(0.165, -0.205, 0.330, -0.065);
-    let before = ALLOCS.load(Ordering::SeqCst);
+    let before = allocs();
     for _ in 0..3 {
         stride(&w, &x, &opts)
             .unwrap()
@@ -48,7 +61,7 @@ fn stride_maps_do_not_allocate() {
         stride_n_variational(&w, &x, 2, &opts).unwrap();
         stride_n_variational(&pw, &xp, 1, &opts).unwrap();
     }
-    let after = ALLOCS.load(Ordering::SeqCst);
+    let after = allocs();
     assert_eq!(
         after - before,
         0,

@@ -71,6 +71,14 @@ def test_new_classes_are_also_builtins(cls: type, builtin: type) -> None:
         (lambda m: bd.gait.plan(params=3), bd.ArgumentTypeError),
         (lambda m: bd.gait.plan(bd.Biped11Params(), bd.WalkParams()), bd.ArgumentTypeError),
         (lambda m: bd.Model.from_urdf(5), bd.ArgumentTypeError),
+        # string options that have a default, given the wrong type
+        (lambda m: bd.SimplestWalker().fixed_point(jacobian=5), bd.ArgumentTypeError),
+        (lambda m: bd.SimplestWalker().stride_jacobian([0.2, -0.2, 0.4, 0.0], method=1), bd.ArgumentTypeError),
+        (lambda m: bd.StrideOptions(method=None), bd.ArgumentTypeError),  # type: ignore[arg-type]
+        (lambda m: m.coriolis_matrix(np.zeros(11), np.zeros(11), method=b"spatial"), bd.ArgumentTypeError),
+        (lambda m: m.forward_dynamics(np.zeros(11), np.zeros(11), np.zeros(11), method=3), bd.ArgumentTypeError),
+        (lambda m: m.with_free_flyer(7), bd.ArgumentTypeError),
+        (lambda m: bd.Model.from_dh(np.zeros((1, 4)), convention="standard", name=1), bd.ArgumentTypeError),
     ],
 )
 def test_conversion_errors_are_bipedyn_errors(biped: bd.Model, call: Callable[[bd.Model], Any], cls: type) -> None:

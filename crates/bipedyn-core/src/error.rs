@@ -2,8 +2,6 @@
 
 use alloc::string::String;
 
-/// Everything that can go wrong in bipedyn-core. Each variant names the parameter, joint, link or frame at
-/// fault so that the message alone tells the user what to fix.
 /// A number as error messages show it: plainly in the everyday range, in exponent form beyond it (`1e300`
 /// rather than three hundred digits).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -20,6 +18,8 @@ impl core::fmt::Display for Shown {
     }
 }
 
+/// Everything that can go wrong in bipedyn-core. Each variant names the parameter, joint, link or frame at
+/// fault so that the message alone tells the user what to fix.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {

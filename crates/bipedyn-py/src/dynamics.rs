@@ -345,18 +345,18 @@ impl PyModel {
     /// Coriolis matrix C(q, q̇) of eq. 25, shape (nv, nv), with ``C q̇`` the velocity torques and
     /// ``Ḋ − 2C`` skew-symmetric. ``method``: ``"spatial"`` (default, O(n²) from spatial quantities) or
     /// ``"christoffel"`` (``C_kj = Σ_i C[i, j, k] q̇_i`` from eq. 23).
-    #[pyo3(signature = (q, v, *, method="spatial"))]
+    #[pyo3(signature = (q, v, *, method=String::from("spatial")))]
     fn coriolis_matrix<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
-        method: &str,
+        #[pyo3(from_py_with = crate::errors::arg)] method: String,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         guard(|| {
             let (q, v) = (self.q(q)?, self.v(v, "v")?);
             let mut d = self.data();
-            let m = match method {
+            let m = match method.as_str() {
                 "spatial" => bipedyn_core::coriolis_matrix(&self.model, &mut d, &q, &v).py()?,
                 "christoffel" => {
                     bipedyn_core::coriolis_matrix_from_christoffel(&self.model, &mut d, &q, &v)
@@ -431,21 +431,21 @@ impl PyModel {
         })
     }
 
-    /// Forward dynamics, shape (nv,): ``method="aba"`` (default) or ``"cholesky"`` (D from CRBA, factorised;
+    /// Forward dynamics, shape (nv,): ``method=String::from("aba")`` (default) or ``"cholesky"`` (D from CRBA, factorised;
     /// an independent route). Raises `Singular` if D is not positive definite.
-    #[pyo3(signature = (q, v, tau, *, method="aba"))]
+    #[pyo3(signature = (q, v, tau, *, method=String::from("aba")))]
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
-        method: &str,
+        #[pyo3(from_py_with = crate::errors::arg)] method: String,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         guard(|| {
             let (q, v, t) = (self.q(q)?, self.v(v, "v")?, self.v(tau, "tau")?);
             let mut d = self.data();
-            let a = match method {
+            let a = match method.as_str() {
                 "aba" => bipedyn_core::aba(&self.model, &mut d, &q, &v, &t).py()?,
                 "cholesky" => {
                     bipedyn_core::forward_dynamics_cholesky(&self.model, &mut d, &q, &v, &t).py()?
@@ -585,10 +585,13 @@ impl PyModel {
 
     /// The same mechanism with a free-flyer (floating base) named ``name`` between the world and the root
     /// link: q gains 7 leading coordinates ``[x, y, z, qx, qy, qz, qw]``, v gains 6.
-    #[pyo3(signature = (name="root_joint"))]
-    fn with_free_flyer(&self, name: &str) -> PyResult<PyModel> {
+    #[pyo3(signature = (name=String::from("root_joint")))]
+    fn with_free_flyer(
+        &self,
+        #[pyo3(from_py_with = crate::errors::arg)] name: String,
+    ) -> PyResult<PyModel> {
         guard(|| {
-            let m = bipedyn_core::add_free_flyer(&self.model, name).py()?;
+            let m = bipedyn_core::add_free_flyer(&self.model, &name).py()?;
             PyModel::new(m, None)
         })
     }

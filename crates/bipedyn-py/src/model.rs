@@ -233,7 +233,7 @@ impl PyModel {
     /// base : array_like, shape (4, 4), optional
     ///     Placement of the D-H frame 0 in the root frame (default identity).
     #[staticmethod]
-    #[pyo3(signature = (table, *, convention, joint_types=None, names=None, lower=None, upper=None, masses=None, coms=None, inertias=None, name="dh", base=None))]
+    #[pyo3(signature = (table, *, convention, joint_types=None, names=None, lower=None, upper=None, masses=None, coms=None, inertias=None, name=String::from("dh"), base=None))]
     fn from_dh(
         table: &Bound<'_, PyAny>,
         #[pyo3(from_py_with = crate::errors::arg)] convention: pyo3::pybacked::PyBackedStr,
@@ -244,7 +244,7 @@ impl PyModel {
         masses: Option<&Bound<'_, PyAny>>,
         coms: Option<&Bound<'_, PyAny>>,
         inertias: Option<&Bound<'_, PyAny>>,
-        name: &str,
+        #[pyo3(from_py_with = crate::errors::arg)] name: String,
         base: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let convention: &str = &convention;
@@ -329,7 +329,7 @@ impl PyModel {
                         .with_link(&link, inertia),
                 );
             }
-            let model = bipedyn_core::model::dh::chain_model(name, conv, base, &rows).py()?;
+            let model = bipedyn_core::model::dh::chain_model(&name, conv, base, &rows).py()?;
             Self::new(model, None)
         })
     }

@@ -516,9 +516,9 @@ pub struct PyStrideOptions(pub StrideOptions);
 #[pymethods]
 impl PyStrideOptions {
     #[new]
-    #[pyo3(signature = (*, method="dop853", rtol=1e-10, atol=1e-10, h=None, t_max=20.0, event_tol=1e-12, max_steps=100000))]
+    #[pyo3(signature = (*, method=String::from("dop853"), rtol=1e-10, atol=1e-10, h=None, t_max=20.0, event_tol=1e-12, max_steps=100000))]
     fn new(
-        method: &str,
+        #[pyo3(from_py_with = crate::errors::arg)] method: String,
         #[pyo3(from_py_with = crate::errors::arg)] rtol: f64,
         #[pyo3(from_py_with = crate::errors::arg)] atol: f64,
         #[pyo3(from_py_with = crate::errors::arg)] h: Option<f64>,
@@ -528,7 +528,7 @@ impl PyStrideOptions {
     ) -> PyResult<Self> {
         guard(|| {
             let mut o = StrideOptions::default();
-            o.ode.method = method_from(method, h)?;
+            o.ode.method = method_from(&method, h)?;
             o.ode.rtol = rtol;
             o.ode.atol = atol;
             o.ode.max_steps = max_steps;
@@ -1336,19 +1336,19 @@ impl PyWalker {
     /// Jacobian of the n-step stride map at ``x``, shape (dim, dim): central differences with perturbation
     /// ``h`` (the paper's method, default 1e-5), or ``method="variational"`` (variational equations with
     /// saltation matrices at the impacts; exact to the integration tolerance) or ``"auto"``.
-    #[pyo3(signature = (x, h=1e-5, *, method="central", n=1))]
+    #[pyo3(signature = (x, h=1e-5, *, method=String::from("central"), n=1))]
     fn stride_jacobian<'py>(
         &self,
         py: Python<'py>,
         x: &Bound<'py, PyAny>,
         #[pyo3(from_py_with = crate::errors::arg)] h: f64,
-        method: &str,
+        #[pyo3(from_py_with = crate::errors::arg)] method: String,
         #[pyo3(from_py_with = crate::errors::arg)] n: usize,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         guard(|| {
             with_walker!(&self.w, w, N => {
                 let x = self.x::<N>(x, "x")?;
-                let m = jacobian_method(method, h)?;
+                let m = jacobian_method(&method, h)?;
                 if n == 0 {
                     return Err(invalid_parameter("n", 0.0, "must be ≥ 1"));
                 }
@@ -1360,19 +1360,19 @@ impl PyWalker {
 
     /// Eigenvalues of the stride Jacobian at ``x`` (complex, by decreasing modulus), shape (dim,); ``h`` and
     /// ``method`` as in `stride_jacobian`. At a fixed point they decide stability (all |λ| < 1: stable).
-    #[pyo3(signature = (x, h=1e-5, *, method="central", n=1))]
+    #[pyo3(signature = (x, h=1e-5, *, method=String::from("central"), n=1))]
     fn eigenvalues<'py>(
         &self,
         py: Python<'py>,
         x: &Bound<'py, PyAny>,
         #[pyo3(from_py_with = crate::errors::arg)] h: f64,
-        method: &str,
+        #[pyo3(from_py_with = crate::errors::arg)] method: String,
         #[pyo3(from_py_with = crate::errors::arg)] n: usize,
     ) -> PyResult<Bound<'py, PyArray1<numpy::Complex64>>> {
         guard(|| {
             with_walker!(&self.w, w, N => {
                 let x = self.x::<N>(x, "x")?;
-                let m = jacobian_method(method, h)?;
+                let m = jacobian_method(&method, h)?;
                 if n == 0 {
                     return Err(invalid_parameter("n", 0.0, "must be ≥ 1"));
                 }
@@ -1386,7 +1386,7 @@ impl PyWalker {
     /// A fixed point of the n-step stride map (a gait) by Newton's method with a line search, from
     /// ``guess`` (default `guess()`), then its stride Jacobian (``jacobian``: "auto", "central" (with
     /// ``h``) or "variational") and eigenvalues. Raises `NotConverged`, or `Fell` if the guess falls.
-    #[pyo3(signature = (guess=None, *, period=1, tol=1e-11, max_iter=40, jacobian="auto", h=1e-5, margin=1e-6))]
+    #[pyo3(signature = (guess=None, *, period=1, tol=1e-11, max_iter=40, jacobian=String::from("auto"), h=1e-5, margin=1e-6))]
     fn fixed_point(
         &self,
         py: Python<'_>,
@@ -1394,7 +1394,7 @@ impl PyWalker {
         #[pyo3(from_py_with = crate::errors::arg)] period: usize,
         #[pyo3(from_py_with = crate::errors::arg)] tol: f64,
         #[pyo3(from_py_with = crate::errors::arg)] max_iter: usize,
-        jacobian: &str,
+        #[pyo3(from_py_with = crate::errors::arg)] jacobian: String,
         #[pyo3(from_py_with = crate::errors::arg)] h: f64,
         #[pyo3(from_py_with = crate::errors::arg)] margin: f64,
     ) -> PyResult<PyGait> {
@@ -1411,7 +1411,7 @@ impl PyWalker {
                     period,
                     tol,
                     max_iter,
-                    jacobian: jacobian_method(jacobian, h)?,
+                    jacobian: jacobian_method(&jacobian, h)?,
                     margin,
                     ..FixedPointOptions::default()
                 };
@@ -1425,7 +1425,7 @@ impl PyWalker {
     /// ``points`` equal steps (secant predictor, Newton corrector), watching for period doubling, folds and
     /// Neimark–Sacker bifurcations (located by ``bisections`` bisection steps). ``progress=True`` shows a
     /// tqdm bar. Returns a `Branch`.
-    #[pyo3(signature = (x0, gamma_end, points=51, *, period=1, tol=1e-11, jacobian="auto", bisections=30, progress=false))]
+    #[pyo3(signature = (x0, gamma_end, points=51, *, period=1, tol=1e-11, jacobian=String::from("auto"), bisections=30, progress=false))]
     fn continuation(
         &self,
         py: Python<'_>,
@@ -1434,7 +1434,7 @@ impl PyWalker {
         #[pyo3(from_py_with = crate::errors::arg)] points: usize,
         #[pyo3(from_py_with = crate::errors::arg)] period: usize,
         #[pyo3(from_py_with = crate::errors::arg)] tol: f64,
-        jacobian: &str,
+        #[pyo3(from_py_with = crate::errors::arg)] jacobian: String,
         #[pyo3(from_py_with = crate::errors::arg)] bisections: usize,
         #[pyo3(from_py_with = crate::errors::arg)] progress: bool,
     ) -> PyResult<PyBranch> {
@@ -1445,7 +1445,7 @@ impl PyWalker {
                     gamma_start: w.slope(),
                     gamma_end,
                     points,
-                    fixed: FixedPointOptions { period, tol, jacobian: jacobian_method(jacobian, 1e-5)?, ..FixedPointOptions::default() },
+                    fixed: FixedPointOptions { period, tol, jacobian: jacobian_method(&jacobian, 1e-5)?, ..FixedPointOptions::default() },
                     stride: self.opts,
                     bisections,
                 };

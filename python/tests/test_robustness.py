@@ -166,8 +166,11 @@ def test_huge_records_are_typed_errors_not_aborts() -> None:
     with pytest.raises(bd.TooLarge) as e:
         w.bifurcation_diagram([0.009], record=2**60)
     assert e.value.what == "DiagramOptions::record"
-    with pytest.raises(bd.InvalidParameter, match="MAX_WALK_SAMPLES"):
+    # A stated bound of the planner: also a MemoryError, naming the parameter.
+    with pytest.raises(bd.TooLarge, match="MAX_WALK_SAMPLES") as g:
         bd.gait.plan(sample_rate=10000, steps=500)
+    assert isinstance(g.value, MemoryError) and "WalkParams.sample_rate" in str(g.value)
+    assert g.value.limit == 1_000_000 and g.value.requested > g.value.limit
 
 
 def test_memory_errors_under_an_address_space_cap() -> None:

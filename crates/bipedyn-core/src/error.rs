@@ -141,6 +141,18 @@ pub enum Error {
         /// Bytes asked for (`usize::MAX` when the size itself overflows).
         bytes: usize,
     },
+    /// A size the user asked for exceeds a stated bound (a `MemoryError` in Python, like [`Error::Allocation`]).
+    #[error("{what}: {requested} elements requested, more than the bound {limit}: {hint}")]
+    TooLarge {
+        /// What was to be stored and which parameter asks for it (`"WalkParams.sample_rate: gait samples"`).
+        what: &'static str,
+        /// The number of elements asked for.
+        requested: usize,
+        /// The stated bound.
+        limit: usize,
+        /// What to change.
+        hint: &'static str,
+    },
     /// A [`Data`](crate::Data) was made for another model than the one it is used with.
     #[error(
         "Data does not belong to this model: {what} is {data} in the Data, {model} in the model"

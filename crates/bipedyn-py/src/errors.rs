@@ -300,6 +300,19 @@ pub fn core_error(e: &Error) -> PyErr {
             Error::Singular { what } => (Kind::Singular, vec![("what", obj(py, what.as_str()))]),
             Error::Serde { reason } => (Kind::Serde, vec![("reason", obj(py, reason.as_str()))]),
             Error::Interrupted { during } => (Kind::Base, vec![("during", obj(py, *during))]),
+            Error::TooLarge {
+                what,
+                requested,
+                limit,
+                hint: _,
+            } => (
+                Kind::TooLarge,
+                vec![
+                    ("what", obj(py, *what)),
+                    ("requested", obj(py, *requested)),
+                    ("limit", obj(py, *limit)),
+                ],
+            ),
             Error::Allocation { what, bytes } => (
                 Kind::TooLarge,
                 vec![("what", obj(py, *what)), ("bytes", obj(py, *bytes))],

@@ -337,12 +337,13 @@ fn plan_walk_by(
     params.validate(biped)?;
     let samples = params.duration() * params.sample_rate;
     if samples > MAX_WALK_SAMPLES as Real {
-        return Err(Error::InvalidParameter {
-            name: "WalkParams.sample_rate".into(),
-            value: params.sample_rate,
-            reason: "the walk (duration × sample_rate) would exceed MAX_WALK_SAMPLES = 1 million samples \
-                     (about 1.2 kB each with the dynamics, and as much again in Python): plan fewer steps \
-                     or sample less often",
+        return Err(Error::TooLarge {
+            what: "WalkParams.sample_rate × duration: gait samples",
+            // `samples` is finite and positive (validated parameters); saturates beyond usize.
+            requested: samples as usize,
+            limit: MAX_WALK_SAMPLES,
+            hint: "MAX_WALK_SAMPLES (about 1.2 kB each with the dynamics, and as much again in Python): \
+                   plan fewer steps or sample less often",
         });
     }
     let model = biped.build()?;

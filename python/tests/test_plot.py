@@ -193,7 +193,8 @@ def test_walking_pattern_legend_one_cycle() -> None:
     times = [float(t.split("=")[1].split()[0]) for t in texts if t.startswith("t = ")]
     strikes = np.asarray(sim.step_t)
     assert len(times) == 2 and times[0] < times[1]
-    assert ((strikes > times[0]) & (strikes < times[1])).sum() == 0
+    # (the legend shows the times to 0.01: the last figure is the one at the heel strike itself)
+    assert ((strikes > times[0] + 0.005) & (strikes < times[1] - 0.005)).sum() == 0
 
 
 def test_eigenvalue_multiplicity_is_shown() -> None:

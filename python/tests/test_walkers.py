@@ -31,7 +31,9 @@ def slope_gait(slope: bd.Biped) -> bd.Gait:
 def test_fsolve_finds_the_native_fixed_point(walker: bd.Walker) -> None:
     native = walker.fixed_point()
     assert native.residual < 1e-10
-    x = scipy.optimize.fsolve(lambda x: walker.stride(x) - x, walker.guess(), xtol=1e-10)
+    # factor=1 bounds fsolve's first step to the size of the guess (scipy's default, 100, throws the powered
+    # walker's first trial state far outside its basin, where the stride map is a fall, not a number).
+    x = scipy.optimize.fsolve(lambda x: walker.stride(x) - x, walker.guess(), xtol=1e-10, factor=1.0)
     np.testing.assert_allclose(x, native.x, atol=1e-10, rtol=0)
     np.testing.assert_allclose(walker.stride(native.x), native.x, atol=1e-10)
 

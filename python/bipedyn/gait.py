@@ -46,7 +46,8 @@ def plan(biped: Optional[Biped11Params] = None, params: Optional[WalkParams] = N
         N samples: ``t`` (N,), ``support`` (N,) int8 (0 double, 1 left, 2 right), ``q``/``qd``/``qdd``
         (N, 11), ``torso``/``left_sole``/``right_sole`` (N, 4, 4), ``com``/``com_ref`` (N, 3),
         ``zmp``/``zmp_ref``/``cart_zmp`` (N, 2), ``zmp_margin`` (N,), ``min_margin``, ``min_margin_time``,
-        ``torque`` (N, 11), ``support_polygons`` (list of (k, 2)), ``footsteps`` (list of dicts),
+        ``torque`` (N, 11), ``support_polygons`` (the distinct (k, 2) polygons, one per support stretch),
+        ``support_polygon_index`` (N,) int64 (each sample's polygon), ``support_polygon(i)``, ``footsteps`` (list of dicts),
         ``limit_violations`` (list of dicts), ``servo`` (`TorqueProfile`).
 
     Raises

@@ -832,7 +832,7 @@ def gait_zmp(
         i = (int(i0) + int(i1)) // 2
         code = int(s[i])
         colour = {0: "0.6", 1: "tab:blue", 2: "tab:orange"}[code]
-        a.add_patch(Polygon(walk.support_polygons[i], closed=True, facecolor=colour, alpha=0.10,
+        a.add_patch(Polygon(walk.support_polygon(i), closed=True, facecolor=colour, alpha=0.10,
                             edgecolor=colour, linewidth=0.6, linestyle="--"))
     for k, f in enumerate(walk.footsteps):
         colour = "tab:blue" if f["foot"] == "left" else "tab:orange"

@@ -43,8 +43,16 @@ def test_shapes(walk: bd.WalkResult) -> None:
         assert getattr(walk, name).shape == (n, 2), name
     assert walk.left_wrench.shape == walk.right_wrench.shape == (n, 6)
     assert walk.zmp_margin.shape == walk.vertical_force.shape == walk.left_load.shape == (n,)
-    assert len(walk.support_polygons) == n
+    # One polygon per support stretch (about two per step), indexed per sample; not one array per sample.
+    assert len(walk.support_polygons) <= 2 * walk.params.steps + 3
     assert all(p.ndim == 2 and p.shape[1] == 2 and p.shape[0] >= 4 for p in walk.support_polygons)
+    index = walk.support_polygon_index
+    assert index.shape == (n,) and index.dtype == np.int64
+    assert index[0] == 0 and index[-1] == len(walk.support_polygons) - 1
+    assert np.all(np.diff(index) >= 0) and np.all(np.diff(index) <= 1)
+    for i in (0, n // 3, n - 1):
+        assert walk.support_polygon(i) is walk.support_polygons[index[i]]
+    assert walk.support_polygon(-1) is walk.support_polygon(n - 1)
     # Two initial footprints, 6 steps and the closing one; feet alternate, starting with the right.
     assert len(walk.footsteps) == 2 + walk.params.steps + 1
     assert [f["foot"] for f in walk.footsteps[2:5]] == ["right", "left", "right"]
@@ -88,20 +96,33 @@ def _signed_margin(poly: np.ndarray, p: np.ndarray) -> float:
     return min(d)
 
 
+@pytest.mark.parametrize("i", [-(2**62), 10**9, 2**62])
+def test_support_polygon_of_a_sample_out_of_range(walk: bd.WalkResult, i: int) -> None:
+    with pytest.raises(bd.IndexOutOfRange, match=f"sample index {i} out of range"):
+        walk.support_polygon(i)
+    n = len(walk.t)
+    with pytest.raises(bd.IndexOutOfRange, match=f"sample index {n} out of range"):
+        walk.support_polygon(n)
+    with pytest.raises(bd.IndexOutOfRange, match=f"sample index {-n - 1} out of range"):
+        walk.support_polygon(-n - 1)
+    with pytest.raises(bd.BipedynError):
+        walk.support_polygon(2**63)
+
+
 def test_zmp_inside_support_polygon(walk: bd.WalkResult) -> None:
     required = walk.params.zmp_margin
     assert walk.min_margin >= required
     assert walk.min_margin == pytest.approx(float(walk.zmp_margin.min()))
     assert walk.t[int(np.argmin(walk.zmp_margin))] == pytest.approx(walk.min_margin_time)
     for i in range(0, len(walk.t), 5):
-        m = _signed_margin(walk.support_polygons[i], walk.zmp[i])
+        m = _signed_margin(walk.support_polygon(i), walk.zmp[i])
         assert m >= required, (walk.t[i], m)
         assert m == pytest.approx(walk.zmp_margin[i], abs=1e-12)
     # The cart-table ZMP follows the reference closely and the full-model ZMP stays near the cart-table one.
     assert np.abs(walk.cart_zmp - walk.zmp_ref).max() < 0.02
     # In single support the polygon is one foot: 4 corners.
     single = np.flatnonzero(walk.support != 0)
-    assert all(walk.support_polygons[i].shape == (4, 2) for i in single[::11])
+    assert all(walk.support_polygon(i).shape == (4, 2) for i in single[::11])
 
 
 def test_dynamics_balance(walk: bd.WalkResult) -> None:

@@ -128,7 +128,7 @@ pub fn matrix<'py, R: Dim, C: Dim, S: RawStorage<f64, R, C>>(
 }
 
 /// Entry (i, j) of the homogeneous matrix of `m`.
-fn homogeneous(m: &SE3, i: usize, j: usize) -> f64 {
+pub(crate) fn homogeneous(m: &SE3, i: usize, j: usize) -> f64 {
     match (i, j) {
         (3, 3) => 1.0,
         (3, _) => 0.0,

@@ -5,12 +5,13 @@
 use bipedyn_core::gait::dynamics::{plan, Walk};
 use bipedyn_core::gait::plan::{Support, WalkParams};
 use bipedyn_core::model::biped11::{Biped11Params, JOINT_NAMES};
-use numpy::ndarray::{Array1, Array2};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
+use bipedyn_core::SE3;
+use numpy::ndarray::{Array1, Array2, Array3};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::convert::{arr1, poses};
+use crate::convert::{arr1, homogeneous};
 use crate::dynamics::{profile_to_py, PyTorqueProfile};
 use crate::errors::{err, guard, obj, IntoPy, Kind};
 use crate::params::PyBiped11Params;
@@ -248,8 +249,10 @@ impl PyWalkParams {
 /// * ``com`` (N, 3) full-model CoM, ``com_ref`` (N, 3) cart-table CoM (preview control), ``com_height``;
 /// * ``zmp`` (N, 2) full-model ZMP, ``zmp_ref`` (N, 2) ZMP reference, ``cart_zmp`` (N, 2) cart-table ZMP,
 ///   ``zmp_margin`` (N,) signed distance inside the support polygon, ``min_margin``, ``min_margin_time``;
-/// * ``support_polygons`` list of N (k, 2) arrays (CCW); ``footsteps`` list of dicts (``foot`` "left" or
-///   "right", ``x``, ``y``, ``time``);
+/// * ``support_polygons`` list of the distinct support polygons, one (k, 2) array (CCW) per stretch of
+///   samples over which the feet on the ground do not move; ``support_polygon_index`` (N,) int64, the
+///   index in ``support_polygons`` of each sample's polygon; ``support_polygon(i)`` sample i's polygon;
+///   ``footsteps`` list of dicts (``foot`` "left" or "right", ``x``, ``y``, ``time``);
 /// * ``torque`` (N, 11) joint torques (N·m); ``vertical_force`` (N,); ``left_load`` (N,);
 ///   ``left_wrench``, ``right_wrench`` (N, 6) ``[f; n]`` about the sole origin, world axes;
 ///   ``wrench_residual``; ``servo`` a `TorqueProfile` (peaks and servo-limit violations);
@@ -297,8 +300,11 @@ pub struct PyWalkResult {
     min_margin: f64,
     /// When the smallest margin occurs (s).
     min_margin_time: f64,
-    /// Support polygon of each sample, list of (k, 2) arrays, counter-clockwise.
+    /// The distinct support polygons, one per stretch of samples with the same feet on the ground: list of
+    /// (k, 2) arrays, counter-clockwise, in time order.
     support_polygons: Py<PyList>,
+    /// For each sample, the index of its polygon in ``support_polygons``, shape (N,), int64.
+    support_polygon_index: Py<PyArray1<i64>>,
     /// Footprints: list of dicts ``foot``, ``x``, ``y``, ``time``.
     footsteps: Py<PyList>,
     /// Joint torques (N·m), shape (N, 11).
@@ -325,6 +331,29 @@ pub struct PyWalkResult {
 
 #[pymethods]
 impl PyWalkResult {
+    /// The support polygon of sample ``i`` (a (k, 2) array, counter-clockwise; the same object as
+    /// ``support_polygons[support_polygon_index[i]]``). Negative ``i`` counts from the end; out of range
+    /// raises `IndexOutOfRange`.
+    fn support_polygon<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = crate::errors::arg)] i: i64,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(|| {
+            let polygons = self.support_polygons.bind(py);
+            let index = self.support_polygon_index.bind(py).readonly();
+            let index = index.as_slice()?;
+            let sample = resolve(i, index.len())
+                .ok_or_else(|| out_of_range(py, "sample", i, index.len()))?;
+            // The index array is the user's to change: a polygon index it no longer holds is named too.
+            let k = index[sample];
+            match usize::try_from(k).ok().filter(|&k| k < polygons.len()) {
+                Some(k) => polygons.get_item(k),
+                None => Err(out_of_range(py, "support polygon", k, polygons.len())),
+            }
+        })
+    }
+
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         Ok(format!(
             "WalkResult(samples={}, steps={}, duration={:.3} s, min_margin={:.4} m at t={:.3} s, limit_violations={})",
@@ -338,8 +367,75 @@ impl PyWalkResult {
     }
 }
 
-fn table<const K: usize>(py: Python<'_>, rows: &[[f64; K]]) -> Py<PyArray2<f64>> {
-    Array2::from_shape_fn((rows.len(), K), |(i, j)| rows[i][j])
+/// `i` as an index into `n` items, negative counting from the end; `None` when out of range.
+fn resolve(i: i64, n: usize) -> Option<usize> {
+    let k = if i < 0 {
+        i.checked_add(i64::try_from(n).ok()?)?
+    } else {
+        i
+    };
+    usize::try_from(k).ok().filter(|&k| k < n)
+}
+
+/// `IndexOutOfRange` naming the index as given.
+fn out_of_range(py: Python<'_>, kind: &str, index: i64, len: usize) -> PyErr {
+    crate::errors::make(
+        py,
+        Kind::IndexOutOfRange,
+        &format!("{kind} index {index} out of range (the walk has {len})"),
+        &[
+            ("kind", obj(py, kind)),
+            ("index", obj(py, index)),
+            ("len", obj(py, len)),
+        ],
+    )
+}
+
+/// Rows converted between two checks for Ctrl-C while a result is copied out with the GIL held (65,536
+/// rows of 16 floats: about 1 ms).
+const ROWS_PER_CHECK: usize = 1 << 16;
+
+/// `n` rows of `K` values, `row(i, out)` appending row `i`, built with a signal check every
+/// [`ROWS_PER_CHECK`] rows: the conversion of a long walk (≈ 10⁶ samples) stays interruptible.
+fn rows<T, const K: usize>(
+    py: Python<'_>,
+    n: usize,
+    mut row: impl FnMut(usize, &mut Vec<T>),
+) -> PyResult<Vec<T>> {
+    let mut v = Vec::new();
+    n.checked_mul(K)
+        .and_then(|len| v.try_reserve_exact(len).ok())
+        .ok_or_else(|| err(Kind::TooLarge, format!("cannot allocate {n} × {K} values")))?;
+    for start in (0..n).step_by(ROWS_PER_CHECK) {
+        py.check_signals()?;
+        for i in start..(start + ROWS_PER_CHECK).min(n) {
+            row(i, &mut v);
+        }
+    }
+    Ok(v)
+}
+
+/// An (N, K) array of `rows`, interruptible.
+fn table<const K: usize>(py: Python<'_>, data: &[[f64; K]]) -> PyResult<Py<PyArray2<f64>>> {
+    let v = rows::<f64, K>(py, data.len(), |i, out| out.extend_from_slice(&data[i]))?;
+    let a =
+        Array2::from_shape_vec((data.len(), K), v).map_err(|e| err(Kind::Base, e.to_string()))?;
+    Ok(a.into_pyarray(py).unbind())
+}
+
+/// An (N, 4, 4) array of homogeneous matrices, interruptible.
+fn poses(py: Python<'_>, ms: &[SE3]) -> PyResult<Py<PyArray3<f64>>> {
+    let v = rows::<f64, 16>(py, ms.len(), |k, out| {
+        out.extend((0..16).map(|e| homogeneous(&ms[k], e / 4, e % 4)));
+    })?;
+    let a =
+        Array3::from_shape_vec((ms.len(), 4, 4), v).map_err(|e| err(Kind::Base, e.to_string()))?;
+    Ok(a.into_pyarray(py).unbind())
+}
+
+/// A small (k, 2) array (a support polygon).
+fn polygon(py: Python<'_>, p: &[[f64; 2]]) -> Py<PyArray2<f64>> {
+    Array2::from_shape_fn((p.len(), 2), |(i, j)| p[i][j])
         .into_pyarray(py)
         .unbind()
 }
@@ -347,15 +443,16 @@ fn table<const K: usize>(py: Python<'_>, rows: &[[f64; K]]) -> Py<PyArray2<f64>>
 fn convert(py: Python<'_>, w: &Walk, p: PyWalkParams) -> PyResult<PyWalkResult> {
     let (k, d) = (&w.plan, &w.dynamics);
     let task = &k.task;
+    // The distinct polygons (one per support stretch, ≈ 2 per step), not one array per sample.
     let polygons = PyList::empty(py);
-    for i in 0..task.support_polygon_index.len() {
-        // One array per sample (900 k for 5,000 steps, seconds of work with the GIL held): stay
-        // interruptible.
-        if i % 4096 == 0 {
+    for (j, poly) in task.support_polygons.iter().enumerate() {
+        if j % 1024 == 0 {
             py.check_signals()?;
         }
-        polygons.append(table(py, task.support_polygon(i)))?;
+        polygons.append(polygon(py, poly))?;
     }
+    let index = &task.support_polygon_index;
+    let polygon_index = rows::<i64, 1>(py, index.len(), |i, out| out.push(index[i] as i64))?;
     let side = |s: Support| match s {
         Support::Double => "double",
         Support::Left => "left",
@@ -398,70 +495,29 @@ fn convert(py: Python<'_>, w: &Walk, p: PyWalkParams) -> PyResult<PyWalkResult> 
         support: Array1::from(support).into_pyarray(py).unbind(),
         support_names: ["double", "left", "right"].map(String::from).to_vec(),
         joint_names: JOINT_NAMES.iter().map(|s| s.to_string()).collect(),
-        q: {
-            py.check_signals()?;
-            table(py, &k.q)
-        },
-        qd: {
-            py.check_signals()?;
-            table(py, &k.qd)
-        },
-        qdd: {
-            py.check_signals()?;
-            table(py, &k.qdd)
-        },
-        torso: {
-            py.check_signals()?;
-            poses(py, &k.torso).unbind()
-        },
-        left_sole: {
-            py.check_signals()?;
-            poses(py, &task.left_sole).unbind()
-        },
-        right_sole: {
-            py.check_signals()?;
-            poses(py, &task.right_sole).unbind()
-        },
-        com: {
-            py.check_signals()?;
-            table(py, &k.com)
-        },
-        com_ref: {
-            py.check_signals()?;
-            table(py, &task.com)
-        },
+        q: table(py, &k.q)?,
+        qd: table(py, &k.qd)?,
+        qdd: table(py, &k.qdd)?,
+        torso: poses(py, &k.torso)?,
+        left_sole: poses(py, &task.left_sole)?,
+        right_sole: poses(py, &task.right_sole)?,
+        com: table(py, &k.com)?,
+        com_ref: table(py, &task.com)?,
         com_height: task.com_height,
-        zmp: {
-            py.check_signals()?;
-            table(py, &d.zmp)
-        },
-        zmp_ref: {
-            py.check_signals()?;
-            table(py, &task.zmp_reference)
-        },
-        cart_zmp: {
-            py.check_signals()?;
-            table(py, &task.cart_zmp)
-        },
+        zmp: table(py, &d.zmp)?,
+        zmp_ref: table(py, &task.zmp_reference)?,
+        cart_zmp: table(py, &task.cart_zmp)?,
         zmp_margin: a1(&d.zmp_margin),
         min_margin: d.min_margin,
         min_margin_time: d.min_margin_time,
         support_polygons: polygons.unbind(),
+        support_polygon_index: Array1::from(polygon_index).into_pyarray(py).unbind(),
         footsteps: footsteps.unbind(),
-        torque: {
-            py.check_signals()?;
-            table(py, &d.torque)
-        },
+        torque: table(py, &d.torque)?,
         vertical_force: a1(&d.vertical_force),
         left_load: a1(&d.left_load),
-        left_wrench: {
-            py.check_signals()?;
-            table(py, &d.left_wrench)
-        },
-        right_wrench: {
-            py.check_signals()?;
-            table(py, &d.right_wrench)
-        },
+        left_wrench: table(py, &d.left_wrench)?,
+        right_wrench: table(py, &d.right_wrench)?,
         wrench_residual: d.wrench_residual,
         servo: Py::new(
             py,

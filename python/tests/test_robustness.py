@@ -237,15 +237,47 @@ def test_ctrl_c_stops_a_long_walker_call(name: str, simplest: tuple[bd.SimplestW
     assert latency < LATENCY, f"{name}: KeyboardInterrupt {latency:.3f} s after SIGINT"
 
 
-@pytest.mark.xfail(
-    reason="known defect: in the release wheel KeyboardInterrupt arrives within 0.02 s while the planner "
-    "runs, but up to 0.28 s late when SIGINT lands in the last ~0.6 s of gait.plan(steps=5000), while "
-    "the 933,747-sample result is converted to Python objects with the GIL held",
-    strict=False,
-)
 def test_ctrl_c_stops_gait_planning() -> None:
     latency = interrupted_after(lambda: bd.gait.plan(steps=5000))
     assert latency < LATENCY, f"KeyboardInterrupt {latency:.3f} s after SIGINT"
+
+
+SENDER = "import os, signal, sys, time; time.sleep(float(sys.argv[2])); print(time.monotonic(), flush=True); " \
+    "os.kill(int(sys.argv[1]), signal.SIGINT)"
+
+
+def test_ctrl_c_stops_the_conversion_of_a_long_walk() -> None:
+    """SIGINT landing while the 933,747-sample result of gait.plan(steps=5000) is converted to Python objects
+    with the GIL held (the last ~1 s of the call; it used to arrive up to 0.28 s late). It is sent by another
+    process, as a terminal's Ctrl-C: a thread of this one could not send it before the conversion released the
+    GIL. The signal is aimed at 80 % of an uninterrupted call (the conversion takes about its last quarter);
+    when the call ends first (a faster run), the attempt is repeated aimed earlier."""
+    params = bd.WalkParams(steps=5000)
+    start = time.monotonic()
+    bd.gait.plan(params=params)
+    total = time.monotonic() - start
+    for attempt in range(3):
+        delay = (0.8 - 0.1 * attempt) * total
+        sender = subprocess.Popen([sys.executable, "-c", SENDER, str(os.getpid()), str(delay)],
+                                  stdout=subprocess.PIPE, text=True)
+        returned = False
+        try:
+            try:
+                walk: bd.WalkResult | None = bd.gait.plan(params=params)
+                returned = True
+                walk = None
+                time.sleep(total + 10)  # the call ended first: the signal lands here
+                pytest.fail("no SIGINT")
+            except KeyboardInterrupt:
+                caught = time.monotonic()
+        finally:
+            out, _ = sender.communicate(timeout=60)
+        if returned:
+            continue
+        latency = caught - float(out)
+        assert latency < LATENCY, f"KeyboardInterrupt {latency:.3f} s after SIGINT ({delay:.2f} s into the call)"
+        return
+    pytest.fail(f"gait.plan returned before SIGINT in every attempt (uninterrupted: {total:.2f} s)")
 
 
 def test_ctrl_c_stops_a_torque_profile(biped: bd.Model) -> None:

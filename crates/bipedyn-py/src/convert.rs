@@ -119,6 +119,37 @@ pub fn arr1<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_slice(py, v)
 }
 
+/// Rows converted between two checks for Ctrl-C while a long result is copied out with the GIL held
+/// (65,536 rows of 16 floats: about 1 ms).
+pub const ROWS_PER_CHECK: usize = 1 << 16;
+
+/// `n` rows of `width` values, `row(i, out)` appending row `i`, built with a signal check every
+/// [`ROWS_PER_CHECK`] rows: the conversion of a long result (a walk of ≈ 10⁶ samples) stays interruptible.
+/// A size that cannot be had is `TooLarge`.
+pub fn rows<T>(
+    py: Python<'_>,
+    n: usize,
+    width: usize,
+    mut row: impl FnMut(usize, &mut Vec<T>),
+) -> PyResult<Vec<T>> {
+    let mut v = Vec::new();
+    n.checked_mul(width)
+        .and_then(|len| v.try_reserve_exact(len).ok())
+        .ok_or_else(|| {
+            err(
+                Kind::TooLarge,
+                format!("cannot allocate {n} × {width} values"),
+            )
+        })?;
+    for start in (0..n).step_by(ROWS_PER_CHECK) {
+        py.check_signals()?;
+        for i in start..(start + ROWS_PER_CHECK).min(n) {
+            row(i, &mut v);
+        }
+    }
+    Ok(v)
+}
+
 /// A 2-D output array from any nalgebra matrix (copied to row-major).
 pub fn matrix<'py, R: Dim, C: Dim, S: RawStorage<f64, R, C>>(
     py: Python<'py>,

@@ -100,7 +100,7 @@ pub struct PyTorqueProfile {
     violations: Py<PyAny>,
     /// What carries the robot at each sample: "torso" (held fixed, legs in the air), "left", "right" or
     /// "double" (soles flat on level ground), length N.
-    support: Vec<String>,
+    support: Vec<&'static str>,
     /// Fraction of the ground force on the left foot per sample, shape (N,) (NaN with the torso fixed).
     left_load: Py<PyArray1<f64>>,
 }
@@ -156,10 +156,14 @@ pub(crate) fn profile_to_py(
 ) -> PyResult<PyTorqueProfile> {
     let n = p.time.len();
     let nv = p.nv;
-    let table = |v: &[f64]| {
-        Array2::from_shape_fn((n, nv), |(i, j)| v[i * nv + j])
-            .into_pyarray(py)
-            .unbind()
+    // Interruptible: a walk's profile has ≈ 10⁶ samples (convert::rows).
+    let table = |v: &[f64]| -> PyResult<Py<PyArray2<f64>>> {
+        let rows = convert::rows(py, n, nv, |i, out| {
+            out.extend_from_slice(&v[i * nv..(i + 1) * nv])
+        })?;
+        let a = Array2::from_shape_vec((n, nv), rows)
+            .map_err(|e| crate::errors::err(crate::errors::Kind::Base, e.to_string()))?;
+        Ok(a.into_pyarray(py).unbind())
     };
     let a1 = |v: Vec<f64>| Array1::from(v).into_pyarray(py).unbind();
     let violations = pyo3::types::PyList::empty(py);
@@ -185,8 +189,8 @@ pub(crate) fn profile_to_py(
     let pk = &p.peaks;
     Ok(PyTorqueProfile {
         t: arr1(py, &p.time).unbind(),
-        torque: table(&p.torque),
-        power: table(&p.power),
+        torque: table(&p.torque)?,
+        power: table(&p.power)?,
         dof_names: pk.iter().map(|x| x.joint.clone()).collect(),
         max_abs_torque: a1(col(pk, |x| x.max_abs_torque)),
         torque_time: a1(col(pk, |x| x.torque_time)),
@@ -201,8 +205,8 @@ pub(crate) fn profile_to_py(
         speed_limit: a1(col(pk, |x| x.speed_limit)),
         violations: violations.into_any().unbind(),
         support: match support {
-            Some((s, _)) => s.iter().map(|&x| String::from(support_name(x))).collect(),
-            None => vec![String::from("torso"); n],
+            Some((s, _)) => convert::rows(py, s.len(), 1, |i, out| out.push(support_name(s[i])))?,
+            None => vec!["torso"; n],
         },
         left_load: match support {
             Some((_, load)) => arr1(py, load).unbind(),

@@ -11,7 +11,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::convert::{arr1, homogeneous};
+use crate::convert::{arr1, homogeneous, rows};
 use crate::dynamics::{profile_to_py, PyTorqueProfile};
 use crate::errors::{err, guard, obj, IntoPy, Kind};
 use crate::params::PyBiped11Params;
@@ -391,46 +391,63 @@ fn out_of_range(py: Python<'_>, kind: &str, index: i64, len: usize) -> PyErr {
     )
 }
 
-/// Rows converted between two checks for Ctrl-C while a result is copied out with the GIL held (65,536
-/// rows of 16 floats: about 1 ms).
-const ROWS_PER_CHECK: usize = 1 << 16;
+/// The large arrays of a walk, copied out (interruptibly) before any becomes a numpy array. When a Ctrl-C
+/// stops the conversion, what was copied (up to a gigabyte) is freed on another thread: freeing it here,
+/// with the GIL held, would take ~0.2 s.
+#[derive(Default)]
+struct Staged(Vec<Vec<f64>>);
 
-/// `n` rows of `K` values, `row(i, out)` appending row `i`, built with a signal check every
-/// [`ROWS_PER_CHECK`] rows: the conversion of a long walk (≈ 10⁶ samples) stays interruptible.
-fn rows<T, const K: usize>(
-    py: Python<'_>,
-    n: usize,
-    mut row: impl FnMut(usize, &mut Vec<T>),
-) -> PyResult<Vec<T>> {
-    let mut v = Vec::new();
-    n.checked_mul(K)
-        .and_then(|len| v.try_reserve_exact(len).ok())
-        .ok_or_else(|| err(Kind::TooLarge, format!("cannot allocate {n} × {K} values")))?;
-    for start in (0..n).step_by(ROWS_PER_CHECK) {
-        py.check_signals()?;
-        for i in start..(start + ROWS_PER_CHECK).min(n) {
-            row(i, &mut v);
+impl Staged {
+    /// Stages an (N, K) table; returns its slot.
+    fn table<const K: usize>(&mut self, py: Python<'_>, data: &[[f64; K]]) -> PyResult<usize> {
+        let v = rows(py, data.len(), K, |i, out| out.extend_from_slice(&data[i]))?;
+        self.0.push(v);
+        Ok(self.0.len() - 1)
+    }
+
+    /// Stages an (N, 4, 4) array of homogeneous matrices; returns its slot.
+    fn poses(&mut self, py: Python<'_>, ms: &[SE3]) -> PyResult<usize> {
+        let v = rows(py, ms.len(), 16, |k, out| {
+            out.extend((0..16).map(|e| homogeneous(&ms[k], e / 4, e % 4)));
+        })?;
+        self.0.push(v);
+        Ok(self.0.len() - 1)
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        let bufs = std::mem::take(&mut self.0);
+        if !bufs.is_empty() {
+            std::thread::spawn(move || drop(bufs));
         }
     }
-    Ok(v)
 }
 
-/// An (N, K) array of `rows`, interruptible.
-fn table<const K: usize>(py: Python<'_>, data: &[[f64; K]]) -> PyResult<Py<PyArray2<f64>>> {
-    let v = rows::<f64, K>(py, data.len(), |i, out| out.extend_from_slice(&data[i]))?;
-    let a =
-        Array2::from_shape_vec((data.len(), K), v).map_err(|e| err(Kind::Base, e.to_string()))?;
-    Ok(a.into_pyarray(py).unbind())
-}
+/// Takes the staged buffers, by slot, as numpy arrays (no copy).
+struct Unstage(Vec<Option<Vec<f64>>>);
 
-/// An (N, 4, 4) array of homogeneous matrices, interruptible.
-fn poses(py: Python<'_>, ms: &[SE3]) -> PyResult<Py<PyArray3<f64>>> {
-    let v = rows::<f64, 16>(py, ms.len(), |k, out| {
-        out.extend((0..16).map(|e| homogeneous(&ms[k], e / 4, e % 4)));
-    })?;
-    let a =
-        Array3::from_shape_vec((ms.len(), 4, 4), v).map_err(|e| err(Kind::Base, e.to_string()))?;
-    Ok(a.into_pyarray(py).unbind())
+impl Unstage {
+    fn take(&mut self, slot: usize) -> PyResult<Vec<f64>> {
+        self.0
+            .get_mut(slot)
+            .and_then(Option::take)
+            .ok_or_else(|| err(Kind::Base, "walk conversion: a staged array is missing"))
+    }
+
+    fn table(&mut self, py: Python<'_>, slot: usize, k: usize) -> PyResult<Py<PyArray2<f64>>> {
+        let v = self.take(slot)?;
+        let a = Array2::from_shape_vec((v.len() / k, k), v)
+            .map_err(|e| err(Kind::Base, e.to_string()))?;
+        Ok(a.into_pyarray(py).unbind())
+    }
+
+    fn poses(&mut self, py: Python<'_>, slot: usize) -> PyResult<Py<PyArray3<f64>>> {
+        let v = self.take(slot)?;
+        let a = Array3::from_shape_vec((v.len() / 16, 4, 4), v)
+            .map_err(|e| err(Kind::Base, e.to_string()))?;
+        Ok(a.into_pyarray(py).unbind())
+    }
 }
 
 /// A small (k, 2) array (a support polygon).
@@ -452,7 +469,7 @@ fn convert(py: Python<'_>, w: &Walk, p: PyWalkParams) -> PyResult<PyWalkResult> 
         polygons.append(polygon(py, poly))?;
     }
     let index = &task.support_polygon_index;
-    let polygon_index = rows::<i64, 1>(py, index.len(), |i, out| out.push(index[i] as i64))?;
+    let polygon_index = rows(py, index.len(), 1, |i, out| out.push(index[i] as i64))?;
     let side = |s: Support| match s {
         Support::Double => "double",
         Support::Left => "left",
@@ -488,6 +505,29 @@ fn convert(py: Python<'_>, w: &Walk, p: PyWalkParams) -> PyResult<PyWalkResult> 
             Support::Right => 2,
         })
         .collect();
+    let mut staged = Staged::default();
+    let q = staged.table(py, &k.q)?;
+    let qd = staged.table(py, &k.qd)?;
+    let qdd = staged.table(py, &k.qdd)?;
+    let torso = staged.poses(py, &k.torso)?;
+    let left_sole = staged.poses(py, &task.left_sole)?;
+    let right_sole = staged.poses(py, &task.right_sole)?;
+    let com = staged.table(py, &k.com)?;
+    let com_ref = staged.table(py, &task.com)?;
+    let zmp = staged.table(py, &d.zmp)?;
+    let zmp_ref = staged.table(py, &task.zmp_reference)?;
+    let cart_zmp = staged.table(py, &task.cart_zmp)?;
+    let torque = staged.table(py, &d.torque)?;
+    let left_wrench = staged.table(py, &d.left_wrench)?;
+    let right_wrench = staged.table(py, &d.right_wrench)?;
+    let servo = profile_to_py(py, &d.profile, Some((&task.support, &d.left_load)))?;
+    // Nothing below checks for signals: it only wraps the staged buffers (no copy) and small values.
+    let mut s = Unstage(
+        std::mem::take(&mut staged.0)
+            .into_iter()
+            .map(Some)
+            .collect(),
+    );
     let a1 = |v: &[f64]| arr1(py, v).unbind();
     Ok(PyWalkResult {
         dt: task.dt,
@@ -495,34 +535,31 @@ fn convert(py: Python<'_>, w: &Walk, p: PyWalkParams) -> PyResult<PyWalkResult> 
         support: Array1::from(support).into_pyarray(py).unbind(),
         support_names: ["double", "left", "right"].map(String::from).to_vec(),
         joint_names: JOINT_NAMES.iter().map(|s| s.to_string()).collect(),
-        q: table(py, &k.q)?,
-        qd: table(py, &k.qd)?,
-        qdd: table(py, &k.qdd)?,
-        torso: poses(py, &k.torso)?,
-        left_sole: poses(py, &task.left_sole)?,
-        right_sole: poses(py, &task.right_sole)?,
-        com: table(py, &k.com)?,
-        com_ref: table(py, &task.com)?,
+        q: s.table(py, q, 11)?,
+        qd: s.table(py, qd, 11)?,
+        qdd: s.table(py, qdd, 11)?,
+        torso: s.poses(py, torso)?,
+        left_sole: s.poses(py, left_sole)?,
+        right_sole: s.poses(py, right_sole)?,
+        com: s.table(py, com, 3)?,
+        com_ref: s.table(py, com_ref, 3)?,
         com_height: task.com_height,
-        zmp: table(py, &d.zmp)?,
-        zmp_ref: table(py, &task.zmp_reference)?,
-        cart_zmp: table(py, &task.cart_zmp)?,
+        zmp: s.table(py, zmp, 2)?,
+        zmp_ref: s.table(py, zmp_ref, 2)?,
+        cart_zmp: s.table(py, cart_zmp, 2)?,
         zmp_margin: a1(&d.zmp_margin),
         min_margin: d.min_margin,
         min_margin_time: d.min_margin_time,
         support_polygons: polygons.unbind(),
         support_polygon_index: Array1::from(polygon_index).into_pyarray(py).unbind(),
         footsteps: footsteps.unbind(),
-        torque: table(py, &d.torque)?,
+        torque: s.table(py, torque, 11)?,
         vertical_force: a1(&d.vertical_force),
         left_load: a1(&d.left_load),
-        left_wrench: table(py, &d.left_wrench)?,
-        right_wrench: table(py, &d.right_wrench)?,
+        left_wrench: s.table(py, left_wrench, 6)?,
+        right_wrench: s.table(py, right_wrench, 6)?,
         wrench_residual: d.wrench_residual,
-        servo: Py::new(
-            py,
-            profile_to_py(py, &d.profile, Some((&task.support, &d.left_load)))?,
-        )?,
+        servo: Py::new(py, servo)?,
         limit_violations: violations.unbind(),
         com_tracking_error: k.com_tracking_error,
         params: Py::new(py, p)?,
@@ -539,6 +576,9 @@ pub fn plan_walk(
     #[pyo3(from_py_with = crate::errors::arg)] params: PyRef<'_, PyWalkParams>,
 ) -> PyResult<PyWalkResult> {
     guard(|| {
+        // The first numpy array of a process loads numpy's C API (≈ 0.1 s, with the GIL held): pay it
+        // now, not in the middle of the conversion after planning, where it would delay a Ctrl-C.
+        drop(PyArray1::<f64>::zeros(py, 0, false));
         let p: PyWalkParams = (*params).clone();
         let (biped, params) = (p.biped.clone(), p.params.clone());
         let walk = crate::watch::watched_detached(py, move |interrupt| {

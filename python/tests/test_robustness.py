@@ -250,23 +250,26 @@ def test_ctrl_c_stops_the_conversion_of_a_long_walk() -> None:
     """SIGINT landing while the 933,747-sample result of gait.plan(steps=5000) is converted to Python objects
     with the GIL held (the last ~1 s of the call; it used to arrive up to 0.28 s late). It is sent by another
     process, as a terminal's Ctrl-C: a thread of this one could not send it before the conversion released the
-    GIL. The signal is aimed at 80 % of an uninterrupted call (the conversion takes about its last quarter);
-    when the call ends first (a faster run), the attempt is repeated aimed earlier."""
+    GIL. The signal is aimed at 80 % of the shortest uninterrupted call seen (the conversion takes about its
+    last quarter; the duration varies from run to run on a loaded machine); when the call ends first, its
+    duration is noted and the attempt repeated."""
     params = bd.WalkParams(steps=5000)
     start = time.monotonic()
     bd.gait.plan(params=params)
-    total = time.monotonic() - start
-    for attempt in range(3):
-        delay = (0.8 - 0.1 * attempt) * total
+    durations = [time.monotonic() - start]
+    for attempt in range(4):
+        delay = (0.8 - 0.05 * attempt) * min(durations)
         sender = subprocess.Popen([sys.executable, "-c", SENDER, str(os.getpid()), str(delay)],
                                   stdout=subprocess.PIPE, text=True)
         returned = False
         try:
             try:
+                start = time.monotonic()
                 walk: bd.WalkResult | None = bd.gait.plan(params=params)
+                durations.append(time.monotonic() - start)
                 returned = True
                 walk = None
-                time.sleep(total + 10)  # the call ended first: the signal lands here
+                time.sleep(delay + 5)  # the call ended first: the signal lands here
                 pytest.fail("no SIGINT")
             except KeyboardInterrupt:
                 caught = time.monotonic()
@@ -277,7 +280,7 @@ def test_ctrl_c_stops_the_conversion_of_a_long_walk() -> None:
         latency = caught - float(out)
         assert latency < LATENCY, f"KeyboardInterrupt {latency:.3f} s after SIGINT ({delay:.2f} s into the call)"
         return
-    pytest.fail(f"gait.plan returned before SIGINT in every attempt (uninterrupted: {total:.2f} s)")
+    pytest.fail(f"gait.plan returned before SIGINT in every attempt (durations {durations})")
 
 
 def test_ctrl_c_stops_a_torque_profile(biped: bd.Model) -> None:

@@ -248,17 +248,18 @@ SENDER = "import os, signal, sys, time; time.sleep(float(sys.argv[2])); print(ti
 
 def test_ctrl_c_stops_the_conversion_of_a_long_walk() -> None:
     """SIGINT landing while the 933,747-sample result of gait.plan(steps=5000) is converted to Python objects
-    with the GIL held (the last ~1 s of the call; it used to arrive up to 0.28 s late). It is sent by another
-    process, as a terminal's Ctrl-C: a thread of this one could not send it before the conversion released the
-    GIL. The signal is aimed at 80 % of the shortest uninterrupted call seen (the conversion takes about its
-    last quarter; the duration varies from run to run on a loaded machine); when the call ends first, its
-    duration is noted and the attempt repeated."""
+    with the GIL held (the last ~1 s of the call; it used to arrive up to 0.28 s late, worst near the end). It
+    is sent by another process, as a terminal's Ctrl-C: a thread of this one could not send it before the
+    conversion released the GIL. Five calls are interrupted at 97 %, 93 %, … 81 % of the shortest uninterrupted
+    call seen (the duration varies from run to run on a loaded machine); a call that ends before its signal
+    only adds its duration."""
     params = bd.WalkParams(steps=5000)
     start = time.monotonic()
     bd.gait.plan(params=params)
     durations = [time.monotonic() - start]
-    for attempt in range(4):
-        delay = (0.8 - 0.05 * attempt) * min(durations)
+    latencies: dict[float, float] = {}
+    for fraction in (0.97, 0.93, 0.89, 0.85, 0.81):
+        delay = fraction * min(durations)
         sender = subprocess.Popen([sys.executable, "-c", SENDER, str(os.getpid()), str(delay)],
                                   stdout=subprocess.PIPE, text=True)
         returned = False
@@ -275,12 +276,11 @@ def test_ctrl_c_stops_the_conversion_of_a_long_walk() -> None:
                 caught = time.monotonic()
         finally:
             out, _ = sender.communicate(timeout=60)
-        if returned:
-            continue
-        latency = caught - float(out)
-        assert latency < LATENCY, f"KeyboardInterrupt {latency:.3f} s after SIGINT ({delay:.2f} s into the call)"
-        return
-    pytest.fail(f"gait.plan returned before SIGINT in every attempt (durations {durations})")
+        if not returned:
+            latencies[round(delay, 2)] = caught - float(out)
+    assert latencies, f"gait.plan returned before SIGINT in every call (durations {durations})"
+    late = {d: round(x, 3) for d, x in latencies.items() if x >= LATENCY}
+    assert not late, f"KeyboardInterrupt late (s after SIGINT, by seconds into the call): {late}"
 
 
 def test_ctrl_c_stops_a_torque_profile(biped: bd.Model) -> None:

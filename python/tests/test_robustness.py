@@ -248,15 +248,50 @@ def test_ctrl_c_stops_a_long_walker_call(name: str, simplest: tuple[bd.SimplestW
     assert latency < LATENCY, f"{name}: KeyboardInterrupt {latency:.3f} s after SIGINT"
 
 
-@pytest.mark.xfail(
-    reason="known defect: in the release wheel KeyboardInterrupt arrives within 0.02 s while the planner "
-    "runs, but up to 0.28 s late when SIGINT lands in the last ~0.6 s of gait.plan(steps=5000), while "
-    "the 933,747-sample result is converted to Python objects with the GIL held",
-    strict=False,
-)
 def test_ctrl_c_stops_gait_planning() -> None:
     latency = interrupted_after(lambda: bd.gait.plan(steps=5000))
     assert latency < LATENCY, f"KeyboardInterrupt {latency:.3f} s after SIGINT"
+
+
+SENDER = "import os, signal, sys, time; time.sleep(float(sys.argv[2])); print(time.monotonic(), flush=True); " \
+    "os.kill(int(sys.argv[1]), signal.SIGINT)"
+
+
+def test_ctrl_c_stops_the_conversion_of_a_long_walk() -> None:
+    """SIGINT landing while the 933,747-sample result of gait.plan(steps=5000) is converted to Python objects
+    with the GIL held (the last ~1 s of the call; it used to arrive up to 0.28 s late, worst near the end). It
+    is sent by another process, as a terminal's Ctrl-C: a thread of this one could not send it before the
+    conversion released the GIL. Five calls are interrupted at 97 %, 93 %, … 81 % of the shortest uninterrupted
+    call seen (the duration varies from run to run on a loaded machine); a call that ends before its signal
+    only adds its duration."""
+    params = bd.WalkParams(steps=5000)
+    start = time.monotonic()
+    bd.gait.plan(params=params)
+    durations = [time.monotonic() - start]
+    latencies: dict[float, float] = {}
+    for fraction in (0.97, 0.93, 0.89, 0.85, 0.81):
+        delay = fraction * min(durations)
+        sender = subprocess.Popen([sys.executable, "-c", SENDER, str(os.getpid()), str(delay)],
+                                  stdout=subprocess.PIPE, text=True)
+        returned = False
+        try:
+            try:
+                start = time.monotonic()
+                walk: bd.WalkResult | None = bd.gait.plan(params=params)
+                durations.append(time.monotonic() - start)
+                returned = True
+                walk = None
+                time.sleep(delay + 5)  # the call ended first: the signal lands here
+                pytest.fail("no SIGINT")
+            except KeyboardInterrupt:
+                caught = time.monotonic()
+        finally:
+            out, _ = sender.communicate(timeout=60)
+        if not returned:
+            latencies[round(delay, 2)] = caught - float(out)
+    assert latencies, f"gait.plan returned before SIGINT in every call (durations {durations})"
+    late = {d: round(x, 3) for d, x in latencies.items() if x >= LATENCY}
+    assert not late, f"KeyboardInterrupt late (s after SIGINT, by seconds into the call): {late}"
 
 
 def test_ctrl_c_stops_a_torque_profile(biped: bd.Model) -> None:

@@ -59,6 +59,18 @@ fn tqdm_bar<'py>(py: Python<'py>, total: usize, desc: &str) -> PyResult<Bound<'p
     tqdm.call((), Some(&kw))
 }
 
+/// Whether this is Python's main thread, and the interrupt the work is to watch: the main thread's flag,
+/// lowered (only the main thread receives signals; elsewhere the work is never interrupted).
+fn fresh_interrupt(py: Python<'_>) -> PyResult<(bool, Interrupt)> {
+    let main = is_main_thread(py)?;
+    if main {
+        MAIN_FLAG.store(false, Ordering::SeqCst);
+        Ok((true, Interrupt::on(&MAIN_FLAG)))
+    } else {
+        Ok((false, Interrupt::never()))
+    }
+}
+
 /// Runs `work` on a worker thread with the GIL released (see the module doc); `progress` = `(total, desc)`
 /// shows a tqdm bar. A panic in `work` becomes `BipedynError("internal error: …")`.
 pub fn watched<T: Send>(
@@ -66,13 +78,7 @@ pub fn watched<T: Send>(
     progress: Option<(usize, &str)>,
     work: impl FnOnce(&Watch<'_>) -> T + Send,
 ) -> PyResult<T> {
-    let main = is_main_thread(py)?;
-    let interrupt = if main {
-        MAIN_FLAG.store(false, Ordering::SeqCst);
-        Interrupt::on(&MAIN_FLAG)
-    } else {
-        Interrupt::never()
-    };
+    let (main, interrupt) = fresh_interrupt(py)?;
     let bar = match progress {
         Some((total, desc)) => Some(tqdm_bar(py, total, desc)?),
         None => None,
@@ -146,13 +152,7 @@ pub fn watched_detached<T: Send + 'static>(
     py: Python<'_>,
     work: impl FnOnce(Interrupt) -> T + Send + 'static,
 ) -> PyResult<T> {
-    let main = is_main_thread(py)?;
-    let interrupt = if main {
-        MAIN_FLAG.store(false, Ordering::SeqCst);
-        Interrupt::on(&MAIN_FLAG)
-    } else {
-        Interrupt::never()
-    };
+    let (main, interrupt) = fresh_interrupt(py)?;
     let (tx, rx) = mpsc::channel();
     std::thread::spawn(move || {
         let r = catch_unwind(AssertUnwindSafe(|| work(interrupt)));

@@ -2,7 +2,7 @@
 //! attractor by long forward simulation (period 1, 2, 4, … or none). The table lists the bifurcations and the
 //! regimes; the CSV is the diagram (one row per recorded heel strike); the JSON has the branch with its
 //! eigenvalues, the bifurcations and the diagram.
-use super::output::{num, progress, OutputArgs, Report, Table};
+use super::output::{num, progress, tick, OutputArgs, Report, Table};
 use super::{CliResult, WalkerArgs, WalkerInfo, WalkerJob};
 use bipedyn::sim::continuation::{
     bifurcation_diagram, continue_in_slope, Attractor, ContinuationOptions, DiagramOptions,
@@ -66,11 +66,7 @@ impl WalkerJob for Job<'_> {
             ..ContinuationOptions::default()
         };
         let bar = progress(a.points, "continuation");
-        let mut tick = |i: usize, n: usize| {
-            bar.set_length(n as u64);
-            bar.set_position(i as u64);
-        };
-        let branch = continue_in_slope(&w, &gait.x, &co, &mut tick)?;
+        let branch = continue_in_slope(&w, &gait.x, &co, &mut tick(&bar))?;
         bar.finish_and_clear();
         let gammas: Vec<f64> = (0..a.points)
             .map(|k| start + (end - start) * k as f64 / (a.points - 1) as f64)
@@ -83,11 +79,7 @@ impl WalkerJob for Job<'_> {
             ..DiagramOptions::default()
         };
         let bar = progress(a.points, "forward simulation");
-        let mut tick = |i: usize, n: usize| {
-            bar.set_length(n as u64);
-            bar.set_position(i as u64);
-        };
-        let cols = bifurcation_diagram(&w, &gait.x, &d, &mut tick)?;
+        let cols = bifurcation_diagram(&w, &gait.x, &d, &mut tick(&bar))?;
         bar.finish_and_clear();
 
         let mut s = String::new();

@@ -171,6 +171,14 @@ pub fn progress(len: usize, what: &str) -> indicatif::ProgressBar {
     bar
 }
 
+/// The `(done, total)` progress callback of the sim crate's long calls, drawn on `bar`.
+pub fn tick(bar: &indicatif::ProgressBar) -> impl FnMut(usize, usize) + '_ {
+    move |i, n| {
+        bar.set_length(n as u64);
+        bar.set_position(i as u64);
+    }
+}
+
 fn is_stdout(p: &Path) -> bool {
     p.as_os_str() == "-"
 }

@@ -87,6 +87,12 @@ fn torques_of_the_gait_csv_follow_its_support_column() {
             String::from_utf8_lossy(&o.stderr)
         );
     }
+    // A malformed header is the file's fault, not --unit's.
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, "garbage\n").unwrap();
+    let o = bipedyn(&["torques", "-i", bad.to_str().unwrap(), "--unit", "deg"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && !err.contains("--unit"), "{err}");
     // A plain CSV still needs --unit.
     let plain = dir.join("plain.csv");
     let mut text = String::new();

@@ -96,7 +96,8 @@ fn read_trajectory(a: &Args) -> Result<bipedyn::io::Trajectory, Box<dyn std::err
     let file = std::fs::File::open(&a.input).map_err(|e| format!("{path}: {e}"))?;
     let unit = a.unit.map(|u| u.angle()).unwrap_or(AngleUnit::Radian);
     let t = bipedyn::io::read_trajectory(std::io::BufReader::new(file), unit).map_err(|e| {
-        if a.unit.is_some() {
+        // Only a unit clash is about --unit; other errors are the file's own.
+        if matches!(e, bipedyn::io::CsvError::UnitMismatch { .. }) && a.unit.is_some() {
             format!("{path}: {e} (as given by --unit)")
         } else {
             format!("{path}: {e}")

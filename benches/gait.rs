@@ -2,8 +2,9 @@
 
 use std::hint::black_box;
 
-use bipedyn::gait::dynamics::{plan, plan_into, Walk};
+use bipedyn::gait::dynamics::plan;
 use bipedyn::gait::plan::WalkParams;
+use bipedyn::gait::GaitPlanner;
 use bipedyn::model::biped11::Biped11Params;
 use criterion::Criterion;
 
@@ -25,10 +26,16 @@ pub fn benches(c: &mut Criterion) {
     g.bench_function("plan_10_steps_200hz_with_zmp", |b| {
         b.iter(|| plan(black_box(&biped), black_box(&params)).unwrap())
     });
-    // The same plan into one reused `Walk` (what a parameter sweep or an optimiser does).
-    let mut walk = Walk::default();
-    g.bench_function("plan_into_10_steps_200hz_with_zmp", |b| {
-        b.iter(|| plan_into(black_box(&biped), black_box(&params), &mut walk).unwrap())
+    // The same plan again with one `GaitPlanner` (what a parameter sweep or an optimiser does): the model is
+    // built once and the result memory reused, nothing allocated.
+    let mut planner = GaitPlanner::new(&biped).unwrap();
+    g.bench_function("planner_10_steps_200hz_with_zmp", |b| {
+        b.iter(|| {
+            planner
+                .plan(black_box(&params))
+                .map(|w| w.dynamics.min_margin)
+                .unwrap()
+        })
     });
     g.finish();
 }

@@ -382,6 +382,18 @@ fn fmt_limit(x: Real) -> String {
     }
 }
 
+/// [`dof_name`] into `out` (cleared first), reusing its storage.
+fn write_dof_name(model: &Model, k: usize, out: &mut String) {
+    use core::fmt::Write;
+    out.clear();
+    let j = &model.joints()[model.joint_of_dof(k)];
+    out.push_str(&j.name);
+    if j.nv() != 1 {
+        // Writing into a String cannot fail.
+        let _ = write!(out, "[{}]", k - j.idx_v);
+    }
+}
+
 fn dof_name(model: &Model, k: usize) -> String {
     let j = &model.joints()[model.joint_of_dof(k)];
     if j.nv() == 1 {
@@ -506,7 +518,8 @@ pub(crate) fn summarize_profile_with(
     power.clear();
     power.extend(torque.iter().zip(speed).map(|(t, v)| t * v));
     let power = &power[..];
-    peaks.clear();
+    // The joint names of an earlier summary are reused (no allocation when the model is the same).
+    peaks.truncate(nv);
     violations.clear();
     for k in 0..nv {
         if interrupt.is_raised() {
@@ -514,8 +527,16 @@ pub(crate) fn summarize_profile_with(
                 during: "torque profile summary",
             });
         }
+        let joint = match peaks.get_mut(k) {
+            Some(old) => {
+                let mut name = core::mem::take(&mut old.joint);
+                write_dof_name(model, k, &mut name);
+                name
+            }
+            None => dof_name(model, k),
+        };
         let mut p = JointPeaks {
-            joint: dof_name(model, k),
+            joint,
             dof: k,
             max_abs_torque: 0.0,
             torque_time: time.first().copied().unwrap_or(0.0),
@@ -562,7 +583,10 @@ pub(crate) fn summarize_profile_with(
             }
         }
         p.rms_torque = crate::math::sqrt(p.rms_torque / (n.max(1) as Real));
-        peaks.push(p);
+        match peaks.get_mut(k) {
+            Some(slot) => *slot = p,
+            None => peaks.push(p),
+        }
     }
     Ok(())
 }

@@ -33,7 +33,8 @@ use alloc::vec::Vec;
 
 use super::plan::{Support, WalkParams};
 use super::support::{MarginCache, Point2};
-use super::walk::{plan_walk_into, WalkPlan, NQ};
+use super::walk::{WalkModel, WalkPlan, NQ};
+use super::GaitPlanner;
 use crate::algorithm::rnea::rnea_unchecked;
 use crate::algorithm::torque_profile::TorqueProfile;
 use crate::data::Data;
@@ -72,65 +73,77 @@ pub struct WalkDynamics {
     pub profile: TorqueProfile,
 }
 
-/// Replays `plan` on the floating-base biped11 of `biped` (see the module docs).
+/// Replays `plan` on the floating-base biped11 of `biped` (see the module docs). A one-shot convenience:
+/// [`GaitPlanner::plan`](super::GaitPlanner::plan) replays into reused storage.
 pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynamics> {
+    let mut kinematics = WalkModel::new(biped)?;
+    let mut ws = DynamicsWorkspace::new(&kinematics.model, biped)?;
     let mut out = WalkDynamics::default();
-    walk_dynamics_into(biped, plan, &mut out)?;
+    replay(
+        &mut kinematics,
+        &mut ws,
+        plan,
+        &mut out,
+        crate::interrupt::Interrupt::never(),
+    )?;
     Ok(out)
 }
 
-/// [`walk_dynamics`] into `out`, reusing the storage of its vectors (every field is overwritten; on error
-/// the contents are unspecified).
-pub fn walk_dynamics_into(
-    biped: &Biped11Params,
-    plan: &WalkPlan,
-    out: &mut WalkDynamics,
-) -> Result<()> {
-    walk_dynamics_by(biped, plan, out, crate::interrupt::Interrupt::never())
+/// What the replay derives from the model once (the sole joints, the torso's children, the world
+/// gravity, the sole centre) and its reusable memory.
+pub(crate) struct DynamicsWorkspace {
+    /// Joints carrying the left and the right sole.
+    sole_joints: [JointIndex; 2],
+    root_children: Vec<JointIndex>,
+    /// World gravity (the model's gravity with the torso upright), restored after every replay.
+    gravity: Vector3,
+    /// Sole frame to sole centre along x (m).
+    foot_centre: Real,
+    /// Generalised contact forces `Σ Jᵀ w` of one sample.
+    gen: Vec<Real>,
+    margins: MarginCache,
 }
 
-/// [`walk_dynamics_into`] checking `interrupt` at every sample ([`Error::Interrupted`]).
-fn walk_dynamics_by(
-    biped: &Biped11Params,
+impl DynamicsWorkspace {
+    /// For `model`, biped11 built from `biped`.
+    pub(crate) fn new(model: &Model, biped: &Biped11Params) -> Result<Self> {
+        let (lf, rf) = (model.frame_id(LEFT_SOLE)?, model.frame_id(RIGHT_SOLE)?);
+        Ok(Self {
+            sole_joints: [model.frame(lf)?.parent, model.frame(rf)?.parent],
+            root_children: model.children(0).to_vec(),
+            gravity: model.gravity(),
+            foot_centre: 0.5 * biped.foot_length - biped.heel_to_ankle,
+            gen: alloc::vec![0.0; model.nv()],
+            margins: MarginCache::new(),
+        })
+    }
+}
+
+/// [`walk_dynamics`] of `plan` into `out`, on the model of `kinematics` (whose gravity it sets per sample
+/// and restores), reusing the storage of `out` and `ws` (every field is overwritten; on error the contents
+/// are unspecified), checking `interrupt` at every sample ([`Error::Interrupted`]).
+pub(crate) fn replay(
+    kinematics: &mut WalkModel,
+    ws: &mut DynamicsWorkspace,
     plan: &WalkPlan,
     out: &mut WalkDynamics,
     interrupt: crate::interrupt::Interrupt,
 ) -> Result<()> {
-    let mut fixed = biped.build()?;
-    let mut data = Data::new(&fixed);
-    let (lf, rf) = (fixed.frame_id(LEFT_SOLE)?, fixed.frame_id(RIGHT_SOLE)?);
-    let (lj, rj) = (fixed.frame(lf)?.parent, fixed.frame(rf)?.parent);
-    let nv = fixed.nv();
-    // World gravity (the model's gravity is that of the world with the torso upright).
-    let gravity = fixed.gravity();
-    let root_children: Vec<usize> = fixed.children(0).to_vec();
+    let r = replay_samples(kinematics, ws, plan, out, interrupt);
+    kinematics.model.gravity = ws.gravity;
+    r?;
+    crate::algorithm::torque_profile::summarize_profile_with(
+        &kinematics.model,
+        &mut out.profile,
+        plan.qd.as_flattened(),
+        interrupt,
+    )
+}
+
+/// Checks that every series of `plan` has one entry per sample and is finite: every input of the RNEA comes
+/// from them, which then runs unchecked.
+fn check_plan(plan: &WalkPlan) -> Result<()> {
     let n = plan.q.len();
-    let foot_centre = 0.5 * biped.foot_length - biped.heel_to_ankle;
-    out.min_margin = Real::INFINITY;
-    out.min_margin_time = 0.0;
-    out.wrench_residual = 0.0;
-    for v in [
-        &mut out.zmp_margin,
-        &mut out.vertical_force,
-        &mut out.left_load,
-    ] {
-        v.clear();
-        v.reserve(n);
-    }
-    out.zmp.clear();
-    out.zmp.reserve(n);
-    for v in [&mut out.left_wrench, &mut out.right_wrench] {
-        v.clear();
-        v.reserve(n);
-    }
-    out.torque.clear();
-    out.torque.reserve(n);
-    out.profile.time.clear();
-    out.profile.time.extend_from_slice(&plan.task.time);
-    out.profile.torque.clear();
-    out.profile.torque.reserve(n * NQ);
-    // Every input of the RNEA comes from these series: checked once here (lengths and finiteness), the RNEA
-    // then runs unchecked.
     for (what, len) in [
         ("plan.qd", plan.qd.len()),
         ("plan.qdd", plan.qdd.len()),
@@ -166,8 +179,47 @@ fn walk_dynamics_by(
         crate::error::check_finite("plan.torso", t.translation.as_slice())?;
         crate::error::check_finite("plan.torso", t.rotation.as_slice())?;
     }
-    let mut gen = alloc::vec![0.0; nv];
-    let mut margins = MarginCache::new();
+    Ok(())
+}
+
+/// The per-sample part of [`replay`] (everything but the torque profile's summary).
+fn replay_samples(
+    kinematics: &mut WalkModel,
+    ws: &mut DynamicsWorkspace,
+    plan: &WalkPlan,
+    out: &mut WalkDynamics,
+    interrupt: crate::interrupt::Interrupt,
+) -> Result<()> {
+    let (fixed, data) = (&mut kinematics.model, &mut kinematics.data);
+    let [lj, rj] = ws.sole_joints;
+    let gravity = ws.gravity;
+    let n = plan.q.len();
+    let foot_centre = ws.foot_centre;
+    out.min_margin = Real::INFINITY;
+    out.min_margin_time = 0.0;
+    out.wrench_residual = 0.0;
+    for v in [
+        &mut out.zmp_margin,
+        &mut out.vertical_force,
+        &mut out.left_load,
+    ] {
+        v.clear();
+        v.reserve(n);
+    }
+    out.zmp.clear();
+    out.zmp.reserve(n);
+    for v in [&mut out.left_wrench, &mut out.right_wrench] {
+        v.clear();
+        v.reserve(n);
+    }
+    out.torque.clear();
+    out.torque.reserve(n);
+    out.profile.time.clear();
+    out.profile.time.extend_from_slice(&plan.task.time);
+    out.profile.torque.clear();
+    out.profile.torque.reserve(n * NQ);
+    check_plan(plan)?;
+    let (gen, margins, root_children) = (&mut ws.gen, &mut ws.margins, &ws.root_children);
     for i in 0..n {
         if interrupt.is_raised() {
             return Err(Error::Interrupted {
@@ -181,16 +233,10 @@ fn walk_dynamics_by(
         let apparent = r.transpose() * (gravity - Vector3::from(plan.torso_acceleration[i]));
         // (Set in place: `Model::with_gravity` would move the whole model twice per sample.)
         fixed.gravity = apparent;
-        rnea_unchecked(
-            &fixed,
-            &mut data,
-            &plan.q[i],
-            &plan.qd[i],
-            Some(&plan.qdd[i]),
-        );
+        rnea_unchecked(fixed, data, &plan.q[i], &plan.qd[i], Some(&plan.qdd[i]));
         // The wrench the torso's support must supply (torso frame, about its origin): the torso link's own
         // `I₀ a₀` (at rest, accelerating by −g′) plus what its children's joints transmit.
-        let base = root_wrench(&fixed, &data, &root_children, &apparent);
+        let base = root_wrench(fixed, data, root_children, &apparent);
         let tau = &data.tau;
         let f_w = r * base.linear;
         let n_w = r * base.angular + t.translation.cross(&f_w);
@@ -235,10 +281,10 @@ fn walk_dynamics_by(
         gen.fill(0.0);
         // A foot without load (single support) contributes exactly zero.
         if alpha != 0.0 {
-            add_contact_torques(&fixed, &data, lj, &wtl, &mut gen);
+            add_contact_torques(fixed, data, lj, &wtl, gen);
         }
         if alpha != 1.0 {
-            add_contact_torques(&fixed, &data, rj, &wtr, &mut gen);
+            add_contact_torques(fixed, data, rj, &wtr, gen);
         }
         let balance = base - (wtl + wtr);
         for k in 0..3 {
@@ -260,12 +306,6 @@ fn walk_dynamics_by(
         out.right_wrench.push(wr);
         out.torque.push(tj);
     }
-    crate::algorithm::torque_profile::summarize_profile_with(
-        &fixed,
-        &mut out.profile,
-        plan.qd.as_flattened(),
-        interrupt,
-    )?;
     Ok(())
 }
 
@@ -369,28 +409,18 @@ pub struct Walk {
     pub dynamics: WalkDynamics,
 }
 
-/// Plans a walk and checks it under the stability criterion: the ZMP of the full multibody model must stay
-/// inside the support polygon by at least `params.zmp_margin` at every sample. Errors with
-/// [`Error::Unstable`] (when and by how much) otherwise, and with [`Error::InvalidParameter`] for parameters
-/// the biped cannot walk (too long a step, too high a clearance, …).
+/// Plans a walk and checks it under the stability criterion (see [`GaitPlanner::plan`]). A one-shot
+/// convenience: planning many walks of one biped (a parameter sweep, an optimisation) with one
+/// [`GaitPlanner`] builds the model once and allocates nothing after the first walk of a given size.
 pub fn plan(biped: &Biped11Params, params: &WalkParams) -> Result<Walk> {
-    let mut walk = Walk::default();
-    plan_into(biped, params, &mut walk)?;
-    Ok(walk)
+    let mut planner = GaitPlanner::new(biped)?;
+    planner.plan(params)?;
+    Ok(planner.into_walk())
 }
 
-/// [`plan`] into `walk`, reusing the storage of all its series: planning many walks (a parameter sweep, an
-/// optimisation) into one `Walk` allocates almost nothing after the first. On error `walk` holds whatever was
-/// planned so far (unspecified) — and, for [`Error::Unstable`], the whole walk that failed the criterion.
-///
-/// Measured on the project's machine (2-core VM), 10-step walk at 200 Hz (`cargo bench --bench bipedyn --
-/// gait/`, criterion medians of one run): 4.54 ms planning again into the same `Walk`, 4.89 ms for [`plan`],
-/// which needs 3.3 MB of fresh result memory every call — up to 6.7 ms when the allocator has just returned
-/// that memory to the system and it has to be faulted in again (about 640 page faults per plan).
-pub fn plan_into(biped: &Biped11Params, params: &WalkParams, walk: &mut Walk) -> Result<()> {
-    plan_walk_into(biped, params, &mut walk.plan)?;
-    walk_dynamics_by(biped, &walk.plan, &mut walk.dynamics, params.interrupt)?;
-    let dynamics = &walk.dynamics;
+/// The walk's stability criterion: [`Error::Unstable`] when the full model's ZMP comes closer than
+/// `params.zmp_margin` to the edge of the support polygon.
+pub(crate) fn check_stability(dynamics: &WalkDynamics, params: &WalkParams) -> Result<()> {
     if dynamics.min_margin < params.zmp_margin {
         return Err(Error::Unstable {
             time: dynamics.min_margin_time,

@@ -4,11 +4,14 @@
 pub mod com;
 pub mod dynamics;
 pub mod plan;
+pub mod planner;
 pub mod preview;
 pub mod spline;
 pub mod support;
 pub mod supported;
 pub mod walk;
+
+pub use planner::GaitPlanner;
 
 use crate::error::Result;
 use crate::math::Real;

@@ -13,7 +13,7 @@ use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;
 
-use super::preview::{PreviewController, PreviewOptions};
+use super::preview::{CartTrajectory, PreviewController, PreviewOptions};
 use super::support::{convex_hull_fixed, Point2};
 use crate::error::{Error, Result};
 use crate::math::{cos, sqrt, Real, Vector3};
@@ -358,59 +358,255 @@ pub fn foot_corners(biped: &Biped11Params, p: Point2) -> [Point2; 4] {
 }
 
 /// Plans footsteps, sole trajectories, the ZMP reference and the cart-table CoM. `com_height` is the CoM height
-/// above the floor for the cart-table model (the full-model CoM at the nominal posture).
+/// above the floor for the cart-table model (the full-model CoM at the nominal posture). A one-shot
+/// convenience: [`GaitPlanner`](super::GaitPlanner) plans the whole walk into reused storage.
 pub fn plan_task_space(
     biped: &Biped11Params,
     params: &WalkParams,
     com_height: Real,
 ) -> Result<TaskPlan> {
+    params.validate(biped)?;
     let mut plan = TaskPlan::default();
-    plan_task_space_into(biped, params, com_height, &mut plan)?;
+    fill_task_plan(
+        biped,
+        params,
+        com_height,
+        &mut plan,
+        &mut TaskWorkspace::default(),
+    )?;
     Ok(plan)
 }
 
-/// [`plan_task_space`] into `plan`, reusing the storage of its vectors (every field is overwritten; on error
-/// the contents are unspecified).
-pub fn plan_task_space_into(
+/// The reusable memory of the task-space plan besides the plan itself: the ZMP reference by axis, the preview
+/// terms, the cart-table trajectories and the last preview controller (kept while the sampling time, the CoM
+/// height and the options stay the same: its design is deterministic, so reusing it changes no number).
+#[derive(Default)]
+pub(crate) struct TaskWorkspace {
+    zmp_x: Vec<Real>,
+    zmp_y: Vec<Real>,
+    preview: [Vec<Real>; 2],
+    cart: [CartTrajectory; 2],
+    controller: Option<(PreviewOptions, PreviewController)>,
+}
+
+/// The preview controller for `dt`, `com_height` and `options`: the one kept in `slot` if it was designed for
+/// them, else a new one (kept there).
+fn controller<'c>(
+    slot: &'c mut Option<(PreviewOptions, PreviewController)>,
+    dt: Real,
+    com_height: Real,
+    options: &PreviewOptions,
+) -> Result<&'c PreviewController> {
+    let kept = match slot.take() {
+        Some((o, c)) if o == *options && c.dt == dt && c.z_c == com_height && c.g == GRAVITY => {
+            (o, c)
+        }
+        _ => (
+            *options,
+            PreviewController::new(dt, com_height, GRAVITY, options)?,
+        ),
+    };
+    Ok(&slot.insert(kept).1)
+}
+
+/// The timing of a walk's phases and where its feet go (from validated parameters), for
+/// [`Timeline::sample`].
+struct Timeline<'a> {
+    params: &'a WalkParams,
+    /// Footprints: the initial pair, then the swings in order.
+    footsteps: &'a [Footstep],
+    /// End of the quiet standing at the start (s).
+    t_quiet: Real,
+    /// Start of the first swing (s).
+    t_first: Real,
+    /// End of the last step (s).
+    t_last: Real,
+    /// Weight-shift duration (s).
+    shift: Real,
+    /// Single support of one step (s).
+    t_ss: Real,
+    /// Double support of one step (s).
+    t_ds: Real,
+    /// Sampling time (s).
+    dt: Real,
+    /// Sole frame to sole centre along x (m).
+    foot_centre: Real,
+}
+
+/// Where the feet are and the ZMP reference at one sample.
+struct SampleState {
+    support: Support,
+    left: Point2,
+    right: Point2,
+    /// Heights of the soles above the floor.
+    lz: Real,
+    rz: Real,
+    zmp: Point2,
+}
+
+/// The feet placed by the swings landed so far (`landed` of them): the swing index only grows with time, so
+/// each landing is applied once (re-walking all landed swings at every sample made planning quadratic in the
+/// number of steps: 4 s for 5,000 steps).
+struct Landed {
+    landed: usize,
+    left: Point2,
+    right: Point2,
+}
+
+impl Timeline<'_> {
+    fn n_swings(&self) -> usize {
+        self.params.steps + 1
+    }
+
+    /// The ZMP reference over the sole of a foot at `p`.
+    fn zmp_of(&self, p: Point2) -> Point2 {
+        [p[0] + self.foot_centre, self.params.lateral_sway * p[1]]
+    }
+
+    /// The state of the walk at time `t`, the samples taken in time order.
+    fn sample(&self, t: Real, placed: &mut Landed) -> SampleState {
+        let footsteps = self.footsteps;
+        let n_swings = self.n_swings();
+        let step_period = self.params.step_period;
+        // Which swing are we in (0 = before the first)?
+        let rel = t - self.t_first;
+        let (left, right) = (footsteps[0].position, footsteps[1].position);
+        if rel < 0.0 {
+            // Starting phase: quiet standing, then the ZMP moves from the midline over the left foot (the first
+            // stance foot).
+            let s = min_jerk((t - self.t_quiet) / self.shift);
+            let target = self.zmp_of(left);
+            return SampleState {
+                support: Support::Double,
+                left,
+                right,
+                lz: 0.0,
+                rz: 0.0,
+                zmp: [target[0] * s, target[1] * s],
+            };
+        }
+        // Swings that have landed so far.
+        let k = ((rel / step_period) as usize + 1).min(n_swings + 1);
+        while placed.landed < (k - 1).min(n_swings) {
+            let fs = &footsteps[2 + placed.landed];
+            match fs.foot {
+                Support::Left => placed.left = fs.position,
+                _ => placed.right = fs.position,
+            }
+            placed.landed += 1;
+        }
+        let (mut left, mut right) = (placed.left, placed.right);
+        if k > n_swings {
+            // Closing phase: the ZMP moves from the last stance foot back between the ankles, then quiet
+            // standing — where the walk started (the same posture: the CoM over the ankles, no ankle torque).
+            let s = min_jerk((t - self.t_last) / self.shift);
+            let last = footsteps[2 + n_swings - 1];
+            let from = match last.foot {
+                Support::Left => self.zmp_of(right),
+                _ => self.zmp_of(left),
+            };
+            let mid = [0.5 * (left[0] + right[0]), 0.5 * (left[1] + right[1])];
+            return SampleState {
+                support: Support::Double,
+                left,
+                right,
+                lz: 0.0,
+                rz: 0.0,
+                zmp: [
+                    from[0] + (mid[0] - from[0]) * s,
+                    from[1] + (mid[1] - from[1]) * s,
+                ],
+            };
+        }
+        let swing = footsteps[1 + k];
+        let phase = rel - (k as Real - 1.0) * step_period;
+        let stance_pos = match swing.foot {
+            Support::Left => right,
+            _ => left,
+        };
+        let (mut lz, mut rz) = (0.0, 0.0);
+        let (support, zmp);
+        if phase < self.t_ss {
+            support = if swing.foot == Support::Right {
+                Support::Left
+            } else {
+                Support::Right
+            };
+            let s = phase / self.t_ss;
+            let from = match swing.foot {
+                Support::Left => left,
+                _ => right,
+            };
+            let b = min_jerk(s);
+            let p = [
+                from[0] + (swing.position[0] - from[0]) * b,
+                from[1] + (swing.position[1] - from[1]) * b,
+            ];
+            let z = self.params.step_height * lift(s);
+            match swing.foot {
+                Support::Left => {
+                    left = p;
+                    lz = z;
+                }
+                _ => {
+                    right = p;
+                    rz = z;
+                }
+            }
+            zmp = self.zmp_of(stance_pos);
+        } else {
+            // Double support ending the step: the ZMP moves from the old stance foot to the one that just
+            // landed (the next stance foot); after the closing swing it stays for the closing phase.
+            support = Support::Double;
+            match swing.foot {
+                Support::Left => left = swing.position,
+                _ => right = swing.position,
+            }
+            let s = min_jerk((phase - self.t_ss) / self.t_ds.max(self.dt));
+            let from = self.zmp_of(stance_pos);
+            let to = if k < n_swings {
+                self.zmp_of(swing.position)
+            } else {
+                from
+            };
+            zmp = [
+                from[0] + (to[0] - from[0]) * s,
+                from[1] + (to[1] - from[1]) * s,
+            ];
+        }
+        SampleState {
+            support,
+            left,
+            right,
+            lz,
+            rz,
+            zmp,
+        }
+    }
+}
+
+/// Footprints: the initial pair, then alternating swings starting with the right foot, then the closing one;
+/// into `footsteps` (cleared first).
+fn place_footsteps(
     biped: &Biped11Params,
     params: &WalkParams,
-    com_height: Real,
-    plan: &mut TaskPlan,
-) -> Result<()> {
-    params.validate(biped)?;
-    if !com_height.is_finite() || com_height <= 0.0 {
-        return Err(Error::InvalidParameter {
-            name: String::from("com_height"),
-            value: com_height,
-            reason: "must be finite and > 0",
-        });
-    }
-    let dt = 1.0 / params.sample_rate;
+    t_first: Real,
+    t_ss: Real,
+    footsteps: &mut Vec<Footstep>,
+) {
     let l = params.step_length;
     let (yl, yr) = (biped.l2, -biped.l7);
-    let t_ds = params.step_period * params.double_support_fraction;
-    let t_ss = params.step_period - t_ds;
-    let foot_centre = 0.5 * biped.foot_length - biped.heel_to_ankle;
-    let shift = params.shift_time();
-    // Phase boundaries: quiet standing until t_quiet, weight shift until t_first (first swing), swings until
-    // t_last, weight shift back until t_back, quiet standing to the end.
-    let t_quiet = params.settle_time;
-    let t_first = t_quiet + shift;
-    let t_last = t_first + (params.steps as Real + 1.0) * params.step_period;
-
-    // Footprints: the initial pair, then alternating swings starting with the right foot, then the closing one.
-    let mut footsteps = alloc::vec![
-        Footstep {
-            foot: Support::Left,
-            position: [0.0, yl],
-            time: 0.0
-        },
-        Footstep {
-            foot: Support::Right,
-            position: [0.0, yr],
-            time: 0.0
-        },
-    ];
+    footsteps.clear();
+    footsteps.push(Footstep {
+        foot: Support::Left,
+        position: [0.0, yl],
+        time: 0.0,
+    });
+    footsteps.push(Footstep {
+        foot: Support::Right,
+        position: [0.0, yr],
+        time: 0.0,
+    });
     let n_swings = params.steps + 1;
     for k in 1..=n_swings {
         let foot = if k % 2 == 1 {
@@ -431,44 +627,87 @@ pub fn plan_task_space_into(
             time: land,
         });
     }
+}
+
+/// The task-space plan of validated `params` into `plan`, reusing the storage of its vectors and of `ws`
+/// (every field is overwritten; on error the contents are unspecified). Allocates nothing when `plan` and
+/// `ws` hold a plan of the same size.
+pub(crate) fn fill_task_plan(
+    biped: &Biped11Params,
+    params: &WalkParams,
+    com_height: Real,
+    plan: &mut TaskPlan,
+    ws: &mut TaskWorkspace,
+) -> Result<()> {
+    if !com_height.is_finite() || com_height <= 0.0 {
+        return Err(Error::InvalidParameter {
+            name: String::from("com_height"),
+            value: com_height,
+            reason: "must be finite and > 0",
+        });
+    }
+    let dt = 1.0 / params.sample_rate;
+    let t_ds = params.step_period * params.double_support_fraction;
+    let t_ss = params.step_period - t_ds;
+    let shift = params.shift_time();
+    // Phase boundaries: quiet standing until t_quiet, weight shift until t_first (first swing), swings until
+    // t_last, weight shift back until t_back, quiet standing to the end.
+    let t_quiet = params.settle_time;
+    let t_first = t_quiet + shift;
+    let t_last = t_first + (params.steps as Real + 1.0) * params.step_period;
+    place_footsteps(biped, params, t_first, t_ss, &mut plan.footsteps);
 
     let n = libm_ceil(params.duration() / dt) as usize + 1;
     plan.dt = dt;
     plan.com_height = com_height;
-    plan.footsteps.clear();
-    plan.footsteps.extend_from_slice(&footsteps);
+    for v in [&mut plan.left_sole, &mut plan.right_sole] {
+        v.clear();
+        v.reserve_exact(n);
+    }
+    for v in [&mut plan.zmp_reference, &mut plan.cart_zmp] {
+        v.clear();
+        v.reserve_exact(n);
+    }
+    for v in [
+        &mut plan.com,
+        &mut plan.com_velocity,
+        &mut plan.com_acceleration,
+    ] {
+        v.clear();
+        v.reserve_exact(n);
+    }
     plan.time.clear();
-    plan.support.clear();
-    plan.left_sole.clear();
-    plan.right_sole.clear();
-    plan.zmp_reference.clear();
-    plan.com.clear();
-    plan.com_velocity.clear();
-    plan.com_acceleration.clear();
-    plan.cart_zmp.clear();
-    plan.support_polygons.clear();
-    plan.support_polygon_index.clear();
     plan.time.reserve_exact(n);
+    plan.support.clear();
     plan.support.reserve_exact(n);
-    plan.left_sole.reserve_exact(n);
-    plan.right_sole.reserve_exact(n);
-    plan.zmp_reference.reserve_exact(n);
-    plan.com.reserve_exact(n);
-    plan.com_velocity.reserve_exact(n);
-    plan.com_acceleration.reserve_exact(n);
-    plan.cart_zmp.reserve_exact(n);
+    plan.support_polygon_index.clear();
     plan.support_polygon_index.reserve_exact(n);
-    let sway = params.lateral_sway;
-    let zmp_of = |p: Point2| [p[0] + foot_centre, sway * p[1]];
-    let mut zx = Vec::with_capacity(n);
-    let mut zy = Vec::with_capacity(n);
+    let (zx, zy) = (&mut ws.zmp_x, &mut ws.zmp_y);
+    zx.clear();
+    zx.reserve(n);
+    zy.clear();
+    zy.reserve(n);
+    let timeline = Timeline {
+        params,
+        footsteps: &plan.footsteps,
+        t_quiet,
+        t_first,
+        t_last,
+        shift,
+        t_ss,
+        t_ds,
+        dt,
+        foot_centre: 0.5 * biped.foot_length - biped.heel_to_ankle,
+    };
     let mut last_corners: Option<(usize, [Point2; 8])> = None;
     let mut hull = [[0.0; 2]; 16];
-    // Feet placed by the swings landed so far (`landed` of them): the swing index only grows with time, so
-    // each landing is applied once (re-walking all landed swings at every sample made planning quadratic in
-    // the number of steps: 4 s for 5,000 steps).
-    let mut landed = 0usize;
-    let (mut placed_left, mut placed_right) = (footsteps[0].position, footsteps[1].position);
+    // The support polygons kept so far; the inner vectors of an earlier plan are reused.
+    let mut polygons = 0usize;
+    let mut placed = Landed {
+        landed: 0,
+        left: plan.footsteps[0].position,
+        right: plan.footsteps[1].position,
+    };
     for i in 0..n {
         if i % 1024 == 0 && params.interrupt.is_raised() {
             return Err(Error::Interrupted {
@@ -476,110 +715,11 @@ pub fn plan_task_space_into(
             });
         }
         let t = i as Real * dt;
-        // Which swing are we in (0 = before the first)?
-        let rel = t - t_first;
-        let (mut left, mut right) = (footsteps[0].position, footsteps[1].position);
-        let mut lz = 0.0;
-        let mut rz = 0.0;
-        let support;
-        let zmp;
-        if rel < 0.0 {
-            // Starting phase: quiet standing, then the ZMP moves from the midline over the left foot (the first
-            // stance foot).
-            support = Support::Double;
-            let s = min_jerk((t - t_quiet) / shift);
-            let target = zmp_of(left);
-            zmp = [target[0] * s, target[1] * s];
-        } else {
-            // Swings that have landed so far.
-            let k = ((rel / params.step_period) as usize + 1).min(n_swings + 1);
-            while landed < (k - 1).min(n_swings) {
-                let fs = &footsteps[2 + landed];
-                match fs.foot {
-                    Support::Left => placed_left = fs.position,
-                    _ => placed_right = fs.position,
-                }
-                landed += 1;
-            }
-            left = placed_left;
-            right = placed_right;
-            if k > n_swings {
-                // Closing phase: the ZMP moves from the last stance foot back between the ankles, then quiet
-                // standing — where the walk started (the same posture: the CoM over the ankles, no ankle
-                // torque).
-                support = Support::Double;
-                let s = min_jerk((t - t_last) / shift);
-                let last = footsteps[2 + n_swings - 1];
-                let from = match last.foot {
-                    Support::Left => zmp_of(right),
-                    _ => zmp_of(left),
-                };
-                let mid = [0.5 * (left[0] + right[0]), 0.5 * (left[1] + right[1])];
-                zmp = [
-                    from[0] + (mid[0] - from[0]) * s,
-                    from[1] + (mid[1] - from[1]) * s,
-                ];
-            } else {
-                let swing = footsteps[1 + k];
-                let phase = rel - (k as Real - 1.0) * params.step_period;
-                let stance_pos = match swing.foot {
-                    Support::Left => right,
-                    _ => left,
-                };
-                if phase < t_ss {
-                    support = if swing.foot == Support::Right {
-                        Support::Left
-                    } else {
-                        Support::Right
-                    };
-                    let s = phase / t_ss;
-                    let from = match swing.foot {
-                        Support::Left => left,
-                        _ => right,
-                    };
-                    let b = min_jerk(s);
-                    let p = [
-                        from[0] + (swing.position[0] - from[0]) * b,
-                        from[1] + (swing.position[1] - from[1]) * b,
-                    ];
-                    let z = params.step_height * lift(s);
-                    match swing.foot {
-                        Support::Left => {
-                            left = p;
-                            lz = z;
-                        }
-                        _ => {
-                            right = p;
-                            rz = z;
-                        }
-                    }
-                    zmp = zmp_of(stance_pos);
-                } else {
-                    // Double support ending the step: the ZMP moves from the old stance foot to the one that just
-                    // landed (the next stance foot); after the closing swing it stays for the closing phase.
-                    support = Support::Double;
-                    match swing.foot {
-                        Support::Left => left = swing.position,
-                        _ => right = swing.position,
-                    }
-                    let s = min_jerk((phase - t_ss) / t_ds.max(dt));
-                    let from = zmp_of(stance_pos);
-                    let to = if k < n_swings {
-                        zmp_of(swing.position)
-                    } else {
-                        from
-                    };
-                    zmp = [
-                        from[0] + (to[0] - from[0]) * s,
-                        from[1] + (to[1] - from[1]) * s,
-                    ];
-                }
-            }
-        }
+        let s = timeline.sample(t, &mut placed);
         let mut pts = [[0.0; 2]; 8];
         let mut count = 0;
-        for (foot, p) in [(Support::Left, left), (Support::Right, right)] {
-            if support == Support::Double || support == foot {
+        for (foot, p) in [(Support::Left, s.left), (Support::Right, s.right)] {
+            if s.support == Support::Double || s.support == foot {
                 pts[count..count + 4].copy_from_slice(&foot_corners(biped, p));
                 count += 4;
             }
@@ -588,23 +728,33 @@ pub fn plan_task_space_into(
         if last_corners.as_ref() != Some(&(count, pts)) {
             let hull_len = convex_hull_fixed(&pts[..count], &mut hull);
             last_corners = Some((count, pts));
-            plan.support_polygons.push(hull[..hull_len].to_vec());
+            match plan.support_polygons.get_mut(polygons) {
+                Some(p) => {
+                    p.clear();
+                    p.extend_from_slice(&hull[..hull_len]);
+                }
+                None => plan.support_polygons.push(hull[..hull_len].to_vec()),
+            }
+            polygons += 1;
         }
-        plan.support_polygon_index
-            .push(plan.support_polygons.len() - 1);
+        plan.support_polygon_index.push(polygons - 1);
         plan.time.push(t);
-        plan.support.push(support);
-        plan.left_sole
-            .push(SE3::from_translation(Vector3::new(left[0], left[1], lz)));
-        plan.right_sole
-            .push(SE3::from_translation(Vector3::new(right[0], right[1], rz)));
-        plan.zmp_reference.push(zmp);
-        zx.push(zmp[0]);
-        zy.push(zmp[1]);
+        plan.support.push(s.support);
+        plan.left_sole.push(SE3::from_translation(Vector3::new(
+            s.left[0], s.left[1], s.lz,
+        )));
+        plan.right_sole.push(SE3::from_translation(Vector3::new(
+            s.right[0], s.right[1], s.rz,
+        )));
+        plan.zmp_reference.push(s.zmp);
+        zx.push(s.zmp[0]);
+        zy.push(s.zmp[1]);
     }
-    let g = 9.80665;
-    let ctl = PreviewController::new(dt, com_height, g, &params.preview)?;
-    let [cx, cy] = ctl.track_pair(&zx, &zy)?;
+    plan.support_polygons.truncate(polygons);
+    let (zx, zy) = (&ws.zmp_x, &ws.zmp_y);
+    let ctl = controller(&mut ws.controller, dt, com_height, &params.preview)?;
+    ctl.track_pair_into(zx, zy, &mut ws.preview, &mut ws.cart)?;
+    let [cx, cy] = &ws.cart;
     for i in 0..n {
         plan.com.push([cx.com[i], cy.com[i], com_height]);
         plan.com_velocity
@@ -615,6 +765,9 @@ pub fn plan_task_space_into(
     }
     Ok(())
 }
+
+/// Standard gravity of the cart-table model (m/s²).
+const GRAVITY: Real = 9.80665;
 
 fn libm_ceil(x: Real) -> Real {
     let f = x - (x % 1.0);

@@ -242,10 +242,18 @@ impl PreviewController {
     /// (every sample past the end sees the last value). `A_c` is stable, so rounding errors do not grow: the
     /// terms equal the direct sums to about 1e-15 relative (a unit test checks it).
     pub fn preview_terms(&self, zmp_ref: &[Real]) -> Vec<Real> {
+        let mut out = Vec::new();
+        self.preview_terms_into(zmp_ref, &mut out);
+        out
+    }
+
+    /// [`PreviewController::preview_terms`] into `out`, reusing its storage (resized to `zmp_ref.len()`).
+    pub(crate) fn preview_terms_into(&self, zmp_ref: &[Real], out: &mut Vec<Real>) {
         let n = zmp_ref.len();
-        let mut out = alloc::vec![0.0; n];
+        out.clear();
+        out.resize(n, 0.0);
         let Some(&last) = zmp_ref.last() else {
-            return out;
+            return;
         };
         let np = self.gain_preview.len();
         let z = |i: usize| if i < n { zmp_ref[i] } else { last };
@@ -257,7 +265,6 @@ impl PreviewController {
             }
             out[k] = self.gain_preview[0] * z(k + 1) + r.w.dot(&v);
         }
-        out
     }
 
     /// Runs the controller along a ZMP reference (one axis, one value per sample, held constant after its end)
@@ -293,6 +300,20 @@ impl PreviewController {
     /// [`PreviewController::track`] of two axes sharing the controller (x and y of a walk), from rest at 0:
     /// bit for bit the two separate runs.
     pub fn track_pair(&self, ref_x: &[Real], ref_y: &[Real]) -> Result<[CartTrajectory; 2]> {
+        let mut out = [CartTrajectory::default(), CartTrajectory::default()];
+        self.track_pair_into(ref_x, ref_y, &mut [Vec::new(), Vec::new()], &mut out)?;
+        Ok(out)
+    }
+
+    /// [`PreviewController::track_pair`] into `out`, reusing its storage and that of `preview` (the preview
+    /// terms of the two axes, workspace).
+    pub(crate) fn track_pair_into(
+        &self,
+        ref_x: &[Real],
+        ref_y: &[Real],
+        preview: &mut [Vec<Real>; 2],
+        out: &mut [CartTrajectory; 2],
+    ) -> Result<()> {
         crate::error::check_finite("zmp_ref", ref_x)?;
         crate::error::check_finite("zmp_ref", ref_y)?;
         if ref_x.len() != ref_y.len() {
@@ -303,15 +324,20 @@ impl PreviewController {
             });
         }
         let n = ref_x.len();
-        let new_out = || CartTrajectory {
-            com: Vec::with_capacity(n),
-            com_velocity: Vec::with_capacity(n),
-            com_acceleration: Vec::with_capacity(n),
-            zmp: Vec::with_capacity(n),
-        };
-        let mut out = [new_out(), new_out()];
+        for o in out.iter_mut() {
+            for v in [
+                &mut o.com,
+                &mut o.com_velocity,
+                &mut o.com_acceleration,
+                &mut o.zmp,
+            ] {
+                v.clear();
+                v.reserve_exact(n);
+            }
+        }
         let refs = [ref_x, ref_y];
-        let preview = [self.preview_terms(ref_x), self.preview_terms(ref_y)];
+        self.preview_terms_into(ref_x, &mut preview[0]);
+        self.preview_terms_into(ref_y, &mut preview[1]);
         let mut x = [Vector3::zeros(); 2];
         let mut sum_e = [0.0; 2];
         for k in 0..n {
@@ -327,7 +353,7 @@ impl PreviewController {
                 x[a] = self.a * x[a] + self.b * u;
             }
         }
-        Ok(out)
+        Ok(())
     }
 }
 

@@ -1,6 +1,5 @@
 //! Cubic splines through uniformly sampled data: C² interpolation used to differentiate sampled joint angles.
 
-use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::error::{Error, Result};
@@ -64,13 +63,23 @@ pub fn cubic_spline_derivatives_columns_into<const K: usize>(
     // Thomas algorithm on the tridiagonal system (diagonal 4, off-diagonals 1).
     // The forward sweep's right-hand sides are kept in `m` (`m[i + 1]` for unknown i), which the back
     // substitution then overwrites in place.
+    // The elimination factors `c[i]` live in `dy[i][0]` (when K ≥ 1; `dy` is written only after the back
+    // substitution), so that nothing is allocated when `dy` and `m` have the capacity.
     let m_inner = n - 2;
-    let mut c = vec![0.0; m_inner];
+    if K == 0 {
+        dy.clear();
+        dy.resize(n, [0.0; K]);
+        m.clear();
+        m.resize(n, [0.0; K]);
+        return Ok(());
+    }
+    dy.clear();
+    dy.resize(n, [0.0; K]);
     m.clear();
     m.resize(n, [0.0; K]);
     for i in 0..m_inner {
-        let denom = if i == 0 { 4.0 } else { 4.0 - c[i - 1] };
-        c[i] = 1.0 / denom;
+        let denom = if i == 0 { 4.0 } else { 4.0 - dy[i - 1][0] };
+        dy[i][0] = 1.0 / denom;
         for k in 0..K {
             let rhs = 6.0 * (y[i + 2][k] - 2.0 * y[i + 1][k] + y[i][k]) / (h * h);
             m[i + 1][k] = if i == 0 {
@@ -83,14 +92,12 @@ pub fn cubic_spline_derivatives_columns_into<const K: usize>(
     for i in (0..m_inner).rev() {
         for k in 0..K {
             m[i + 1][k] -= if i + 1 < m_inner {
-                c[i] * m[i + 2][k]
+                dy[i][0] * m[i + 2][k]
             } else {
                 0.0
             };
         }
     }
-    dy.clear();
-    dy.resize(n, [0.0; K]);
     for i in 0..n - 1 {
         for k in 0..K {
             dy[i][k] = (y[i + 1][k] - y[i][k]) / h - h * (2.0 * m[i][k] + m[i + 1][k]) / 6.0;

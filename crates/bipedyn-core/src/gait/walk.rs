@@ -7,7 +7,7 @@ use alloc::string::String;
 use alloc::vec::Vec;
 
 use super::com::TrigCom;
-use super::plan::{plan_task_space_into, TaskPlan, WalkParams};
+use super::plan::{fill_task_plan, TaskPlan, TaskWorkspace, WalkParams};
 use super::spline::cubic_spline_derivatives_columns_into;
 use crate::algorithm::ik::leg::{FixedSoleOrientation, LegBranch};
 use crate::algorithm::ik::{LegIk, LegIkSolutions, LegSide, LegSolution};
@@ -118,29 +118,35 @@ fn other_branches_bound(s: &LegSolution, prev: &[Real; 5]) -> Real {
     knee.min(roll)
 }
 
-/// Solves both legs for sole poses given in the world, with the torso at `torso`, continuing from `q_prev`.
-/// `branches` holds the [`LegIk::solve`] branch each leg followed last (`usize::MAX` if unknown): with a
-/// sole orientation that fixes the foot (`!pitched`) only that branch is computed when it is provably the
-/// one [`pick`] would choose (within limits and nearer `q_prev` than half the bound on the others), else all.
+/// Where both legs must reach at one sample: the torso pose and the sole poses (world), the joint angles of
+/// the sample before and the time (for error messages).
+struct LegTargets<'a> {
+    torso: &'a SE3,
+    soles: [&'a SE3; 2],
+    q_prev: &'a [Real; NQ],
+    time: Real,
+}
+
+/// Solves both legs for the sole poses of `at`, continuing from `at.q_prev`. `branches` holds the
+/// [`LegIk::solve`] branch each leg followed last (`usize::MAX` if unknown): with a sole orientation that
+/// fixes the foot (`!pitched`) only that branch is computed when it is provably the one [`pick`] would choose
+/// (within limits and nearer `q_prev` than half the bound on the others), else all.
 fn solve_legs(
     legs: &[LegIk; 2],
-    torso: &SE3,
-    left: &SE3,
-    right: &SE3,
-    q_prev: &[Real; NQ],
+    at: &LegTargets<'_>,
     pitched: bool,
-    time: Real,
     branches: &mut [usize; 2],
 ) -> Result<[Real; NQ]> {
     let mut q = [0.0; NQ];
-    let inv = torso.inverse();
+    let inv = at.torso.inverse();
+    let time = at.time;
     let unreachable = |e: Error| Error::Unreachable {
         reason: format!("at t = {time:.3} s: {e}"),
     };
-    for (k, (leg, sole)) in legs.iter().zip([left, right]).enumerate() {
+    for (k, (leg, sole)) in legs.iter().zip(at.soles).enumerate() {
         let target = inv * *sole;
         let first = 1 + 5 * k;
-        let prev: [Real; 5] = core::array::from_fn(|i| q_prev[first + i]);
+        let prev: [Real; 5] = core::array::from_fn(|i| at.q_prev[first + i]);
         if !pitched && branches[k] < 4 {
             let s = leg
                 .solve_branch(0.0, &target, branches[k])
@@ -225,6 +231,16 @@ fn broyden(
     }
 }
 
+/// One sample of the torso correction: the torso orientation, the sole poses (world), the joint angles of
+/// the sample before, the CoM target in the floor plane and the first guess of the torso position.
+struct CorrectionSample<'a> {
+    rot: &'a Matrix3,
+    soles: [&'a SE3; 2],
+    q_prev: &'a [Real; NQ],
+    target: [Real; 2],
+    p0: Vector3,
+}
+
 /// The fast route of the torso correction, for flat soles and a torso of constant orientation: each
 /// iteration solves the two legs only up to the sines and cosines of their joint angles on the branches
 /// they followed at the last sample ([`LegIk::branch_at`]: no arc tangent) and takes the CoM from those
@@ -235,36 +251,32 @@ fn broyden(
 /// checks a followed branch (within limits, provably the nearest to the last sample), and an angle clamped
 /// onto a limit (whose sine and cosine then differ from those the CoM used) is refused too; on any refusal
 /// or error the caller redoes the sample by the reference route.
-struct FastRoute {
+struct FastRoute<'m> {
     fixed: [FixedSoleOrientation; 2],
-    com: TrigCom,
-    lower: Option<[Real; NQ]>,
-    upper: Option<[Real; NQ]>,
+    com: &'m mut TrigCom,
+    lower: [Real; NQ],
+    upper: [Real; NQ],
     /// The two legs at the last evaluation (workspace).
     solved: [LegBranch; 2],
 }
 
-impl FastRoute {
-    /// One sample's correction from `p0` on the followed `branches`, or `None` (see the type docs).
-    #[allow(clippy::too_many_arguments)]
+impl FastRoute<'_> {
+    /// One sample's correction from `at.p0` on the followed `branches`, or `None` (see the type docs).
     fn correct(
         &mut self,
         legs: &[LegIk; 2],
-        rot: &Matrix3,
-        soles: &[&SE3; 2],
-        q_prev: &[Real; NQ],
+        at: &CorrectionSample<'_>,
         branches: [usize; 2],
         jac: &mut [[Real; 2]; 2],
-        target: [Real; 2],
-        p0: Vector3,
     ) -> Option<(Vector3, [Real; NQ], Vector3)> {
-        let (lower, upper) = (self.lower?, self.upper?);
+        let (lower, upper) = (&self.lower, &self.upper);
+        let (rot, soles, q_prev) = (at.rot, &at.soles, at.q_prev);
         let rot_t = rot.transpose();
         let mut sin = [0.0; NQ];
         let mut cos = [1.0; NQ];
-        let (fixed, trig_com, solved) = (&self.fixed, &mut self.com, &mut self.solved);
+        let (fixed, trig_com, solved) = (&self.fixed, &mut *self.com, &mut self.solved);
         let mut complete = false;
-        let (p, com) = broyden(jac, target, p0, |p| {
+        let (p, com) = broyden(jac, at.target, at.p0, |p| {
             complete = false;
             for k in 0..2 {
                 // The sole position in the torso frame: Rᵀ (s − p).
@@ -301,13 +313,15 @@ impl FastRoute {
     }
 }
 
-/// Plans a walk of biped11 with parameters `biped` (see [`plan_task_space`](super::plan::plan_task_space) for the task-space part and the
-/// module docs for the rest). The torso keeps the pelvis height and the torso pitch of `params`; its horizontal
-/// position is corrected at each sample (quasi-Newton iterations with a Broyden-updated 2×2 Jacobian, at most 20, to [`COM_TOLERANCE`]) so that the full model's
-/// CoM lies on the preview-control CoM.
+/// Plans a walk of biped11 with parameters `biped` (see [`plan_task_space`](super::plan::plan_task_space) for
+/// the task-space part and the module docs for the rest). The torso keeps the pelvis height and the torso
+/// pitch of `params`; its horizontal position is corrected at each sample (quasi-Newton iterations with a
+/// Broyden-updated 2×2 Jacobian, at most 20, to [`COM_TOLERANCE`]) so that the full model's CoM lies on the
+/// preview-control CoM. A one-shot convenience: [`GaitPlanner::plan_walk`](super::GaitPlanner::plan_walk)
+/// plans into reused storage.
 pub fn plan_walk(biped: &Biped11Params, params: &WalkParams) -> Result<WalkPlan> {
     let mut out = WalkPlan::default();
-    plan_walk_by(biped, params, true, &mut out)?;
+    WalkModel::new(biped)?.plan(biped, params, true, &mut out)?;
     Ok(out)
 }
 
@@ -316,228 +330,328 @@ pub fn plan_walk(biped: &Biped11Params, params: &WalkParams) -> Result<WalkPlan>
 /// [`Error::InvalidParameter`] before anything is allocated.
 pub const MAX_WALK_SAMPLES: usize = 1_000_000;
 
-/// [`plan_walk`] into `out`, reusing the storage of its vectors (every field is overwritten; on error the
-/// contents are unspecified): planning again into the same `WalkPlan` allocates nothing large.
-pub fn plan_walk_into(
-    biped: &Biped11Params,
-    params: &WalkParams,
-    out: &mut WalkPlan,
-) -> Result<()> {
-    plan_walk_by(biped, params, true, out)
+/// The built biped11 and what the joint-space planner derives from it once (the leg IK, the CoM by sines
+/// and cosines, the joint limits), with the reusable memory of the planner besides its result.
+pub(crate) struct WalkModel {
+    /// The fixed-base biped11.
+    pub(crate) model: Model,
+    /// Its data (shared with the dynamics replay).
+    pub(crate) data: Data,
+    legs: [LegIk; 2],
+    trig_com: TrigCom,
+    /// Joint limits as arrays, if the model has the `NQ` joints of biped11.
+    limits: Option<([Real; NQ], [Real; NQ])>,
+    /// Torso positions, for their spline (workspace).
+    position: Vec<[Real; 3]>,
+    task: TaskWorkspace,
 }
 
-/// [`plan_walk`], by the fast route of the torso correction where it applies (`fast`) or by the reference
-/// route at every sample (for the tests that check the two against each other).
-fn plan_walk_by(
-    biped: &Biped11Params,
-    params: &WalkParams,
-    fast_route: bool,
-    out: &mut WalkPlan,
-) -> Result<()> {
-    params.validate(biped)?;
-    let samples = params.duration() * params.sample_rate;
-    if samples > MAX_WALK_SAMPLES as Real {
-        return Err(Error::TooLarge {
-            what: "WalkParams.sample_rate × duration: gait samples",
-            // `samples` is finite and positive (validated parameters); saturates beyond usize.
-            requested: samples as usize,
-            limit: MAX_WALK_SAMPLES,
-            hint: "MAX_WALK_SAMPLES (about 1.2 kB each with the dynamics, and as much again in Python): \
-                   plan fewer steps or sample less often",
-        });
-    }
-    let model = biped.build()?;
-    let mut data = Data::new(&model);
-    let legs = [
-        LegIk::new(&model, LegSide::Left)?,
-        LegIk::new(&model, LegSide::Right)?,
-    ];
-    let rot = SE3::rot_y(params.torso_pitch).rotation;
-    let pitched = params.torso_pitch != 0.0;
-    let h = params.pelvis_height;
+/// The nominal posture of a walk: standing upright with the feet at their initial places.
+struct Nominal {
+    /// Torso orientation (pitched by `WalkParams::torso_pitch`).
+    rot: Matrix3,
+    pitched: bool,
+    torso: SE3,
+    feet: [SE3; 2],
+    q: [Real; NQ],
+    /// The full model's CoM (world).
+    com: Vector3,
+}
 
-    // Nominal posture: standing with the feet at their initial places, for the cart-table CoM height.
-    let torso0 = SE3::new(rot, Vector3::new(0.0, 0.0, h));
-    let feet0 = [
-        SE3::from_translation(Vector3::new(0.0, biped.l2, 0.0)),
-        SE3::from_translation(Vector3::new(0.0, -biped.l7, 0.0)),
-    ];
-    let q0 = solve_legs(
-        &legs,
-        &torso0,
-        &feet0[0],
-        &feet0[1],
-        &[0.0; NQ],
-        pitched,
-        0.0,
-        &mut [usize::MAX; 2],
-    )?;
-    let c0 = torso0.act_point(&crate::center_of_mass(&model, &mut data, &q0)?);
-    plan_task_space_into(biped, params, c0.z, &mut out.task)?;
-    let task = &out.task;
-
-    let n = task.time.len();
-    let (torso, qs, coms) = (&mut out.torso, &mut out.q, &mut out.com);
-    torso.clear();
-    torso.reserve(n);
-    qs.clear();
-    qs.reserve(n);
-    coms.clear();
-    coms.reserve(n);
-    let mut q_prev = q0;
-    // CoM-to-torso offsets of the last eight samples (floor plane), newest first.
-    let mut offsets = [[c0.x, c0.y]; 8];
-    let mut worst_track: Real = 0.0;
-    // How the CoM moves per unit of torso motion with the feet held (2×2, `jac[r][c] = ∂com_r/∂p_c`; about the
-    // share of the mass above the ankles on the diagonal), by central differences at the nominal posture, then
-    // kept current by Broyden's update from every correction step: it varies by a few per cent along a walk,
-    // and the updated matrix makes the Newton-like step `p += jac⁻¹ e` converge in one step almost always.
-    let mut jac = [[0.0; 2]; 2];
-    for k in 0..2 {
-        let mut com_at = |delta: Real| -> Result<Vector3> {
-            let mut tp = torso0;
-            tp.translation[k] += delta;
-            let q = solve_legs(
-                &legs,
-                &tp,
-                &feet0[0],
-                &feet0[1],
-                &q0,
-                pitched,
-                0.0,
-                &mut [usize::MAX; 2],
-            )?;
-            Ok(tp.act_point(&crate::center_of_mass(&model, &mut data, &q)?))
-        };
-        let step = 1e-4 * (biped.l4 + biped.l5);
-        let (plus, minus) = (com_at(step)?, com_at(-step)?);
-        for r in 0..2 {
-            jac[r][k] = (plus[r] - minus[r]) / (2.0 * step);
-        }
-    }
-    let mut branches = [usize::MAX; 2];
-    // The fast route of the torso correction (see `correct_fast`): flat soles (the task plan's) and a torso
-    // of constant orientation give every leg target the same orientation; only the positions change.
-    let flat_soles = task
-        .left_sole
-        .iter()
-        .chain(&task.right_sole)
-        .all(|s| s.rotation == Matrix3::identity());
-    let mut fast = None;
-    if fast_route && !pitched && flat_soles {
-        let tr = rot.transpose();
-        let fixed = [
-            legs[0].fix_sole_orientation(0.0, &tr)?,
-            legs[1].fix_sole_orientation(0.0, &tr)?,
+impl WalkModel {
+    /// Builds biped11 from `biped` and prepares its leg IK and CoM.
+    pub(crate) fn new(biped: &Biped11Params) -> Result<Self> {
+        let model = biped.build()?;
+        let data = Data::new(&model);
+        let legs = [
+            LegIk::new(&model, LegSide::Left)?,
+            LegIk::new(&model, LegSide::Right)?,
         ];
-        fast = Some(FastRoute {
-            fixed,
-            solved: [LegBranch::new(); 2],
-            com: TrigCom::new(&model)?,
-            lower: model.lower_limits().try_into().ok(),
-            upper: model.upper_limits().try_into().ok(),
-        });
-    }
-    for i in 0..n {
-        if params.interrupt.is_raised() {
-            return Err(Error::Interrupted {
-                during: "gait planning",
-            });
-        }
-        let target = task.com[i];
-        // Warm start: the CoM-to-torso offset extrapolated through the last eight samples (degree 7). At 200 Hz
-        // this lands within COM_TOLERANCE at 63 % of the samples of the default 10-step walk, and one Newton
-        // step from there at nearly all the others: 1.42 CoM evaluations per sample on average, against 1.50
-        // for degree 5, 1.46 for degree 6, 1.55 for degree 8 (more amplified noise) and 1.83 for the quartic
-        // (the offsets of the swing's sextic lift are not smooth enough for it).
-        // Degree min(i, 8) − 1 through the samples planned so far (sample 0: the nominal offset).
-        let weights = &EXTRAPOLATE[i.clamp(1, 8) - 1];
-        let guess: [Real; 2] = core::array::from_fn(|k| {
-            weights
-                .iter()
-                .zip(&offsets)
-                .map(|(c, o)| c * o[k])
-                .sum::<Real>()
-        });
-        let p0 = Vector3::new(target[0] - guess[0], target[1] - guess[1], h);
-        let target = [target[0], target[1]];
-        let soles = [&task.left_sole[i], &task.right_sole[i]];
-        let jac_before = jac;
-        let fast_result = match &mut fast {
-            Some(route) if branches[0] < 4 && branches[1] < 4 => {
-                route.correct(&legs, &rot, &soles, &q_prev, branches, &mut jac, target, p0)
-            }
+        let trig_com = TrigCom::new(&model)?;
+        let limits = match (
+            model.lower_limits().try_into(),
+            model.upper_limits().try_into(),
+        ) {
+            (Ok(lo), Ok(hi)) => Some((lo, hi)),
             _ => None,
         };
-        let (p, q, com) = match fast_result {
-            Some(r) => r,
-            None => {
-                // The reference route, from the same state.
-                jac = jac_before;
-                let mut q = q_prev;
-                let (p, com) = broyden(&mut jac, target, p0, |p| {
-                    let t = SE3::new(rot, *p);
-                    q = solve_legs(
-                        &legs,
-                        &t,
-                        soles[0],
-                        soles[1],
-                        &q_prev,
-                        pitched,
-                        task.time[i],
-                        &mut branches,
-                    )?;
-                    Ok(Some(
-                        t.act_point(&crate::center_of_mass(&model, &mut data, &q)?),
-                    ))
-                })?
-                .ok_or(Error::NotConverged {
-                    iterations: 0,
-                    residual: Real::NAN,
-                    stopped_by: "no sample of the walk to start from",
-                })?;
-                (p, q, com)
-            }
-        };
-        let t = SE3::new(rot, p);
-        let (ex, ey) = (target[0] - com.x, target[1] - com.y);
-        worst_track = worst_track.max(crate::math::sqrt(ex * ex + ey * ey));
-        // The offset at the exact solution p* rather than at p (they differ by (J − I) J⁻¹ e, up to about the
-        // tolerance, which the extrapolation would amplify a hundredfold): o(p*) = target − p* ≈ o(p) + e − J⁻¹ e.
-        let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
-        let step = [
-            (jac[1][1] * ex - jac[0][1] * ey) / det,
-            (jac[0][0] * ey - jac[1][0] * ex) / det,
-        ];
-        offsets.rotate_right(1);
-        offsets[0] = [
-            com.x - t.translation.x + ex - step[0],
-            com.y - t.translation.y + ey - step[1],
-        ];
-        torso.push(t);
-        qs.push(q);
-        coms.push([com.x, com.y, com.z]);
-        q_prev = q;
+        Ok(Self {
+            model,
+            data,
+            legs,
+            trig_com,
+            limits,
+            position: Vec::new(),
+            task: TaskWorkspace::default(),
+        })
     }
 
-    // Velocities and accelerations from C² cubic splines, per joint and per torso coordinate.
-    let dt = task.dt;
-    cubic_spline_derivatives_columns_into(qs, dt, &mut out.qd, &mut out.qdd)?;
-    let position: Vec<[Real; 3]> = torso.iter().map(|t| t.translation.into()).collect();
-    cubic_spline_derivatives_columns_into(
-        &position,
-        dt,
-        &mut out.torso_velocity,
-        &mut out.torso_acceleration,
-    )?;
-    out.limit_violations = limit_violations(&model, &task.time, qs);
-    out.com_tracking_error = worst_track;
-    Ok(())
+    /// The full model's CoM (world) with the torso at `torso` and the legs solved for `soles`.
+    fn com_at(
+        &mut self,
+        at: &LegTargets<'_>,
+        pitched: bool,
+        branches: &mut [usize; 2],
+    ) -> Result<([Real; NQ], Vector3)> {
+        let q = solve_legs(&self.legs, at, pitched, branches)?;
+        let c = crate::center_of_mass(&self.model, &mut self.data, &q)?;
+        Ok((q, at.torso.act_point(&c)))
+    }
+
+    /// The nominal posture for `params` (its CoM height is the cart-table model's).
+    fn nominal(&mut self, biped: &Biped11Params, params: &WalkParams) -> Result<Nominal> {
+        let rot = SE3::rot_y(params.torso_pitch).rotation;
+        let pitched = params.torso_pitch != 0.0;
+        let torso = SE3::new(rot, Vector3::new(0.0, 0.0, params.pelvis_height));
+        let feet = [
+            SE3::from_translation(Vector3::new(0.0, biped.l2, 0.0)),
+            SE3::from_translation(Vector3::new(0.0, -biped.l7, 0.0)),
+        ];
+        let at = LegTargets {
+            torso: &torso,
+            soles: [&feet[0], &feet[1]],
+            q_prev: &[0.0; NQ],
+            time: 0.0,
+        };
+        let (q, com) = self.com_at(&at, pitched, &mut [usize::MAX; 2])?;
+        Ok(Nominal {
+            rot,
+            pitched,
+            torso,
+            feet,
+            q,
+            com,
+        })
+    }
+
+    /// How the CoM moves per unit of torso motion with the feet held (2×2, `jac[r][c] = ∂com_r/∂p_c`; about
+    /// the share of the mass above the ankles on the diagonal), by central differences at the nominal
+    /// posture. The planner then keeps it current by Broyden's update from every correction step: it varies
+    /// by a few per cent along a walk, and the updated matrix makes the Newton-like step `p += jac⁻¹ e`
+    /// converge in one step almost always.
+    fn initial_jacobian(&mut self, biped: &Biped11Params, n0: &Nominal) -> Result<[[Real; 2]; 2]> {
+        let mut jac = [[0.0; 2]; 2];
+        for k in 0..2 {
+            let mut com_at = |delta: Real| -> Result<Vector3> {
+                let mut tp = n0.torso;
+                tp.translation[k] += delta;
+                let at = LegTargets {
+                    torso: &tp,
+                    soles: [&n0.feet[0], &n0.feet[1]],
+                    q_prev: &n0.q,
+                    time: 0.0,
+                };
+                Ok(self.com_at(&at, n0.pitched, &mut [usize::MAX; 2])?.1)
+            };
+            let step = 1e-4 * (biped.l4 + biped.l5);
+            let (plus, minus) = (com_at(step)?, com_at(-step)?);
+            for r in 0..2 {
+                jac[r][k] = (plus[r] - minus[r]) / (2.0 * step);
+            }
+        }
+        Ok(jac)
+    }
+
+    /// [`plan_walk`] into `out`, reusing the storage of its vectors (every field is overwritten; on error the
+    /// contents are unspecified), by the fast route of the torso correction where it applies (`fast_route`)
+    /// or by the reference route at every sample (for the tests that check the two against each other).
+    pub(crate) fn plan(
+        &mut self,
+        biped: &Biped11Params,
+        params: &WalkParams,
+        fast_route: bool,
+        out: &mut WalkPlan,
+    ) -> Result<()> {
+        params.validate(biped)?;
+        let samples = params.duration() * params.sample_rate;
+        if samples > MAX_WALK_SAMPLES as Real {
+            return Err(Error::TooLarge {
+                what: "WalkParams.sample_rate × duration: gait samples",
+                // `samples` is finite and positive (validated parameters); saturates beyond usize.
+                requested: samples as usize,
+                limit: MAX_WALK_SAMPLES,
+                hint: "MAX_WALK_SAMPLES (about 1.2 kB each with the dynamics, and as much again in Python): \
+                       plan fewer steps or sample less often",
+            });
+        }
+        let n0 = self.nominal(biped, params)?;
+        fill_task_plan(biped, params, n0.com.z, &mut out.task, &mut self.task)?;
+        let mut jac = self.initial_jacobian(biped, &n0)?;
+        self.correct_torso(params, &n0, fast_route, &mut jac, out)?;
+
+        // Velocities and accelerations from C² cubic splines, per joint and per torso coordinate.
+        let dt = out.task.dt;
+        cubic_spline_derivatives_columns_into(&out.q, dt, &mut out.qd, &mut out.qdd)?;
+        self.position.clear();
+        self.position
+            .extend(out.torso.iter().map(|t| <[Real; 3]>::from(t.translation)));
+        cubic_spline_derivatives_columns_into(
+            &self.position,
+            dt,
+            &mut out.torso_velocity,
+            &mut out.torso_acceleration,
+        )?;
+        limit_violations_into(
+            &self.model,
+            &out.task.time,
+            &out.q,
+            &mut out.limit_violations,
+        );
+        Ok(())
+    }
+
+    /// The torso trajectory, the joint angles and the full model's CoM of every sample of `out.task`: the
+    /// torso position corrected so that the CoM lies on the preview-control CoM (see [`plan_walk`]), from
+    /// the Jacobian estimate `jac`.
+    fn correct_torso(
+        &mut self,
+        params: &WalkParams,
+        n0: &Nominal,
+        fast_route: bool,
+        jac: &mut [[Real; 2]; 2],
+        out: &mut WalkPlan,
+    ) -> Result<()> {
+        let task = &out.task;
+        let n = task.time.len();
+        let (torso, qs, coms) = (&mut out.torso, &mut out.q, &mut out.com);
+        torso.clear();
+        torso.reserve(n);
+        qs.clear();
+        qs.reserve(n);
+        coms.clear();
+        coms.reserve(n);
+        let (rot, pitched, h) = (n0.rot, n0.pitched, params.pelvis_height);
+        let mut q_prev = n0.q;
+        // CoM-to-torso offsets of the last eight samples (floor plane), newest first.
+        let mut offsets = [[n0.com.x, n0.com.y]; 8];
+        let mut worst_track: Real = 0.0;
+        let mut branches = [usize::MAX; 2];
+        // The fast route of the torso correction (see `FastRoute`): flat soles (the task plan's) and a torso
+        // of constant orientation give every leg target the same orientation; only the positions change.
+        let flat_soles = task
+            .left_sole
+            .iter()
+            .chain(&task.right_sole)
+            .all(|s| s.rotation == Matrix3::identity());
+        let mut fast = None;
+        if fast_route && !pitched && flat_soles {
+            if let Some((lower, upper)) = self.limits {
+                let tr = rot.transpose();
+                let fixed = [
+                    self.legs[0].fix_sole_orientation(0.0, &tr)?,
+                    self.legs[1].fix_sole_orientation(0.0, &tr)?,
+                ];
+                fast = Some(FastRoute {
+                    fixed,
+                    solved: [LegBranch::new(); 2],
+                    com: &mut self.trig_com,
+                    lower,
+                    upper,
+                });
+            }
+        }
+        let (legs, model, data) = (&self.legs, &self.model, &mut self.data);
+        for i in 0..n {
+            if params.interrupt.is_raised() {
+                return Err(Error::Interrupted {
+                    during: "gait planning",
+                });
+            }
+            let target = task.com[i];
+            // Warm start: the CoM-to-torso offset extrapolated through the last eight samples (degree 7). At
+            // 200 Hz this lands within COM_TOLERANCE at 63 % of the samples of the default 10-step walk, and
+            // one Newton step from there at nearly all the others: 1.42 CoM evaluations per sample on
+            // average, against 1.50 for degree 5, 1.46 for degree 6, 1.55 for degree 8 (more amplified noise)
+            // and 1.83 for the quartic (the offsets of the swing's sextic lift are not smooth enough for it).
+            // Degree min(i, 8) − 1 through the samples planned so far (sample 0: the nominal offset).
+            let weights = &EXTRAPOLATE[i.clamp(1, 8) - 1];
+            let guess: [Real; 2] = core::array::from_fn(|k| {
+                weights
+                    .iter()
+                    .zip(&offsets)
+                    .map(|(c, o)| c * o[k])
+                    .sum::<Real>()
+            });
+            let sample = CorrectionSample {
+                rot: &rot,
+                soles: [&task.left_sole[i], &task.right_sole[i]],
+                q_prev: &q_prev,
+                target: [target[0], target[1]],
+                p0: Vector3::new(target[0] - guess[0], target[1] - guess[1], h),
+            };
+            let jac_before = *jac;
+            let fast_result = match &mut fast {
+                Some(route) if branches[0] < 4 && branches[1] < 4 => {
+                    route.correct(legs, &sample, branches, jac)
+                }
+                _ => None,
+            };
+            let (p, q, com) = match fast_result {
+                Some(r) => r,
+                None => {
+                    // The reference route, from the same state.
+                    *jac = jac_before;
+                    let mut q = q_prev;
+                    let (p, com) = broyden(jac, sample.target, sample.p0, |p| {
+                        let t = SE3::new(rot, *p);
+                        let at = LegTargets {
+                            torso: &t,
+                            soles: sample.soles,
+                            q_prev: &q_prev,
+                            time: task.time[i],
+                        };
+                        q = solve_legs(legs, &at, pitched, &mut branches)?;
+                        Ok(Some(t.act_point(&crate::center_of_mass(model, data, &q)?)))
+                    })?
+                    .ok_or(Error::NotConverged {
+                        iterations: 0,
+                        residual: Real::NAN,
+                        stopped_by: "no sample of the walk to start from",
+                    })?;
+                    (p, q, com)
+                }
+            };
+            let t = SE3::new(rot, p);
+            let (ex, ey) = (sample.target[0] - com.x, sample.target[1] - com.y);
+            worst_track = worst_track.max(crate::math::sqrt(ex * ex + ey * ey));
+            // The offset at the exact solution p* rather than at p (they differ by (J − I) J⁻¹ e, up to about
+            // the tolerance, which the extrapolation would amplify a hundredfold):
+            // o(p*) = target − p* ≈ o(p) + e − J⁻¹ e.
+            let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
+            let step = [
+                (jac[1][1] * ex - jac[0][1] * ey) / det,
+                (jac[0][0] * ey - jac[1][0] * ex) / det,
+            ];
+            offsets.rotate_right(1);
+            offsets[0] = [
+                com.x - t.translation.x + ex - step[0],
+                com.y - t.translation.y + ey - step[1],
+            ];
+            torso.push(t);
+            qs.push(q);
+            coms.push([com.x, com.y, com.z]);
+            q_prev = q;
+        }
+        out.com_tracking_error = worst_track;
+        Ok(())
+    }
 }
 
 /// Every interval where a joint is outside its range, with the worst excess.
 pub fn limit_violations(model: &Model, time: &[Real], q: &[[Real; NQ]]) -> Vec<LimitViolation> {
     let mut out = Vec::new();
+    limit_violations_into(model, time, q, &mut out);
+    out
+}
+
+/// [`limit_violations`] into `out` (cleared first).
+fn limit_violations_into(
+    model: &Model,
+    time: &[Real],
+    q: &[[Real; NQ]],
+    out: &mut Vec<LimitViolation>,
+) {
+    out.clear();
     for j in 0..NQ.min(model.nq()) {
         let (lo, hi) = (model.lower_limits()[j], model.upper_limits()[j]);
         let mut open: Option<LimitViolation> = None;
@@ -573,7 +687,6 @@ pub fn limit_violations(model: &Model, time: &[Real], q: &[[Real; NQ]]) -> Vec<L
             out.push(v);
         }
     }
-    out
 }
 
 #[cfg(test)]
@@ -698,7 +811,10 @@ mod tests {
         };
         let fast = plan_walk(&biped, &params).unwrap();
         let mut reference = WalkPlan::default();
-        plan_walk_by(&biped, &params, false, &mut reference).unwrap();
+        WalkModel::new(&biped)
+            .unwrap()
+            .plan(&biped, &params, false, &mut reference)
+            .unwrap();
         assert_eq!(fast.task, reference.task);
         assert_eq!(fast.q.len(), reference.q.len());
         let mut worst_q: Real = 0.0;

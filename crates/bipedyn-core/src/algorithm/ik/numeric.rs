@@ -497,18 +497,31 @@ struct Attempt {
     orientation_error: Real,
 }
 
-#[allow(clippy::too_many_arguments)]
+/// What every descent of one [`inverse_kinematics`] call shares: the frame (its parent joint and its placement
+/// in it), the target, the square roots of the position and orientation weights, the options.
+#[derive(Clone, Copy)]
+struct Problem<'a> {
+    joint: JointIndex,
+    placement: &'a SE3,
+    target: &'a IkTarget,
+    sw: (Real, Real),
+    options: &'a IkOptions,
+}
+
 fn descend(
     model: &Model,
     data: &mut Data,
     ws: &mut IkWorkspace,
-    joint: JointIndex,
-    placement: &SE3,
-    target: &IkTarget,
-    sw: (Real, Real),
-    options: &IkOptions,
+    problem: &Problem<'_>,
     budget: usize,
 ) -> Attempt {
+    let Problem {
+        joint,
+        placement,
+        target,
+        sw,
+        options,
+    } = *problem;
     support_placements_unchecked(model, data, &ws.q, joint);
     let (mut b, mut ep, mut eo, mut origin) = pose_error(data, joint, placement, target, sw);
     let mut energy = 0.5 * b.norm_squared();
@@ -661,16 +674,19 @@ pub fn inverse_kinematics<'w>(
     let mut iterations = 0usize;
     let mut restarts = 0usize;
     let mut best: Option<Attempt> = None;
+    let problem = Problem {
+        joint,
+        placement: &placement,
+        target,
+        sw,
+        options,
+    };
     loop {
         let a = descend(
             model,
             data,
             ws,
-            joint,
-            &placement,
-            target,
-            sw,
-            options,
+            &problem,
             options.max_iterations - iterations,
         );
         iterations += a.iterations;

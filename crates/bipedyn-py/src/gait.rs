@@ -457,6 +457,9 @@ fn polygon(py: Python<'_>, p: &[[f64; 2]]) -> Py<PyArray2<f64>> {
         .unbind()
 }
 
+/// The support phases in the order of their int8 codes in `WalkResult.support` (0 double, 1 left, 2 right).
+const SUPPORT_CODES: [Support; 3] = [Support::Double, Support::Left, Support::Right];
+
 fn convert(py: Python<'_>, w: &Walk, p: PyWalkParams) -> PyResult<PyWalkResult> {
     let (k, d) = (&w.plan, &w.dynamics);
     let task = &k.task;
@@ -470,15 +473,10 @@ fn convert(py: Python<'_>, w: &Walk, p: PyWalkParams) -> PyResult<PyWalkResult> 
     }
     let index = &task.support_polygon_index;
     let polygon_index = rows(py, index.len(), 1, |i, out| out.push(index[i] as i64))?;
-    let side = |s: Support| match s {
-        Support::Double => "double",
-        Support::Left => "left",
-        Support::Right => "right",
-    };
     let footsteps = PyList::empty(py);
     for f in &task.footsteps {
         let e = PyDict::new(py);
-        e.set_item("foot", side(f.foot))?;
+        e.set_item("foot", f.foot.as_str())?;
         e.set_item("x", f.position[0])?;
         e.set_item("y", f.position[1])?;
         e.set_item("time", f.time)?;
@@ -496,13 +494,15 @@ fn convert(py: Python<'_>, w: &Walk, p: PyWalkParams) -> PyResult<PyWalkResult> 
         e.set_item("max", v.max)?;
         violations.append(e)?;
     }
+    // The code of a support phase is its index in SUPPORT_CODES (every phase is there).
     let support: Vec<i8> = task
         .support
         .iter()
-        .map(|s| match s {
-            Support::Double => 0,
-            Support::Left => 1,
-            Support::Right => 2,
+        .map(|s| {
+            SUPPORT_CODES
+                .iter()
+                .position(|c| c == s)
+                .map_or(-1, |k| k as i8)
         })
         .collect();
     let mut staged = Staged::default();
@@ -533,7 +533,10 @@ fn convert(py: Python<'_>, w: &Walk, p: PyWalkParams) -> PyResult<PyWalkResult> 
         dt: task.dt,
         t: a1(&task.time),
         support: Array1::from(support).into_pyarray(py).unbind(),
-        support_names: ["double", "left", "right"].map(String::from).to_vec(),
+        support_names: SUPPORT_CODES
+            .iter()
+            .map(|s| s.as_str().to_string())
+            .collect(),
         joint_names: JOINT_NAMES.iter().map(|s| s.to_string()).collect(),
         q: s.table(py, q, 11)?,
         qd: s.table(py, qd, 11)?,

@@ -228,7 +228,6 @@ fn solutions(s: &LegIkSolutions) -> Vec<PyLegSolution> {
 
 fn leg_q(ob: &Bound<'_, PyAny>) -> PyResult<[f64; 5]> {
     let v = vec_n(ob, "leg q", 5)?;
-    bipedyn_core::error::check_finite("leg q", &v).py()?;
     Ok([v[0], v[1], v[2], v[3], v[4]])
 }
 
@@ -257,10 +256,7 @@ impl PyLegIk {
     /// ``"left"`` or ``"right"``.
     #[getter]
     fn side(&self) -> &'static str {
-        match self.ik.side() {
-            LegSide::Left => "left",
-            LegSide::Right => "right",
-        }
+        self.ik.side().as_str()
     }
     /// Thigh length (m).
     #[getter]
@@ -323,15 +319,8 @@ impl PyLegIk {
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         guard(|| {
-            if !waist.is_finite() {
-                return Err(crate::errors::invalid_parameter(
-                    "waist",
-                    waist,
-                    "must be finite",
-                ));
-            }
             let q = leg_q(q)?;
-            Ok(pose(py, &self.ik.forward(waist, &q)))
+            Ok(pose(py, &self.ik.forward_checked(waist, &q).py()?))
         })
     }
 

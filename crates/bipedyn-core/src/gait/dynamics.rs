@@ -73,6 +73,36 @@ pub struct WalkDynamics {
     pub profile: TorqueProfile,
 }
 
+impl WalkDynamics {
+    /// Empties every per-sample series, keeping (and growing to the samples of `time`) their storage; the
+    /// profile's times are those of `time`.
+    fn clear_and_reserve(&mut self, time: &[Real]) {
+        self.min_margin = Real::INFINITY;
+        self.min_margin_time = 0.0;
+        self.wrench_residual = 0.0;
+        for v in [
+            &mut self.zmp_margin,
+            &mut self.vertical_force,
+            &mut self.left_load,
+        ] {
+            v.clear();
+            v.reserve(time.len());
+        }
+        self.zmp.clear();
+        self.zmp.reserve(time.len());
+        for v in [&mut self.left_wrench, &mut self.right_wrench] {
+            v.clear();
+            v.reserve(time.len());
+        }
+        self.torque.clear();
+        self.torque.reserve(time.len());
+        self.profile.time.clear();
+        self.profile.time.extend_from_slice(time);
+        self.profile.torque.clear();
+        self.profile.torque.reserve(time.len() * NQ);
+    }
+}
+
 /// Replays `plan` on the floating-base biped11 of `biped` (see the module docs). A one-shot convenience:
 /// [`GaitPlanner::plan`](super::GaitPlanner::plan) replays into reused storage.
 pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynamics> {
@@ -195,29 +225,7 @@ fn replay_samples(
     let gravity = ws.gravity;
     let n = plan.q.len();
     let foot_centre = ws.foot_centre;
-    out.min_margin = Real::INFINITY;
-    out.min_margin_time = 0.0;
-    out.wrench_residual = 0.0;
-    for v in [
-        &mut out.zmp_margin,
-        &mut out.vertical_force,
-        &mut out.left_load,
-    ] {
-        v.clear();
-        v.reserve(n);
-    }
-    out.zmp.clear();
-    out.zmp.reserve(n);
-    for v in [&mut out.left_wrench, &mut out.right_wrench] {
-        v.clear();
-        v.reserve(n);
-    }
-    out.torque.clear();
-    out.torque.reserve(n);
-    out.profile.time.clear();
-    out.profile.time.extend_from_slice(&plan.task.time);
-    out.profile.torque.clear();
-    out.profile.torque.reserve(n * NQ);
+    out.clear_and_reserve(&plan.task.time);
     check_plan(plan)?;
     let (gen, margins, root_children) = (&mut ws.gen, &mut ws.margins, &ws.root_children);
     for i in 0..n {

@@ -211,6 +211,12 @@ impl WalkParams {
                 "single support shorter than 4 samples",
             ));
         }
+        self.validate_reach(biped)
+    }
+
+    /// The part of [`WalkParams::validate`] that depends on the biped: the legs' reach and the ZMP reference
+    /// inside the stance foot.
+    fn validate_reach(&self, biped: &Biped11Params) -> Result<()> {
         // Reach: the hip-to-ankle distance must stay between the folded (knee at its limit) and the straight leg.
         let (l4, l5) = (biped.l4.min(biped.l9), biped.l5.min(biped.l10));
         let longest = l4 + l5;
@@ -320,6 +326,33 @@ pub struct TaskPlan {
 }
 
 impl TaskPlan {
+    /// Empties every per-sample series, keeping (and growing to `n` samples) their storage; the footsteps and
+    /// the support polygons are left to the planner.
+    fn clear_and_reserve(&mut self, n: usize) {
+        for v in [&mut self.left_sole, &mut self.right_sole] {
+            v.clear();
+            v.reserve_exact(n);
+        }
+        for v in [&mut self.zmp_reference, &mut self.cart_zmp] {
+            v.clear();
+            v.reserve_exact(n);
+        }
+        for v in [
+            &mut self.com,
+            &mut self.com_velocity,
+            &mut self.com_acceleration,
+        ] {
+            v.clear();
+            v.reserve_exact(n);
+        }
+        self.time.clear();
+        self.time.reserve_exact(n);
+        self.support.clear();
+        self.support.reserve_exact(n);
+        self.support_polygon_index.clear();
+        self.support_polygon_index.reserve_exact(n);
+    }
+
     /// The support polygon of sample `i` (counter-clockwise; empty if `i` is out of range).
     pub fn support_polygon(&self, i: usize) -> &[Point2] {
         self.support_polygon_index
@@ -660,28 +693,7 @@ pub(crate) fn fill_task_plan(
     let n = libm_ceil(params.duration() / dt) as usize + 1;
     plan.dt = dt;
     plan.com_height = com_height;
-    for v in [&mut plan.left_sole, &mut plan.right_sole] {
-        v.clear();
-        v.reserve_exact(n);
-    }
-    for v in [&mut plan.zmp_reference, &mut plan.cart_zmp] {
-        v.clear();
-        v.reserve_exact(n);
-    }
-    for v in [
-        &mut plan.com,
-        &mut plan.com_velocity,
-        &mut plan.com_acceleration,
-    ] {
-        v.clear();
-        v.reserve_exact(n);
-    }
-    plan.time.clear();
-    plan.time.reserve_exact(n);
-    plan.support.clear();
-    plan.support.reserve_exact(n);
-    plan.support_polygon_index.clear();
-    plan.support_polygon_index.reserve_exact(n);
+    plan.clear_and_reserve(n);
     let (zx, zy) = (&mut ws.zmp_x, &mut ws.zmp_y);
     zx.clear();
     zx.reserve(n);

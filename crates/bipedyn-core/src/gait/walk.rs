@@ -260,7 +260,39 @@ struct FastRoute<'m> {
     solved: [LegBranch; 2],
 }
 
-impl FastRoute<'_> {
+impl<'m> FastRoute<'m> {
+    /// The fast route for the soles of `task` under a torso of orientation `rot`, if it applies: flat soles
+    /// (the task plan's) and a torso of constant orientation give every leg target the same orientation;
+    /// only the positions change. `limits` are the joint limits (none: the route does not apply).
+    fn prepare(
+        legs: &[LegIk; 2],
+        com: &'m mut TrigCom,
+        limits: Option<([Real; NQ], [Real; NQ])>,
+        task: &TaskPlan,
+        rot: &Matrix3,
+    ) -> Result<Option<Self>> {
+        let flat_soles = task
+            .left_sole
+            .iter()
+            .chain(&task.right_sole)
+            .all(|s| s.rotation == Matrix3::identity());
+        let Some((lower, upper)) = limits.filter(|_| flat_soles) else {
+            return Ok(None);
+        };
+        let tr = rot.transpose();
+        let fixed = [
+            legs[0].fix_sole_orientation(0.0, &tr)?,
+            legs[1].fix_sole_orientation(0.0, &tr)?,
+        ];
+        Ok(Some(FastRoute {
+            fixed,
+            solved: [LegBranch::new(); 2],
+            com,
+            lower,
+            upper,
+        }))
+    }
+
     /// One sample's correction from `at.p0` on the followed `branches`, or `None` (see the type docs).
     fn correct(
         &mut self,
@@ -311,6 +343,23 @@ impl FastRoute<'_> {
         }
         Some((p, q, com))
     }
+}
+
+/// The warm start of sample `i`'s torso correction: the CoM-to-torso offset extrapolated through the last
+/// eight samples' (`offsets`, newest first; degree 7). At 200 Hz this lands within COM_TOLERANCE at 63 % of
+/// the samples of the default 10-step walk, and one Newton step from there at nearly all the others: 1.42 CoM
+/// evaluations per sample on average, against 1.50 for degree 5, 1.46 for degree 6, 1.55 for degree 8 (more
+/// amplified noise) and 1.83 for the quartic (the offsets of the swing's sextic lift are not smooth enough for
+/// it). Degree min(i, 8) − 1 through the samples planned so far (sample 0: the nominal offset).
+fn warm_start(offsets: &[[Real; 2]; 8], i: usize) -> [Real; 2] {
+    let weights = &EXTRAPOLATE[i.clamp(1, 8) - 1];
+    core::array::from_fn(|k| {
+        weights
+            .iter()
+            .zip(offsets)
+            .map(|(c, o)| c * o[k])
+            .sum::<Real>()
+    })
 }
 
 /// Plans a walk of biped11 with parameters `biped` (see [`plan_task_space`](super::plan::plan_task_space) for
@@ -526,30 +575,11 @@ impl WalkModel {
         let mut offsets = [[n0.com.x, n0.com.y]; 8];
         let mut worst_track: Real = 0.0;
         let mut branches = [usize::MAX; 2];
-        // The fast route of the torso correction (see `FastRoute`): flat soles (the task plan's) and a torso
-        // of constant orientation give every leg target the same orientation; only the positions change.
-        let flat_soles = task
-            .left_sole
-            .iter()
-            .chain(&task.right_sole)
-            .all(|s| s.rotation == Matrix3::identity());
-        let mut fast = None;
-        if fast_route && !pitched && flat_soles {
-            if let Some((lower, upper)) = self.limits {
-                let tr = rot.transpose();
-                let fixed = [
-                    self.legs[0].fix_sole_orientation(0.0, &tr)?,
-                    self.legs[1].fix_sole_orientation(0.0, &tr)?,
-                ];
-                fast = Some(FastRoute {
-                    fixed,
-                    solved: [LegBranch::new(); 2],
-                    com: &mut self.trig_com,
-                    lower,
-                    upper,
-                });
-            }
-        }
+        let mut fast = if fast_route && !pitched {
+            FastRoute::prepare(&self.legs, &mut self.trig_com, self.limits, task, &rot)?
+        } else {
+            None
+        };
         let (legs, model, data) = (&self.legs, &self.model, &mut self.data);
         for i in 0..n {
             if params.interrupt.is_raised() {
@@ -558,20 +588,7 @@ impl WalkModel {
                 });
             }
             let target = task.com[i];
-            // Warm start: the CoM-to-torso offset extrapolated through the last eight samples (degree 7). At
-            // 200 Hz this lands within COM_TOLERANCE at 63 % of the samples of the default 10-step walk, and
-            // one Newton step from there at nearly all the others: 1.42 CoM evaluations per sample on
-            // average, against 1.50 for degree 5, 1.46 for degree 6, 1.55 for degree 8 (more amplified noise)
-            // and 1.83 for the quartic (the offsets of the swing's sextic lift are not smooth enough for it).
-            // Degree min(i, 8) − 1 through the samples planned so far (sample 0: the nominal offset).
-            let weights = &EXTRAPOLATE[i.clamp(1, 8) - 1];
-            let guess: [Real; 2] = core::array::from_fn(|k| {
-                weights
-                    .iter()
-                    .zip(&offsets)
-                    .map(|(c, o)| c * o[k])
-                    .sum::<Real>()
-            });
+            let guess = warm_start(&offsets, i);
             let sample = CorrectionSample {
                 rot: &rot,
                 soles: [&task.left_sole[i], &task.right_sole[i]],

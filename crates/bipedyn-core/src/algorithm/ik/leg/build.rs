@@ -15,6 +15,95 @@ fn closest_points(p1: &Vector3, u: &Vector3, p2: &Vector3, v: &Vector3) -> (Vect
     (p1 + u * t, p2 + v * s)
 }
 
+/// The structure checks of [`LegIk::from_chain`] that need no placement: every joint revolute, each leg
+/// joint the child of the one before (the first of the waist), the sole frame on the ankle roll body.
+/// Returns the joints' axes in their own frames, the waist's first.
+fn chain_axes(
+    model: &Model,
+    side: LegSide,
+    waist: JointIndex,
+    leg: &[JointIndex; 5],
+    sole: FrameIndex,
+) -> Result<[Vector3; 6]> {
+    let axis_of = |j: JointIndex| -> Result<Vector3> {
+        match model.joint(j)?.kind {
+            JointKind::Revolute { axis } => Ok(axis),
+            _ => Err(invalid(
+                side,
+                &format!("joint '{}' is not revolute", model.joints()[j].name),
+            )),
+        }
+    };
+    let mut axes = [axis_of(waist)?; 6];
+    let mut parent = waist;
+    for (k, &j) in leg.iter().enumerate() {
+        axes[k + 1] = axis_of(j)?;
+        if model.joints()[j].parent != parent {
+            return Err(invalid(
+                side,
+                &format!(
+                    "joint '{}' is not the child of '{}'",
+                    model.joints()[j].name,
+                    model.joints()[parent].name
+                ),
+            ));
+        }
+        parent = j;
+    }
+    let sole_frame = model.frame(sole)?;
+    if sole_frame.parent != leg[4] {
+        return Err(invalid(
+            side,
+            &format!(
+                "the sole frame '{}' is not on the ankle roll body",
+                sole_frame.name
+            ),
+        ));
+    }
+    Ok(axes)
+}
+
+/// The leg at the neutral configuration, in the torso frame (the waist's parent joint).
+struct ZeroPose {
+    /// The waist axis and a point on it.
+    waist_axis: Vector3,
+    waist_point: Vector3,
+    /// Origins and axes of the five leg joints.
+    o: [Vector3; 5],
+    a: [Vector3; 5],
+    /// The sole frame.
+    s0: SE3,
+}
+
+/// The [`ZeroPose`] of the chain whose local axes `chain_axes` returned.
+fn zero_pose(
+    model: &Model,
+    waist: JointIndex,
+    leg: &[JointIndex; 5],
+    sole: FrameIndex,
+    axes: &[Vector3; 6],
+) -> Result<ZeroPose> {
+    let mut data = Data::new(model);
+    crate::forward_kinematics(model, &mut data, &model.neutral())?;
+    let torso = data.joint_placements[model.joints()[waist].parent].inverse();
+    let placement = |j: JointIndex| torso * data.joint_placements[j];
+    let w = placement(waist);
+    let mut o = [Vector3::zeros(); 5];
+    let mut a = [Vector3::zeros(); 5];
+    for k in 0..5 {
+        let m = placement(leg[k]);
+        o[k] = m.translation;
+        a[k] = m.rotation * axes[k + 1];
+    }
+    Ok(ZeroPose {
+        waist_axis: w.rotation * axes[0],
+        waist_point: w.translation,
+        o,
+        a,
+        s0: torso * data.frame_placements[sole],
+    })
+}
+
 impl LegIk {
     /// The leg `side` of a biped11 model (joints and frames named as in [`biped11`]).
     pub fn new(model: &Model, side: LegSide) -> Result<Self> {
@@ -45,56 +134,14 @@ impl LegIk {
         leg: [JointIndex; 5],
         sole: FrameIndex,
     ) -> Result<Self> {
-        let axis_of = |j: JointIndex| -> Result<Vector3> {
-            match model.joint(j)?.kind {
-                JointKind::Revolute { axis } => Ok(axis),
-                _ => Err(invalid(
-                    side,
-                    &format!("joint '{}' is not revolute", model.joints()[j].name),
-                )),
-            }
-        };
-        let waist_local_axis = axis_of(waist)?;
-        let mut parent = waist;
-        for &j in &leg {
-            axis_of(j)?;
-            if model.joints()[j].parent != parent {
-                return Err(invalid(
-                    side,
-                    &format!(
-                        "joint '{}' is not the child of '{}'",
-                        model.joints()[j].name,
-                        model.joints()[parent].name
-                    ),
-                ));
-            }
-            parent = j;
-        }
-        let sole_frame = model.frame(sole)?;
-        if sole_frame.parent != leg[4] {
-            return Err(invalid(
-                side,
-                &format!(
-                    "the sole frame '{}' is not on the ankle roll body",
-                    sole_frame.name
-                ),
-            ));
-        }
-        let mut data = Data::new(model);
-        crate::forward_kinematics(model, &mut data, &model.neutral())?;
-        let torso = data.joint_placements[model.joints()[waist].parent].inverse();
-        let placement = |j: JointIndex| torso * data.joint_placements[j];
-        let w = placement(waist);
-        let waist_axis = w.rotation * waist_local_axis;
-        let waist_point = w.translation;
-        let mut o = [Vector3::zeros(); 5];
-        let mut a = [Vector3::zeros(); 5];
-        for k in 0..5 {
-            let m = placement(leg[k]);
-            o[k] = m.translation;
-            a[k] = m.rotation * axis_of(leg[k])?;
-        }
-        let s0 = torso * data.frame_placements[sole];
+        let axes = chain_axes(model, side, waist, &leg, sole)?;
+        let ZeroPose {
+            waist_axis,
+            waist_point,
+            o,
+            a,
+            s0,
+        } = zero_pose(model, waist, &leg, sole, &axes)?;
         let tol = STRUCTURE_TOLERANCE;
         if abs(a[0].dot(&a[1])) > tol {
             return Err(invalid(

@@ -12,7 +12,7 @@
 
 use alloc::vec::Vec;
 
-use crate::error::{Error, Result};
+use crate::error::{check_state, Error, Result};
 use crate::event::{brent, hermite_extrema, hermite_value, Direction, EventOptions, GuardSpec};
 use crate::math::{SMat, SVec};
 use crate::ode::{eval_raw, Integrator, Method, OdeOptions, OdeState, OdeSystem, Stats};
@@ -115,19 +115,12 @@ pub trait Lifted<const N: usize>: OdeState {
     fn check_mode<H: HybridSystem<N>>(_sys: &H, _mode: H::Mode, _t: f64, _y: &Self) -> Result<()> {
         Ok(())
     }
-    /// The lifted state after the jump of guard `i` from `mode` at `(t, y⁻)` to `(mode_to, x⁺)`. `section`:
-    /// the jump ends a period of a return map, whose next period starts at the jump (the sensitivity is then
-    /// that of the Poincaré map, not of the flow).
-    #[allow(clippy::too_many_arguments)]
+    /// The lifted state after `jump` from `(jump.t, y⁻)` (for a section jump, the next period of the return
+    /// map starts at the jump: the sensitivity is then that of the Poincaré map, not of the flow).
     fn lifted_jump<H: HybridSystem<N>>(
         sys: &H,
-        mode: H::Mode,
-        i: usize,
-        t: f64,
         y: &Self,
-        mode_to: H::Mode,
-        x_plus: &SVec<N>,
-        section: bool,
+        jump: &JumpEvent<H::Mode, N>,
     ) -> Result<Self>;
 }
 
@@ -143,15 +136,10 @@ impl<const N: usize> Lifted<N> for SVec<N> {
     #[inline(always)]
     fn lifted_jump<H: HybridSystem<N>>(
         _sys: &H,
-        _mode: H::Mode,
-        _i: usize,
-        _t: f64,
         _y: &Self,
-        _mode_to: H::Mode,
-        x_plus: &SVec<N>,
-        _section: bool,
+        jump: &JumpEvent<H::Mode, N>,
     ) -> Result<Self> {
-        Ok(*x_plus)
+        Ok(jump.x_plus)
     }
 }
 
@@ -328,31 +316,56 @@ pub struct RunEnd<M, S, Y> {
     pub stats: Stats,
 }
 
-#[derive(Clone, Copy)]
-struct GuardState {
-    g: f64,
-    dg: f64,
-    armed: bool,
+/// Where a [`run`] starts and what ends it.
+#[derive(Clone, Copy, Debug)]
+pub struct RunSpec<'a, M, Y> {
+    /// The mode at the start.
+    pub mode: M,
+    /// The start time.
+    pub t0: f64,
+    /// The (lifted) state at the start; every entry finite.
+    pub y0: Y,
+    /// The end time (after `t0`).
+    pub t_end: f64,
+    /// Event location options.
+    pub events: &'a EventOptions,
+    /// Stop after this many section jumps (0 = no limit).
+    pub max_sections: usize,
 }
 
-struct Bracket {
-    s_hi: f64,
-    g_hi: f64,
+/// A jump of the loop as [`Lifted::lifted_jump`] sees it: guard `guard` of mode `from` crossed at `t`, and
+/// the reset continues in `to` from `x_plus`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JumpEvent<M, const N: usize> {
+    /// The mode before the jump.
+    pub from: M,
+    /// The index of the guard that crossed.
+    pub guard: usize,
+    /// The time of the crossing.
+    pub t: f64,
+    /// The mode after the jump.
+    pub to: M,
+    /// The state right after the jump.
+    pub x_plus: SVec<N>,
+    /// Whether the jump ends a period of a return map, whose next period starts at the jump (the
+    /// sensitivity is then that of the Poincaré map, not of the flow).
+    pub section: bool,
 }
 
 /// The hybrid step loop, shared by [`simulate`] and the stride maps.
 ///
-/// Integrates from `(t0, y0)` in `mode0` until `t_end`, until `max_sections` section jumps (0 = no limit),
-/// or until a reset stops it. `integ` is the (reused) integrator; `obs` receives steps and events.
-#[allow(clippy::too_many_arguments)]
+/// Integrates from `(spec.t0, spec.y0)` in `spec.mode` until `spec.t_end`, until `spec.max_sections` section
+/// jumps (0 = no limit), or until a reset stops it. `integ` is the (reused) integrator; `obs` receives steps
+/// and events.
+///
+/// The loop is a fixed list of stages, each a method of a private `Runner` holding the state (time, state,
+/// mode, counters): *begin phase* (mode entry: integrator restart, guard values and arming), *step* (one
+/// accepted integrator step, then every guard walked over it to its first crossing), *locate event* (the
+/// earliest crossing: dense state, event counters, the model's activity rule), *apply reset* (jump or stop),
+/// and *finish* (the one place a [`RunEnd`] is built).
 pub fn run<H, Y, O, const N: usize>(
     sys: &H,
-    mode0: H::Mode,
-    t0: f64,
-    y0: &Y,
-    t_end: f64,
-    events: &EventOptions,
-    max_sections: usize,
+    spec: &RunSpec<'_, H::Mode, Y>,
     integ: &mut Integrator<Y>,
     obs: &mut O,
 ) -> Result<RunEnd<H::Mode, H::Stop, Y>>
@@ -361,45 +374,197 @@ where
     Y: Lifted<N>,
     O: Observer<H::Mode, N> + ?Sized,
 {
-    if !y0.all_finite() {
-        let x = y0.x();
-        let (index, value) = x
-            .iter()
-            .enumerate()
-            .find(|(_, v)| !v.is_finite())
-            .map(|(i, v)| (i, *v))
-            .unwrap_or((0, f64::NAN));
+    check_spec(spec)?;
+    let mut r = Runner::new(sys, spec, integ, obs);
+    r.obs.on_mode(r.t, r.mode, &r.y.x());
+    // Bound on the number of phases (each phase ends with a jump): generous but finite.
+    let max_phases = r.integ.options().max_steps.max(16);
+    for _phase in 0..max_phases {
+        r.begin_phase()?;
+        loop {
+            match r.step()? {
+                Next::Step => {}
+                Next::Phase => break,
+                Next::End(reason) => return Ok(r.finish(reason)),
+            }
+        }
+    }
+    Err(Error::MaxSteps {
+        max_steps: max_phases,
+        t: r.t,
+    })
+}
+
+/// The checks of a [`RunSpec`]: a finite start state, an end after the start.
+fn check_spec<M, Y: Lifted<N>, const N: usize>(spec: &RunSpec<'_, M, Y>) -> Result<()> {
+    if !spec.y0.all_finite() {
+        // the physical state names the entry; a sensitivity part that is not finite has no index of its own
+        check_state("initial state", spec.y0.x().as_slice())?;
         return Err(Error::NonFinite {
             what: "initial state",
-            index,
-            value,
+            index: 0,
+            value: f64::NAN,
         });
     }
-    if t_end.is_nan() || t_end <= t0 {
+    if spec.t_end.is_nan() || spec.t_end <= spec.t0 {
         return Err(Error::InvalidParameter {
             name: "t_end".into(),
-            value: t_end,
+            value: spec.t_end,
             reason: "must be after t0",
         });
     }
-    let stats0 = integ.stats();
-    let mut mode = mode0;
-    let mut t = t0;
-    let mut y = *y0;
-    let mut y_before = *y0;
-    let mut sections = 0usize;
-    let mut n_events = 0usize;
-    let mut h_hint = 0.0;
-    let max_steps = integ.options().max_steps;
-    let wants = obs.wants_steps();
-    obs.on_mode(t, mode, &y.x());
-    // Bound on the number of phases (each phase ends with a jump): generous but finite.
-    let max_phases = max_steps.max(16);
-    for _phase in 0..max_phases {
-        Y::check_mode(sys, mode, t, &y)?;
-        let rhs = ModeRhs { sys, mode };
-        integ.reset(&rhs, t, &y, t_end, h_hint);
-        let ng = sys.guard_count(mode);
+    Ok(())
+}
+
+/// What the loop does after a stage.
+enum Next<S> {
+    /// Take another step in the same phase.
+    Step,
+    /// A jump happened: begin a new phase.
+    Phase,
+    /// The run is over.
+    End(StopReason<S>),
+}
+
+/// A guard's value, rate and arming (a guard arms once it is farther than `arm_threshold` from zero, so that
+/// a run starting on a guard does not stop at once).
+#[derive(Clone, Copy)]
+struct GuardState {
+    g: f64,
+    dg: f64,
+    armed: bool,
+}
+
+const GUARD_ZERO: GuardState = GuardState {
+    g: 0.0,
+    dg: 0.0,
+    armed: false,
+};
+
+/// The walk of one guard over the current step: its state at the start and at the end of the step, and where
+/// the walk is (`cur` at normalised time `s`).
+#[derive(Clone, Copy)]
+struct GuardWalk {
+    start: GuardState,
+    end: GuardState,
+    cur: GuardState,
+    s: f64,
+}
+
+/// The current step: `[ta, ta + h]`.
+#[derive(Clone, Copy)]
+struct Span {
+    ta: f64,
+    h: f64,
+}
+
+/// A located crossing at `t`, with the upper end of its bracket in normalised time (where the guard's walk
+/// resumes if the crossing does not end the phase).
+struct Crossing {
+    t: f64,
+    s_hi: f64,
+    g_hi: f64,
+}
+
+/// The guard table of the current mode.
+struct Phase {
+    ng: usize,
+    specs: [GuardSpec; MAX_GUARDS],
+    /// The walks of the guards over the current step (`start`: the guards at the start of the next step
+    /// between steps).
+    walks: [GuardWalk; MAX_GUARDS],
+    events: usize,
+    steps: usize,
+}
+
+const PHASE_EMPTY: Phase = Phase {
+    ng: 0,
+    specs: [GuardSpec {
+        name: "",
+        direction: Direction::Either,
+        terminal: false,
+    }; MAX_GUARDS],
+    walks: [GuardWalk {
+        start: GUARD_ZERO,
+        end: GUARD_ZERO,
+        cur: GUARD_ZERO,
+        s: 0.0,
+    }; MAX_GUARDS],
+    events: 0,
+    steps: 0,
+};
+
+/// The state of one [`run`]; its methods are the loop's stages.
+struct Runner<'a, H: HybridSystem<N>, Y: Lifted<N>, O: ?Sized, const N: usize> {
+    sys: &'a H,
+    events: &'a EventOptions,
+    t_end: f64,
+    max_sections: usize,
+    integ: &'a mut Integrator<Y>,
+    obs: &'a mut O,
+    wants_steps: bool,
+    stats0: Stats,
+    mode: H::Mode,
+    /// Start of the current phase; the final time once the run is over.
+    t: f64,
+    /// State at the start of the current phase; the final state once the run is over.
+    y: Y,
+    /// The state just before the last section jump.
+    y_before: Y,
+    sections: usize,
+    n_events: usize,
+    /// First step size of the next phase (0: the integrator's own guess).
+    h_hint: f64,
+    phase: Phase,
+}
+
+impl<'a, H, Y, O, const N: usize> Runner<'a, H, Y, O, N>
+where
+    H: HybridSystem<N>,
+    Y: Lifted<N>,
+    O: Observer<H::Mode, N> + ?Sized,
+{
+    fn new(
+        sys: &'a H,
+        spec: &RunSpec<'a, H::Mode, Y>,
+        integ: &'a mut Integrator<Y>,
+        obs: &'a mut O,
+    ) -> Self {
+        Self {
+            sys,
+            events: spec.events,
+            t_end: spec.t_end,
+            max_sections: spec.max_sections,
+            stats0: integ.stats(),
+            integ,
+            wants_steps: obs.wants_steps(),
+            obs,
+            mode: spec.mode,
+            t: spec.t0,
+            y: spec.y0,
+            y_before: spec.y0,
+            sections: 0,
+            n_events: 0,
+            h_hint: 0.0,
+            phase: PHASE_EMPTY,
+        }
+    }
+
+    #[inline(always)]
+    fn rhs(&self) -> ModeRhs<'a, H, N> {
+        ModeRhs {
+            sys: self.sys,
+            mode: self.mode,
+        }
+    }
+
+    /// Stage 1, at each mode entry: restarts the integrator at `(t, y)` and reads the guards there.
+    fn begin_phase(&mut self) -> Result<()> {
+        Y::check_mode(self.sys, self.mode, self.t, &self.y)?;
+        let rhs = self.rhs();
+        self.integ
+            .reset(&rhs, self.t, &self.y, self.t_end, self.h_hint);
+        let ng = self.sys.guard_count(self.mode);
         if ng > MAX_GUARDS {
             return Err(Error::InvalidParameter {
                 name: "HybridSystem::guard_count".into(),
@@ -407,295 +572,259 @@ where
                 reason: "more than MAX_GUARDS",
             });
         }
-        let mut gs = [GuardState {
-            g: 0.0,
-            dg: 0.0,
-            armed: false,
-        }; MAX_GUARDS];
-        let mut specs = [GuardSpec {
-            name: "",
-            direction: Direction::Either,
-            terminal: false,
-        }; MAX_GUARDS];
-        {
-            let x = y.x();
-            let f = integ.f().x();
-            for i in 0..ng {
-                specs[i] = sys.guard_spec(mode, i);
-                let g = sys.guard(mode, i, t, &x);
-                gs[i] = GuardState {
-                    g,
-                    dg: sys.guard_rate(mode, i, t, &x, &f),
-                    armed: g.abs() > events.arm_threshold,
-                };
-            }
+        // (the entries past `ng` are never read)
+        self.phase.ng = ng;
+        self.phase.events = 0;
+        self.phase.steps = 0;
+        let x = self.y.x();
+        let f = self.integ.f().x();
+        for i in 0..ng {
+            self.phase.specs[i] = self.sys.guard_spec(self.mode, i);
+            let g = self.sys.guard(self.mode, i, self.t, &x);
+            self.phase.walks[i].start = GuardState {
+                g,
+                dg: self.sys.guard_rate(self.mode, i, self.t, &x, &f),
+                armed: g.abs() > self.events.arm_threshold,
+            };
         }
-        let mut phase_events = 0usize;
-        let mut steps = 0usize;
-        'steps: loop {
-            if integ.t() >= t_end {
-                return Ok(RunEnd {
-                    reason: StopReason::TimeReached,
-                    t: integ.t(),
-                    y: *integ.y(),
-                    mode,
-                    y_before_section: y_before,
-                    sections,
-                    events: n_events,
-                    stats: diff(integ.stats(), stats0),
-                });
+        Ok(())
+    }
+
+    /// Stage 2: one accepted step, every guard walked over it, and the crossings in time order until one
+    /// ends the phase.
+    fn step(&mut self) -> Result<Next<H::Stop>> {
+        if self.integ.t() >= self.t_end {
+            self.t = self.integ.t();
+            self.y = *self.integ.y();
+            return Ok(Next::End(StopReason::TimeReached));
+        }
+        if let Some(e) = self.obs.take_error() {
+            return Err(e);
+        }
+        self.phase.steps += 1;
+        let max_steps = self.integ.options().max_steps;
+        if self.phase.steps > max_steps {
+            return Err(Error::MaxSteps {
+                max_steps,
+                t: self.integ.t(),
+            });
+        }
+        let rhs = self.rhs();
+        self.integ.step(&rhs, self.t_end)?;
+        let ta = self.integ.t_old();
+        let tb = self.integ.t();
+        let span = Span { ta, h: tb - ta };
+        let ng = self.phase.ng;
+        self.start_walks(tb);
+        let mut cand: [Option<Crossing>; MAX_GUARDS] = Default::default();
+        for i in 0..ng {
+            let ctx = self.guard_ctx(i, span);
+            cand[i] = next_crossing(&ctx, self.integ, &mut self.phase.walks[i]);
+        }
+        while let Some(i) = earliest(&cand[..ng]) {
+            let Some(c) = cand[i].take() else { break };
+            if let Some(next) = self.locate_event(i, c.t, span)? {
+                return Ok(next);
             }
-            if let Some(e) = obs.take_error() {
-                return Err(e);
-            }
-            steps += 1;
-            if steps > max_steps {
-                return Err(Error::MaxSteps {
-                    max_steps,
-                    t: integ.t(),
-                });
-            }
-            integ.step(&rhs, t_end)?;
-            let ta = integ.t_old();
-            let tb = integ.t();
-            let h = tb - ta;
-            let xb = integ.y().x();
-            let fb = integ.f().x();
-            let mut end = [GuardState {
-                g: 0.0,
-                dg: 0.0,
+            // continue this guard's walk after the bracket
+            let ctx = self.guard_ctx(i, span);
+            let w = &mut self.phase.walks[i];
+            w.s = c.s_hi;
+            w.cur.g = c.g_hi;
+            cand[i] = next_crossing(&ctx, self.integ, w);
+        }
+        if self.wants_steps {
+            self.observe_step(ta, tb);
+        }
+        for w in &mut self.phase.walks[..ng] {
+            w.start = GuardState {
+                g: w.end.g,
+                dg: w.end.dg,
+                armed: w.cur.armed,
+            };
+        }
+        Ok(Next::Step)
+    }
+
+    /// Starts the guards' walks over the step just taken, which ends at `tb`.
+    fn start_walks(&mut self, tb: f64) {
+        let xb = self.integ.y().x();
+        let fb = self.integ.f().x();
+        let (sys, mode) = (self.sys, self.mode);
+        for (i, w) in self.phase.walks[..self.phase.ng].iter_mut().enumerate() {
+            w.end = GuardState {
+                g: sys.guard(mode, i, tb, &xb),
+                dg: sys.guard_rate(mode, i, tb, &xb, &fb),
                 armed: false,
-            }; MAX_GUARDS];
-            for i in 0..ng {
-                end[i].g = sys.guard(mode, i, tb, &xb);
-                end[i].dg = sys.guard_rate(mode, i, tb, &xb, &fb);
+            };
+            w.cur = w.start;
+            w.s = 0.0;
+        }
+    }
+
+    /// What [`next_crossing`] needs to know of guard `i` over the step `span`.
+    #[inline(always)]
+    fn guard_ctx(&self, i: usize, span: Span) -> GuardCtx<'a, H, N> {
+        GuardCtx {
+            rhs: self.rhs(),
+            i,
+            direction: self.phase.specs[i].direction,
+            arm_threshold: self.events.arm_threshold,
+            time_tol: self.events.time_tol,
+            span,
+        }
+    }
+
+    /// Stage 3: the crossing of guard `i` at `te` — its state, the event counters, and the model's rule;
+    /// an active terminal crossing goes on to [`apply_reset`](Self::apply_reset), any other is recorded
+    /// (`None`: the step goes on).
+    fn locate_event(&mut self, i: usize, te: f64, span: Span) -> Result<Option<Next<H::Stop>>> {
+        let ye = self.integ.dense(&self.rhs(), te);
+        let xe = ye.x();
+        self.n_events += 1;
+        self.phase.events += 1;
+        if self.phase.events > self.events.max_events_per_phase {
+            return Err(Error::TooManyEvents {
+                max_events: self.events.max_events_per_phase,
+                t: te,
+            });
+        }
+        let active = self.sys.event_active(self.mode, i, te, &xe);
+        let terminal = self.phase.specs[i].terminal;
+        if terminal && active {
+            if self.wants_steps {
+                self.observe_step(span.ta, te);
             }
-            // Walk each guard over the step; `cur` is the walking state (value at s_cur, armed flag).
-            let mut cur_s = [0.0f64; MAX_GUARDS];
-            let mut cur = gs;
-            let mut cand: [Option<(f64, Bracket)>; MAX_GUARDS] = Default::default();
-            for i in 0..ng {
-                cand[i] = next_crossing(
-                    sys,
-                    mode,
-                    i,
-                    &specs[i],
-                    events,
-                    integ,
-                    &rhs,
-                    ta,
-                    h,
-                    &gs[i],
-                    &end[i],
-                    &mut cur[i],
-                    &mut cur_s[i],
-                )?;
-            }
-            loop {
-                // earliest candidate
-                let mut best: Option<usize> = None;
-                for i in 0..ng {
-                    if let Some((te, _)) = &cand[i] {
-                        if best.is_none_or(|b| {
-                            *te < cand[b].as_ref().map(|c| c.0).unwrap_or(f64::INFINITY)
-                        }) {
-                            best = Some(i);
-                        }
-                    }
-                }
-                let Some(i) = best else { break };
-                let (te, br) = cand[i].take().unwrap_or((
-                    tb,
-                    Bracket {
-                        s_hi: 1.0,
-                        g_hi: 0.0,
-                    },
-                ));
-                let ye = integ.dense(&rhs, te);
-                let xe = ye.x();
-                n_events += 1;
-                phase_events += 1;
-                if phase_events > events.max_events_per_phase {
-                    return Err(Error::TooManyEvents {
-                        max_events: events.max_events_per_phase,
-                        t: te,
-                    });
-                }
-                let active = sys.event_active(mode, i, te, &xe);
-                if specs[i].terminal && active {
-                    if wants {
-                        let mut v = View {
-                            integ: &mut *integ,
-                            rhs: &rhs,
-                        };
-                        obs.on_step(mode, ta, te, &mut v);
-                    }
-                    match sys.reset(mode, i, te, &xe) {
-                        Transition::Jump {
-                            mode: m2,
-                            x: xp,
-                            section,
-                        } => {
-                            obs.on_event(&EventRecord {
-                                t: te,
-                                mode,
-                                guard: i,
-                                name: specs[i].name,
-                                action: EventAction::Jumped,
-                                x: xe,
-                            });
-                            if !xp.iter().all(|v| v.is_finite()) {
-                                return Err(Error::NonFinite {
-                                    what: "post-reset state",
-                                    index: 0,
-                                    value: f64::NAN,
-                                });
-                            }
-                            let yp = Y::lifted_jump(sys, mode, i, te, &ye, m2, &xp, section)?;
-                            h_hint = integ.h_next().max(h * 0.5);
-                            if section {
-                                sections += 1;
-                                y_before = ye;
-                            }
-                            mode = m2;
-                            t = te;
-                            y = yp;
-                            obs.on_mode(t, mode, &y.x());
-                            if section && max_sections > 0 && sections >= max_sections {
-                                return Ok(RunEnd {
-                                    reason: StopReason::SectionsDone,
-                                    t,
-                                    y,
-                                    mode,
-                                    y_before_section: y_before,
-                                    sections,
-                                    events: n_events,
-                                    stats: diff(integ.stats(), stats0),
-                                });
-                            }
-                            break 'steps;
-                        }
-                        Transition::Stop(s) => {
-                            obs.on_event(&EventRecord {
-                                t: te,
-                                mode,
-                                guard: i,
-                                name: specs[i].name,
-                                action: EventAction::Stopped,
-                                x: xe,
-                            });
-                            return Ok(RunEnd {
-                                reason: StopReason::Stopped(s),
-                                t: te,
-                                y: ye,
-                                mode,
-                                y_before_section: y_before,
-                                sections,
-                                events: n_events,
-                                stats: diff(integ.stats(), stats0),
-                            });
-                        }
-                    }
-                }
-                let action = if specs[i].terminal {
-                    EventAction::Passed
-                } else {
-                    EventAction::Recorded
-                };
-                obs.on_event(&EventRecord {
-                    t: te,
-                    mode,
+            return self.apply_reset(i, te, ye, span.h).map(Some);
+        }
+        let action = if terminal {
+            EventAction::Passed
+        } else {
+            EventAction::Recorded
+        };
+        self.record(i, te, xe, action);
+        Ok(None)
+    }
+
+    /// Stage 4: the reset of an active terminal crossing of guard `i` at `(te, ye)`: a jump into a new phase
+    /// (or the end, after the last section), or a stop.
+    fn apply_reset(&mut self, i: usize, te: f64, ye: Y, h: f64) -> Result<Next<H::Stop>> {
+        let xe = ye.x();
+        match self.sys.reset(self.mode, i, te, &xe) {
+            Transition::Jump {
+                mode: to,
+                x: x_plus,
+                section,
+            } => {
+                self.record(i, te, xe, EventAction::Jumped);
+                check_state("post-reset state", x_plus.as_slice())?;
+                let jump = JumpEvent {
+                    from: self.mode,
                     guard: i,
-                    name: specs[i].name,
-                    action,
-                    x: xe,
-                });
-                // continue this guard's walk after the bracket
-                cur_s[i] = br.s_hi;
-                cur[i].g = br.g_hi;
-                cand[i] = next_crossing(
-                    sys,
-                    mode,
-                    i,
-                    &specs[i],
-                    events,
-                    integ,
-                    &rhs,
-                    ta,
-                    h,
-                    &gs[i],
-                    &end[i],
-                    &mut cur[i],
-                    &mut cur_s[i],
-                )?;
-            }
-            if wants {
-                let mut v = View {
-                    integ: &mut *integ,
-                    rhs: &rhs,
+                    t: te,
+                    to,
+                    x_plus,
+                    section,
                 };
-                obs.on_step(mode, ta, tb, &mut v);
+                let yp = Y::lifted_jump(self.sys, &ye, &jump)?;
+                self.h_hint = self.integ.h_next().max(h * 0.5);
+                if section {
+                    self.sections += 1;
+                    self.y_before = ye;
+                }
+                self.mode = to;
+                self.t = te;
+                self.y = yp;
+                self.obs.on_mode(self.t, self.mode, &self.y.x());
+                if section && self.max_sections > 0 && self.sections >= self.max_sections {
+                    return Ok(Next::End(StopReason::SectionsDone));
+                }
+                Ok(Next::Phase)
             }
-            for i in 0..ng {
-                gs[i] = GuardState {
-                    g: end[i].g,
-                    dg: end[i].dg,
-                    armed: cur[i].armed,
-                };
+            Transition::Stop(s) => {
+                self.record(i, te, xe, EventAction::Stopped);
+                self.t = te;
+                self.y = ye;
+                Ok(Next::End(StopReason::Stopped(s)))
             }
         }
     }
-    Err(Error::MaxSteps {
-        max_steps: max_phases,
-        t,
-    })
-}
 
-fn diff(a: Stats, b: Stats) -> Stats {
-    Stats {
-        steps: a.steps - b.steps,
-        rejected: a.rejected - b.rejected,
-        rhs_evals: a.rhs_evals - b.rhs_evals,
+    /// Stage 5: the one place a [`RunEnd`] is built.
+    fn finish(self, reason: StopReason<H::Stop>) -> RunEnd<H::Mode, H::Stop, Y> {
+        RunEnd {
+            reason,
+            t: self.t,
+            y: self.y,
+            mode: self.mode,
+            y_before_section: self.y_before,
+            sections: self.sections,
+            events: self.n_events,
+            stats: diff(self.integ.stats(), self.stats0),
+        }
+    }
+
+    /// The observer's view of the step `[ta, t1]` (`t1` may be an event time inside it).
+    fn observe_step(&mut self, ta: f64, t1: f64) {
+        let rhs = self.rhs();
+        let mut v = View {
+            integ: &mut *self.integ,
+            rhs: &rhs,
+        };
+        self.obs.on_step(self.mode, ta, t1, &mut v);
+    }
+
+    fn record(&mut self, i: usize, t: f64, x: SVec<N>, action: EventAction) {
+        self.obs.on_event(&EventRecord {
+            t,
+            mode: self.mode,
+            guard: i,
+            name: self.phase.specs[i].name,
+            action,
+            x,
+        });
     }
 }
 
-/// Continues the walk of guard `i` over the current step from `(s_cur, cur.g)` and returns the first
-/// crossing after it, located to `time_tol`, with its bracket in normalised time.
-#[allow(clippy::too_many_arguments)]
-fn next_crossing<H, Y, const N: usize>(
-    sys: &H,
-    mode: H::Mode,
+/// Guard `i` of the current mode over the step `span`, for [`next_crossing`].
+struct GuardCtx<'a, H: HybridSystem<N>, const N: usize> {
+    rhs: ModeRhs<'a, H, N>,
     i: usize,
-    spec: &GuardSpec,
-    ev: &EventOptions,
+    direction: Direction,
+    arm_threshold: f64,
+    time_tol: f64,
+    span: Span,
+}
+
+/// Continues the walk `w` of guard `ctx.i` over the step from `(w.s, w.cur.g)` and returns the first crossing
+/// after it, located to `time_tol`, with its bracket in normalised time.
+fn next_crossing<H, Y, const N: usize>(
+    ctx: &GuardCtx<'_, H, N>,
     integ: &mut Integrator<Y>,
-    rhs: &ModeRhs<'_, H, N>,
-    ta: f64,
-    h: f64,
-    start: &GuardState,
-    end: &GuardState,
-    cur: &mut GuardState,
-    s_cur: &mut f64,
-) -> Result<Option<(f64, Bracket)>>
+    w: &mut GuardWalk,
+) -> Option<Crossing>
 where
     H: HybridSystem<N>,
     Y: Lifted<N>,
 {
-    let (g0, d0, g1, d1) = (start.g, start.dg * h, end.g, end.dg * h);
+    let Span { ta, h } = ctx.span;
+    let (sys, mode, i, rhs) = (ctx.rhs.sys, ctx.rhs.mode, ctx.i, &ctx.rhs);
+    let (g0, d0, g1, d1) = (w.start.g, w.start.dg * h, w.end.g, w.end.dg * h);
     let (n, crit) = hermite_extrema(g0, d0, g1, d1);
     let mut pts = [1.0f64; 3];
     let mut np = 0;
     for &s in &crit[..n] {
-        if s > *s_cur {
+        if s > w.s {
             pts[np] = s;
             np += 1;
         }
     }
     pts[np] = 1.0;
     np += 1;
-    let thr = ev.arm_threshold;
+    let thr = ctx.arm_threshold;
+    let cur = &mut w.cur;
     for &s in &pts[..np] {
-        if s <= *s_cur {
+        if s <= w.s {
             continue;
         }
         let gk = if s < 1.0 {
@@ -721,26 +850,50 @@ where
                 cur.armed = true;
             }
             cur.g = gk;
-            *s_cur = s;
+            w.s = s;
             continue;
         }
-        if spec.direction.crosses(cur.g, gk) {
-            let (s_lo, g_lo) = (*s_cur, cur.g);
+        if ctx.direction.crosses(cur.g, gk) {
+            let (s_lo, g_lo) = (w.s, cur.g);
             let f = |t: f64| {
                 let x = integ.dense(rhs, t).x();
                 sys.guard(mode, i, t, &x)
             };
-            let tol = ev.time_tol;
-            let te = brent(f, ta + s_lo * h, g_lo, ta + s * h, gk, tol);
+            let te = brent(f, ta + s_lo * h, g_lo, ta + s * h, gk, ctx.time_tol);
             let te = te.clamp(ta + s_lo * h, ta + s * h);
             cur.g = gk;
-            *s_cur = s;
-            return Ok(Some((te, Bracket { s_hi: s, g_hi: gk })));
+            w.s = s;
+            return Some(Crossing {
+                t: te,
+                s_hi: s,
+                g_hi: gk,
+            });
         }
         cur.g = gk;
-        *s_cur = s;
+        w.s = s;
     }
-    Ok(None)
+    None
+}
+
+/// The guard whose crossing comes first (the lower index on a tie).
+fn earliest(cand: &[Option<Crossing>]) -> Option<usize> {
+    let mut best: Option<(usize, f64)> = None;
+    for (i, c) in cand.iter().enumerate() {
+        if let Some(c) = c {
+            if best.is_none_or(|(_, tb)| c.t < tb) {
+                best = Some((i, c.t));
+            }
+        }
+    }
+    best.map(|(i, _)| i)
+}
+
+fn diff(a: Stats, b: Stats) -> Stats {
+    Stats {
+        steps: a.steps - b.steps,
+        rejected: a.rejected - b.rejected,
+        rhs_evals: a.rhs_evals - b.rhs_evals,
+    }
 }
 
 /// What [`simulate`] records.
@@ -980,17 +1133,15 @@ pub fn simulate<H: HybridSystem<N>, const N: usize>(
     }
     let mut integ = Integrator::<SVec<N>>::new(opts.ode)?;
     let mut rec = Recorder::new(opts.output.clone(), opts.max_samples);
-    let end = run(
-        sys,
-        mode0,
+    let spec = RunSpec {
+        mode: mode0,
         t0,
-        x0,
+        y0: *x0,
         t_end,
-        &opts.events,
-        opts.max_sections,
-        &mut integ,
-        &mut rec,
-    )?;
+        events: &opts.events,
+        max_sections: opts.max_sections,
+    };
+    let end = run(sys, &spec, &mut integ, &mut rec)?;
     rec.check()?;
     Ok(rec.finish(end.reason, end.t, end.y.x(), end.sections, end.stats))
 }

@@ -16,7 +16,7 @@ use nalgebra::Complex;
 
 use crate::error::{check_state, positive, Error, Result};
 use crate::event::EventOptions;
-use crate::hybrid::{run, Lifted, NoObserver, Output, Recorder, StopReason};
+use crate::hybrid::{run, Lifted, NoObserver, Output, Recorder, RunSpec, StopReason};
 use crate::math::{SMat, SVec};
 use crate::ode::{Integrator, OdeOptions, Stats};
 use crate::variational::Augmented;
@@ -208,12 +208,14 @@ pub fn stride_with<W: Walker<N>, const N: usize>(
 ) -> Result<StrideOutcome<N>> {
     let end = run(
         w,
-        w.start_mode(),
-        0.0,
-        x0,
-        opts.t_max,
-        &opts.events,
-        1,
+        &RunSpec {
+            mode: w.start_mode(),
+            t0: 0.0,
+            y0: *x0,
+            t_end: opts.t_max,
+            events: &opts.events,
+            max_sections: 1,
+        },
         integ,
         &mut NoObserver,
     )?;
@@ -310,12 +312,14 @@ pub fn stride_n_variational<W: Walker<N>, const N: usize>(
         let x_start = y.x;
         let end = run(
             w,
-            w.start_mode(),
-            0.0,
-            &y,
-            opts.t_max,
-            &opts.events,
-            1,
+            &RunSpec {
+                mode: w.start_mode(),
+                t0: 0.0,
+                y0: y,
+                t_end: opts.t_max,
+                events: &opts.events,
+                max_sections: 1,
+            },
             &mut integ,
             &mut NoObserver,
         )?;
@@ -746,12 +750,14 @@ pub fn walk<W: Walker<N>, const N: usize>(
     for _ in 0..n_steps {
         let end = run(
             w,
-            w.start_mode(),
-            t,
-            &x,
-            t + opts.t_max,
-            &opts.events,
-            1,
+            &RunSpec {
+                mode: w.start_mode(),
+                t0: t,
+                y0: x,
+                t_end: t + opts.t_max,
+                events: &opts.events,
+                max_sections: 1,
+            },
             &mut integ,
             &mut rec,
         )?;

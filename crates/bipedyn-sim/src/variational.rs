@@ -15,7 +15,7 @@
 //! integration tolerance, independent of any finite-difference step.
 
 use crate::error::{Error, Result};
-use crate::hybrid::{HybridSystem, Lifted};
+use crate::hybrid::{HybridSystem, JumpEvent, Lifted};
 use crate::math::{SMat, SVec};
 use crate::ode::OdeState;
 
@@ -100,21 +100,24 @@ impl<const N: usize> Lifted<N> for Augmented<N> {
     }
     fn lifted_jump<H: HybridSystem<N>>(
         sys: &H,
-        mode: H::Mode,
-        i: usize,
-        t: f64,
         y: &Self,
-        mode_to: H::Mode,
-        x_plus: &SVec<N>,
-        section: bool,
+        jump: &JumpEvent<H::Mode, N>,
     ) -> Result<Self> {
+        let JumpEvent {
+            from,
+            guard,
+            t,
+            to,
+            x_plus,
+            section,
+        } = *jump;
         let s = if section {
-            poincare_jump(sys, mode, i, t, &y.x)?
+            poincare_jump(sys, from, guard, t, &y.x)?
         } else {
-            saltation(sys, mode, i, t, &y.x, mode_to, x_plus)?
+            saltation(sys, from, guard, t, &y.x, to, &x_plus)?
         };
         Ok(Self {
-            x: *x_plus,
+            x: x_plus,
             phi: s * y.phi,
         })
     }

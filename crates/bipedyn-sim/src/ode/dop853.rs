@@ -3,7 +3,7 @@
 //! Sec. II.10. Twelve stages plus the FSAL evaluation; the tableau is in [`super::dop853_tableau`].
 
 use super::dop853_tableau::{A, B, C, D, E3, E5};
-use super::{OdeState, OdeSystem};
+use super::{OdeState, OdeSystem, Tol};
 
 #[inline(always)]
 fn combo<Y: OdeState>(y: &Y, h: f64, row: &[f64; 16], k: &[Y; 16], n: usize) -> Y {
@@ -27,9 +27,9 @@ pub(crate) fn attempt<Y: OdeState, S: OdeSystem<Y> + ?Sized>(
     f: &Y,
     h: f64,
     k: &mut [Y; 16],
-    rtol: f64,
-    atol: f64,
+    tol: Tol,
 ) -> (Y, f64) {
+    let Tol { rtol, atol } = tol;
     k[0] = *f;
     for s in 1..12 {
         let ys = combo(y, h, &A[s], k, s);

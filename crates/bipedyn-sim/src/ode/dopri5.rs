@@ -2,7 +2,7 @@
 //! Math. 6:19–26), with the 4th-order continuous extension of Shampine (1986) in the form of Hairer, Nørsett &
 //! Wanner, *Solving ODEs I*, Sec. II.6 (code DOPRI5, subroutine CONTD5). Seven stages, FSAL.
 
-use super::{OdeState, OdeSystem};
+use super::{OdeState, OdeSystem, Tol};
 
 pub(crate) const C2: f64 = 1.0 / 5.0;
 pub(crate) const C3: f64 = 3.0 / 10.0;
@@ -53,9 +53,9 @@ pub(crate) fn attempt<Y: OdeState, S: OdeSystem<Y> + ?Sized>(
     f: &Y,
     h: f64,
     k: &mut [Y; 16],
-    rtol: f64,
-    atol: f64,
+    tol: Tol,
 ) -> (Y, f64) {
+    let Tol { rtol, atol } = tol;
     k[0] = *f;
     let mut ys = *y;
     ys.axpy(h * A21, &k[0]);

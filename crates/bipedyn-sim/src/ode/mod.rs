@@ -215,6 +215,13 @@ impl core::ops::AddAssign for Stats {
     }
 }
 
+/// The error tolerances of one attempted step (see [`OdeOptions::rtol`], [`OdeOptions::atol`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Tol {
+    pub rtol: f64,
+    pub atol: f64,
+}
+
 /// A Runge–Kutta integrator with its stages and last step held inline (no allocation).
 ///
 /// Use: [`reset`](Self::reset) at `(t0, y0)`, then [`step`](Self::step) repeatedly; after each accepted step
@@ -368,7 +375,10 @@ impl<Y: OdeState> Integrator<Y> {
                 reason: "must be after the current time",
             });
         }
-        let (rtol, atol) = (self.opts.rtol, self.opts.atol);
+        let tol = Tol {
+            rtol: self.opts.rtol,
+            atol: self.opts.atol,
+        };
         let mut attempts = 0usize;
         loop {
             if self.opts.interrupt.is_raised() {
@@ -393,10 +403,10 @@ impl<Y: OdeState> Integrator<Y> {
             let (y_new, err) = match self.opts.method {
                 Method::Rk4 { .. } => (rk4::step(sys, self.t, &self.y, &self.f, h), 0.0),
                 Method::Dopri5 => {
-                    dopri5::attempt(sys, self.t, &self.y, &self.f, h, &mut self.k, rtol, atol)
+                    dopri5::attempt(sys, self.t, &self.y, &self.f, h, &mut self.k, tol)
                 }
                 Method::Dop853 => {
-                    dop853::attempt(sys, self.t, &self.y, &self.f, h, &mut self.k, rtol, atol)
+                    dop853::attempt(sys, self.t, &self.y, &self.f, h, &mut self.k, tol)
                 }
             };
             self.stats.rhs_evals += match self.opts.method {

@@ -177,58 +177,11 @@ pub fn continue_in_slope<W: Walker<N>, const N: usize>(
         let target = o.gamma_start + dg * k as f64;
         let step = (target - gamma).abs().min(h.abs()).copysign(dg);
         let g_new = gamma + step;
-        let last = &points[points.len() - 1];
-        // secant predictor
-        let pred = if points.len() >= 2 {
-            let prev = &points[points.len() - 2];
-            let ds = last.gamma - prev.gamma;
-            if ds != 0.0 {
-                last.gait.x + (last.gait.x - prev.gait.x) * (step / ds)
-            } else {
-                last.gait.x
-            }
-        } else {
-            last.gait.x
-        };
+        let pred = secant_predictor(&points, step);
         match solve_at(w, g_new, &pred, o) {
             Ok(gait) => {
-                let (a0, b0, c0) = tests(&last.gait);
-                let (a1, b1, c1) = tests(&gait);
-                let g_prev = last.gamma;
-                let x_prev = last.gait.x;
-                if a0 * a1 < 0.0 {
-                    bifurcations.push(locate(
-                        w,
-                        o,
-                        g_prev,
-                        x_prev,
-                        g_new,
-                        BifurcationKind::PeriodDoubling,
-                        a0,
-                    )?);
-                }
-                if b0 * b1 < 0.0 {
-                    bifurcations.push(locate(
-                        w,
-                        o,
-                        g_prev,
-                        x_prev,
-                        g_new,
-                        BifurcationKind::Fold,
-                        b0,
-                    )?);
-                }
-                if c0 * c1 < 0.0 && c0 > -1.0 && c1 > -1.0 {
-                    bifurcations.push(locate(
-                        w,
-                        o,
-                        g_prev,
-                        x_prev,
-                        g_new,
-                        BifurcationKind::NeimarkSacker,
-                        c0,
-                    )?);
-                }
+                let last = &points[points.len() - 1];
+                detect_bifurcations(w, o, last, &gait, g_new, &mut bifurcations)?;
                 points.push(BranchPoint { gamma: g_new, gait });
                 gamma = g_new;
                 if (gamma - target).abs() <= 1e-12 * target.abs().max(1e-12) {
@@ -253,6 +206,70 @@ pub fn continue_in_slope<W: Walker<N>, const N: usize>(
         bifurcations,
         lost,
     })
+}
+
+/// The start of Newton's iteration at the next point: the secant through the last two points, extended by
+/// `step` (the last point alone at the start of a branch or after two points at the same slope).
+fn secant_predictor<const N: usize>(points: &[BranchPoint<N>], step: f64) -> SVec<N> {
+    let last = &points[points.len() - 1];
+    if points.len() >= 2 {
+        let prev = &points[points.len() - 2];
+        let ds = last.gamma - prev.gamma;
+        if ds != 0.0 {
+            return last.gait.x + (last.gait.x - prev.gait.x) * (step / ds);
+        }
+    }
+    last.gait.x
+}
+
+/// The bifurcations between the last point and the new gait at slope `g_new`: a sign change of a test
+/// function, each located by [`locate`] and pushed to `out`.
+fn detect_bifurcations<W: Walker<N>, const N: usize>(
+    w: &W,
+    o: &ContinuationOptions,
+    last: &BranchPoint<N>,
+    gait: &Gait<N>,
+    g_new: f64,
+    out: &mut Vec<Bifurcation>,
+) -> Result<()> {
+    let (a0, b0, c0) = tests(&last.gait);
+    let (a1, b1, c1) = tests(gait);
+    let g_prev = last.gamma;
+    let x_prev = last.gait.x;
+    if a0 * a1 < 0.0 {
+        out.push(locate(
+            w,
+            o,
+            g_prev,
+            x_prev,
+            g_new,
+            BifurcationKind::PeriodDoubling,
+            a0,
+        )?);
+    }
+    if b0 * b1 < 0.0 {
+        out.push(locate(
+            w,
+            o,
+            g_prev,
+            x_prev,
+            g_new,
+            BifurcationKind::Fold,
+            b0,
+        )?);
+    }
+    if c0 * c1 < 0.0 && c0 > -1.0 && c1 > -1.0 {
+        out.push(locate(
+            w,
+            o,
+            g_prev,
+            x_prev,
+            g_new,
+            BifurcationKind::NeimarkSacker,
+            c0,
+        )?);
+    }
+    Ok(())
 }
 
 fn locate<W: Walker<N>, const N: usize>(

@@ -28,6 +28,10 @@ lint:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps
+	@# the library without the program (feature cli): none of the CLI's dependencies
+	$(CARGO) clippy -p bipedyn --no-default-features --features std,urdf,serde --all-targets -- -D warnings
+	! $(CARGO) tree -p bipedyn --no-default-features --features std,urdf,serde -e normal --prefix none \
+		| grep -E '^(clap|csv|toml|serde_json|indicatif|ctrlc) '
 
 ## The sim crate's generated-code test needs sympy: installed into the project's .venv (never into the system
 ## Python, which may be "externally managed", PEP 668), and the test runs that interpreter (BIPEDYN_PYTHON).

@@ -1,4 +1,5 @@
 //! End-to-end tests of the `bipedyn` program.
+#![cfg(feature = "cli")]
 
 use std::process::Command;
 

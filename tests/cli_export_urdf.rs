@@ -1,4 +1,5 @@
 //! End-to-end tests of `bipedyn export-urdf`: the written URDF imports back to the same biped.
+#![cfg(feature = "cli")]
 
 use std::process::Command;
 

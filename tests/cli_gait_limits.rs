@@ -1,4 +1,5 @@
 //! `bipedyn gait --fail-on-limits` and the servo preset's default walk (issue 10 item 4).
+#![cfg(feature = "cli")]
 
 use std::process::Command;
 

@@ -1,5 +1,6 @@
 //! End-to-end tests of the CLI's shared conventions: options, output formats and files, pipes, full disks and
 //! Ctrl-C. Each runs the program and checks its exit status, its messages and the files it leaves.
+#![cfg(feature = "cli")]
 
 use std::io::{BufRead as _, BufReader};
 use std::path::{Path, PathBuf};

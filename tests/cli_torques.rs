@@ -1,4 +1,5 @@
 //! End-to-end tests of `bipedyn torques`.
+#![cfg(feature = "cli")]
 
 use std::process::Command;
 

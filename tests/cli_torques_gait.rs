@@ -1,5 +1,6 @@
 //! `bipedyn torques` on the gait CSV of `bipedyn gait` (issue 10 items 1 and 7): the support of each sample
 //! from its `support` column.
+#![cfg(feature = "cli")]
 
 use std::process::Command;
 

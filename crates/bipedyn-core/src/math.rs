@@ -3,17 +3,13 @@
 //! Transcendental functions go through nalgebra's [`na::ComplexField`], which uses the standard
 //! library when the `std` feature is on and `libm` otherwise, so the same code builds for microcontrollers —
 //! except the trigonometric functions and their inverses, which come from the `libm` crate on every target
-//! (a port of musl's, < 1 ulp, and faster here than glibc's: `sincos` ~80 instructions against ~130, `atan2`
-//! 40 % less time).
+//! (a port of musl's, < 1 ulp).
 //!
 //! Sine and cosine are evaluated for every joint in every algorithm. For a whole configuration vector bipedyn
 //! has its own branch-free kernel, [`sin_cos_slice`], which the compiler maps onto SIMD registers; forward
-//! kinematics and the dynamics passes call it once before their pass over the joints. Measured on this
-//! project's machine (x86-64 baseline: SSE2, 11 angles): `libm` one at a time 57 ns, [`sin_cos_slice`] 56 ns
-//! and 57 instructions per angle against 94 — and, what matters more, no branch on the quadrant to mispredict
-//! and all eleven done before the joint pass, which then runs without waiting on them (FK 176 ns against
-//! 198 ns with `libm` called per joint in the same pass). The `wide` crate's 4-lane `f64x4::sin_cos` was tried
-//! and measured slower than `libm` here. One at a time, [`sin_cos`] is `libm`'s (the kernel alone was slower).
+//! kinematics and the dynamics passes call it once before their pass over the joints, which then runs without
+//! waiting on them. One at a time, [`sin_cos`] is `libm`'s. (The measurements behind these choices are in
+//! `benches/README.md`.)
 
 pub use nalgebra as na;
 

@@ -48,10 +48,8 @@ pub(crate) fn joint_placements_unchecked(model: &Model, data: &mut Data, q: &[Re
 ///
 /// The sines and cosines of all of `q` are taken first in one vectorised call (into `data.q_sin`,
 /// `data.q_cos`), then the joints are placed in `model.level_order` (by depth, the two legs alternating): the
-/// two chains then overlap in the processor instead of waiting on each other. Measured on biped11 (minimum over
-/// 300 batches, random configurations): 190 ns per FK with `libm` per joint in index order and the frames
-/// copied afterwards, 176 ns in level order with the batched sines, 158 ns with the frames also written here.
-/// (Fewer instructions alone did not help: a version with 15 % fewer, still in index order, was slower.)
+/// two chains then overlap in the processor instead of waiting on each other (measurements in
+/// `benches/README.md`).
 #[inline(always)]
 fn place_joints<const FRAMES: bool>(model: &Model, data: &mut Data, q: &[Real]) {
     sin_cos_slice(q, &mut data.q_sin, &mut data.q_cos);

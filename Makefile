@@ -13,9 +13,10 @@ OUT ?= out
 $(PY):
 	python3 -m venv $(VENV)
 
-## Builds the abi3 wheel (maturin, release) and installs it with numpy, scipy, matplotlib, pillow, tqdm.
+## Builds the abi3 wheel (maturin, release) and installs it with numpy, scipy and the `plot` extra (matplotlib,
+## pillow, tqdm: figures, animations, the demo, progress bars).
 py-install: $(PY)
-	$(PY) -m pip install .
+	$(PY) -m pip install '.[plot]'
 
 ## The main job: the paper's section VI reproduced, every figure into $(OUT)/.
 demo: py-install

@@ -46,6 +46,7 @@ from ._errors import (
     InvalidModel,
     InvalidParameter,
     JointLimit,
+    MissingDependency,
     NonFinite,
     NotConverged,
     SerdeError,
@@ -141,6 +142,7 @@ __all__ = [
     "ArgumentTypeError",
     "ArgumentValueError",
     "ArgumentOverflow",
+    "MissingDependency",
 ]
 
 

@@ -32,6 +32,7 @@ __all__ = [
     "ArgumentTypeError",
     "ArgumentValueError",
     "ArgumentOverflow",
+    "MissingDependency",
 ]
 
 
@@ -129,3 +130,17 @@ class ArgumentValueError(BipedynError, ValueError):
 
 class ArgumentOverflow(BipedynError, OverflowError):
     """An integer argument out of the range of its type (e.g. a negative count, ``2**63``)."""
+
+
+class MissingDependency(BipedynError, ImportError):
+    """An optional dependency is not installed (attributes ``package``, ``extra``): figures, animations, the
+    demo (matplotlib, Pillow) and progress bars (tqdm) come with ``pip install 'bipedyn[plot]'``; the numerics
+    need none of them."""
+
+    def __init__(self, package: str, extra: str = "plot") -> None:
+        super().__init__(f"{package} is not installed: pip install 'bipedyn[{extra}]'", name=package)
+        self.package = package
+        self.extra = extra
+
+    def __reduce__(self) -> tuple[type[MissingDependency], tuple[str, str]]:
+        return (type(self), (self.package, self.extra))

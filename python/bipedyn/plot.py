@@ -36,6 +36,24 @@ if TYPE_CHECKING:
 
 PathLike = Union[str, "os.PathLike[str]"]
 
+
+def _require_matplotlib() -> None:
+    """matplotlib (and Pillow, its dependency) come with the ``plot`` extra: without them this module does not
+    import, with a :class:`~bipedyn.MissingDependency` naming ``pip install 'bipedyn[plot]'``."""
+    import importlib.util
+
+    from ._errors import MissingDependency
+
+    try:
+        found = importlib.util.find_spec("matplotlib") is not None
+    except ImportError:  # an import hook that refuses it
+        found = False
+    if not found:
+        raise MissingDependency("matplotlib")
+
+
+_require_matplotlib()
+
 __all__ = [
     "new_figure",
     "save",

@@ -50,9 +50,22 @@ pub struct Watch<'a> {
     pub done: &'a AtomicUsize,
 }
 
-/// A tqdm bar with `total` units (tqdm imported now).
+/// A tqdm bar with `total` units (tqdm imported now; without it, `bipedyn.MissingDependency` naming the
+/// `plot` extra).
 fn tqdm_bar<'py>(py: Python<'py>, total: usize, desc: &str) -> PyResult<Bound<'py, PyAny>> {
-    let tqdm = py.import("tqdm")?.getattr("tqdm")?;
+    let tqdm = match py.import("tqdm") {
+        Ok(m) => m.getattr("tqdm")?,
+        Err(e) if e.is_instance_of::<pyo3::exceptions::PyImportError>(py) => {
+            let missing = py
+                .import("bipedyn._errors")?
+                .getattr("MissingDependency")?
+                .call1(("tqdm",))?;
+            let err = PyErr::from_value(missing);
+            err.set_cause(py, Some(e));
+            return Err(err);
+        }
+        Err(e) => return Err(e),
+    };
     let kw = PyDict::new(py);
     kw.set_item("total", total)?;
     kw.set_item("desc", desc)?;

@@ -12,7 +12,7 @@
 
 use alloc::vec::Vec;
 
-use crate::error::{check_state, Error, Result};
+use crate::error::{check_state, finite, Error, Result};
 use crate::event::{brent, hermite_extrema, hermite_value, Direction, EventOptions, GuardSpec};
 use crate::math::{SMat, SVec};
 use crate::ode::{eval_raw, Integrator, Method, OdeOptions, OdeState, OdeSystem, Stats};
@@ -395,8 +395,9 @@ where
     })
 }
 
-/// The checks of a [`RunSpec`]: a finite start state, an end after the start.
+/// The checks of a [`RunSpec`]: a finite start time and state, an end after the start.
 fn check_spec<M, Y: Lifted<N>, const N: usize>(spec: &RunSpec<'_, M, Y>) -> Result<()> {
+    finite("t0", spec.t0)?;
     if !spec.y0.all_finite() {
         // the physical state names the entry; a sensitivity part that is not finite has no index of its own
         check_state("initial state", spec.y0.x().as_slice())?;

@@ -137,10 +137,14 @@ class MissingDependency(BipedynError, ImportError):
     demo (matplotlib, Pillow) and progress bars (tqdm) come with ``pip install 'bipedyn[plot]'``; the numerics
     need none of them."""
 
-    def __init__(self, package: str, extra: str = "plot") -> None:
-        super().__init__(f"{package} is not installed: pip install 'bipedyn[{extra}]'", name=package)
-        self.package = package
-        self.extra = extra
+    package: str
+    extra: str
 
-    def __reduce__(self) -> tuple[type[MissingDependency], tuple[str, str]]:
-        return (type(self), (self.package, self.extra))
+
+def missing_dependency(package: str, extra: str = "plot") -> MissingDependency:
+    """The :class:`MissingDependency` for ``package``, naming the extra that installs it."""
+    e = MissingDependency(f"{package} is not installed: pip install 'bipedyn[{extra}]'")
+    e.name = package
+    e.package = package
+    e.extra = extra
+    return e

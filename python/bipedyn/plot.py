@@ -42,14 +42,14 @@ def _require_matplotlib() -> None:
     import, with a :class:`~bipedyn.MissingDependency` naming ``pip install 'bipedyn[plot]'``."""
     import importlib.util
 
-    from ._errors import MissingDependency
+    from ._errors import missing_dependency
 
     try:
         found = importlib.util.find_spec("matplotlib") is not None
     except ImportError:  # an import hook that refuses it
         found = False
     if not found:
-        raise MissingDependency("matplotlib")
+        raise missing_dependency("matplotlib")
 
 
 _require_matplotlib()

@@ -12,6 +12,7 @@ import sys
 import textwrap
 
 import bipedyn as bd
+from bipedyn import _errors
 
 _BLOCKER = """
 import importlib.abc, sys
@@ -94,9 +95,10 @@ def test_plot_demo_and_progress_without_the_plot_extra() -> None:
 
 
 def test_missing_dependency_error() -> None:
-    e = bd.MissingDependency("matplotlib")
-    assert isinstance(e, bd.BipedynError) and isinstance(e, ImportError)
+    e = _errors.missing_dependency("matplotlib")
+    assert isinstance(e, bd.MissingDependency) and isinstance(e, bd.BipedynError) and isinstance(e, ImportError)
     assert str(e) == "matplotlib is not installed: pip install 'bipedyn[plot]'"
-    assert e.name == "matplotlib"
+    assert (e.name, e.package, e.extra) == ("matplotlib", "matplotlib", "plot")
     back = pickle.loads(pickle.dumps(e))
-    assert type(back) is bd.MissingDependency and (back.package, back.extra) == ("matplotlib", "plot")
+    assert type(back) is bd.MissingDependency and str(back) == str(e)
+    assert (back.package, back.extra) == ("matplotlib", "plot")

@@ -62,10 +62,13 @@ pub enum Kind {
     ArgumentValue,
     /// `ArgumentOverflow(BipedynError, OverflowError)`: an integer argument out of its type's range.
     ArgumentOverflow,
+    /// `MissingDependency(BipedynError, ImportError)`: an optional dependency (the `plot` extra) is not
+    /// installed.
+    MissingDependency,
 }
 
 impl Kind {
-    const COUNT: usize = 21;
+    const COUNT: usize = 22;
 
     /// Every kind, in declaration order (the tests raise each one).
     pub const ALL: [Kind; Kind::COUNT] = [
@@ -90,6 +93,7 @@ impl Kind {
         Kind::ArgumentType,
         Kind::ArgumentValue,
         Kind::ArgumentOverflow,
+        Kind::MissingDependency,
     ];
 
     fn index(self) -> usize {
@@ -120,6 +124,7 @@ impl Kind {
             Kind::ArgumentType => "ArgumentTypeError",
             Kind::ArgumentValue => "ArgumentValueError",
             Kind::ArgumentOverflow => "ArgumentOverflow",
+            Kind::MissingDependency => "MissingDependency",
         }
     }
 }

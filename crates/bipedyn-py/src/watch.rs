@@ -20,7 +20,7 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyDict;
 
-use crate::errors::internal_error;
+use crate::errors::{internal_error, make, obj, Kind};
 
 /// How often the calling thread wakes up (the Ctrl-C latency is at most this plus one integrator step).
 pub const TICK: Duration = Duration::from_millis(20);
@@ -56,11 +56,16 @@ fn tqdm_bar<'py>(py: Python<'py>, total: usize, desc: &str) -> PyResult<Bound<'p
     let tqdm = match py.import("tqdm") {
         Ok(m) => m.getattr("tqdm")?,
         Err(e) if e.is_instance_of::<pyo3::exceptions::PyImportError>(py) => {
-            let missing = py
-                .import("bipedyn._errors")?
-                .getattr("MissingDependency")?
-                .call1(("tqdm",))?;
-            let err = PyErr::from_value(missing);
+            let err = make(
+                py,
+                Kind::MissingDependency,
+                "tqdm is not installed: pip install 'bipedyn[plot]'",
+                &[
+                    ("name", obj(py, "tqdm")),
+                    ("package", obj(py, "tqdm")),
+                    ("extra", obj(py, "plot")),
+                ],
+            );
             err.set_cause(py, Some(e));
             return Err(err);
         }

@@ -13,9 +13,10 @@ OUT ?= out
 $(PY):
 	python3 -m venv $(VENV)
 
-## Builds the abi3 wheel (maturin, release) and installs it with numpy, scipy, matplotlib, pillow, tqdm.
+## Builds the abi3 wheel (maturin, release) and installs it with numpy, scipy and the `plot` extra (matplotlib,
+## pillow, tqdm: figures, animations, the demo, progress bars).
 py-install: $(PY)
-	$(PY) -m pip install .
+	$(PY) -m pip install '.[plot]'
 
 ## The main job: the paper's section VI reproduced, every figure into $(OUT)/.
 demo: py-install
@@ -28,6 +29,10 @@ lint:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps
+	@# the library without the program (feature cli): none of the CLI's dependencies
+	$(CARGO) clippy -p bipedyn --no-default-features --features std,urdf,serde --all-targets -- -D warnings
+	! $(CARGO) tree -p bipedyn --no-default-features --features std,urdf,serde -e normal --prefix none \
+		| grep -E '^(clap|csv|toml|serde_json|indicatif|ctrlc) '
 
 ## The sim crate's generated-code test needs sympy: installed into the project's .venv (never into the system
 ## Python, which may be "externally managed", PEP 668), and the test runs that interpreter (BIPEDYN_PYTHON).

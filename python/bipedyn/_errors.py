@@ -32,6 +32,7 @@ __all__ = [
     "ArgumentTypeError",
     "ArgumentValueError",
     "ArgumentOverflow",
+    "MissingDependency",
 ]
 
 
@@ -129,3 +130,21 @@ class ArgumentValueError(BipedynError, ValueError):
 
 class ArgumentOverflow(BipedynError, OverflowError):
     """An integer argument out of the range of its type (e.g. a negative count, ``2**63``)."""
+
+
+class MissingDependency(BipedynError, ImportError):
+    """An optional dependency is not installed (attributes ``package``, ``extra``): figures, animations, the
+    demo (matplotlib, Pillow) and progress bars (tqdm) come with ``pip install 'bipedyn[plot]'``; the numerics
+    need none of them."""
+
+    package: str
+    extra: str
+
+
+def missing_dependency(package: str, extra: str = "plot") -> MissingDependency:
+    """The :class:`MissingDependency` for ``package``, naming the extra that installs it."""
+    e = MissingDependency(f"{package} is not installed: pip install 'bipedyn[{extra}]'")
+    e.name = package
+    e.package = package
+    e.extra = extra
+    return e

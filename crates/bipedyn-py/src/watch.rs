@@ -20,7 +20,7 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyDict;
 
-use crate::errors::internal_error;
+use crate::errors::{internal_error, make, obj, Kind};
 
 /// How often the calling thread wakes up (the Ctrl-C latency is at most this plus one integrator step).
 pub const TICK: Duration = Duration::from_millis(20);
@@ -50,9 +50,27 @@ pub struct Watch<'a> {
     pub done: &'a AtomicUsize,
 }
 
-/// A tqdm bar with `total` units (tqdm imported now).
+/// A tqdm bar with `total` units (tqdm imported now; without it, `bipedyn.MissingDependency` naming the
+/// `plot` extra).
 fn tqdm_bar<'py>(py: Python<'py>, total: usize, desc: &str) -> PyResult<Bound<'py, PyAny>> {
-    let tqdm = py.import("tqdm")?.getattr("tqdm")?;
+    let tqdm = match py.import("tqdm") {
+        Ok(m) => m.getattr("tqdm")?,
+        Err(e) if e.is_instance_of::<pyo3::exceptions::PyImportError>(py) => {
+            let err = make(
+                py,
+                Kind::MissingDependency,
+                "tqdm is not installed: pip install 'bipedyn[plot]'",
+                &[
+                    ("name", obj(py, "tqdm")),
+                    ("package", obj(py, "tqdm")),
+                    ("extra", obj(py, "plot")),
+                ],
+            );
+            err.set_cause(py, Some(e));
+            return Err(err);
+        }
+        Err(e) => return Err(e),
+    };
     let kw = PyDict::new(py);
     kw.set_item("total", total)?;
     kw.set_item("desc", desc)?;

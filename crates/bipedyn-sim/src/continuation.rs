@@ -390,6 +390,18 @@ pub enum Attractor {
     Fell,
 }
 
+impl Attractor {
+    /// The name used in output: `"periodic"`, `"chaotic"`, `"not converged"` or `"fell"`.
+    pub const fn as_str(&self) -> &'static str {
+        match self {
+            Attractor::Periodic(_) => "periodic",
+            Attractor::Chaotic { .. } => "chaotic",
+            Attractor::NotConverged { .. } => "not converged",
+            Attractor::Fell => "fell",
+        }
+    }
+}
+
 impl core::fmt::Display for Attractor {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {

@@ -185,6 +185,18 @@ pub enum EventAction {
     Recorded,
 }
 
+impl EventAction {
+    /// The name used in output: `"jumped"`, `"stopped"`, `"passed"` or `"recorded"`.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            EventAction::Jumped => "jumped",
+            EventAction::Stopped => "stopped",
+            EventAction::Passed => "passed",
+            EventAction::Recorded => "recorded",
+        }
+    }
+}
+
 /// One located event.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EventRecord<M, const N: usize> {

@@ -13,6 +13,9 @@
 //!   (round feet, CoM offsets), the flat-ground powered walker, the rimless wheel.
 //! * [`control`]: the `Controller` trait and the paper's hip PD state machine.
 //! * [`stride`]: stride maps, falls as typed outcomes, fixed points, stride Jacobians, eigenvalues.
+//! * [`drawing`]: named drawing points of each walker, and walks with their drawing.
+//! * [`batch`] (std): parallel batches of strides or walks, cancellable.
+//! * [`names`]: the names of the choices (methods, fall kinds) in output and input.
 //! * [`continuation`]: following a gait in the slope, period doubling, bifurcation diagrams.
 //!
 //! `#![no_std]` with `alloc` (turn off `std`, turn on `libm`). The stride map allocates nothing; trajectory
@@ -34,6 +37,7 @@ pub mod event;
 pub mod hybrid;
 pub mod interrupt;
 pub mod math;
+pub mod names;
 pub mod ode;
 pub mod variational;
 
@@ -42,3 +46,7 @@ pub mod continuation;
 pub mod control;
 pub mod stride;
 pub mod walkers;
+
+#[cfg(feature = "std")]
+pub mod batch;
+pub mod drawing;

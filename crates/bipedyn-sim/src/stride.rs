@@ -39,6 +39,23 @@ pub enum FallKind {
 }
 
 impl FallKind {
+    /// Every kind of fall.
+    pub const ALL: [FallKind; 5] = [
+        FallKind::StanceLegHorizontal,
+        FallKind::SwingFootBelowGround,
+        FallKind::NoHeelStrike,
+        FallKind::DoubleStanceStall,
+        FallKind::RolledBack,
+    ];
+    /// The names of [`FallKind::ALL`], in that order.
+    pub const NAMES: [&'static str; 5] = [
+        FallKind::ALL[0].as_str(),
+        FallKind::ALL[1].as_str(),
+        FallKind::ALL[2].as_str(),
+        FallKind::ALL[3].as_str(),
+        FallKind::ALL[4].as_str(),
+    ];
+
     /// The name used in output (CLI tables, JSON, Python): lower case, words joined by `_`.
     pub const fn as_str(self) -> &'static str {
         match self {
@@ -48,6 +65,21 @@ impl FallKind {
             FallKind::DoubleStanceStall => "double_stance_stall",
             FallKind::RolledBack => "rolled_back",
         }
+    }
+}
+
+impl core::str::FromStr for FallKind {
+    type Err = crate::names::UnknownChoice;
+    /// The kind named by [`FallKind::as_str`].
+    fn from_str(name: &str) -> core::result::Result<Self, Self::Err> {
+        FallKind::ALL
+            .into_iter()
+            .find(|k| k.as_str() == name)
+            .ok_or_else(|| crate::names::UnknownChoice {
+                what: "fall kind",
+                got: name.into(),
+                choices: &FallKind::NAMES,
+            })
     }
 }
 
@@ -367,6 +399,38 @@ pub enum JacobianMethod {
     /// Variational if the model provides derivatives, otherwise central differences with h = 1e-5.
     #[default]
     Auto,
+}
+
+impl JacobianMethod {
+    /// The names accepted by [`JacobianMethod::from_name`].
+    pub const NAMES: [&'static str; 3] = ["central", "variational", "auto"];
+
+    /// The method's name: `"central"`, `"variational"` or `"auto"`.
+    pub const fn as_str(&self) -> &'static str {
+        match self {
+            JacobianMethod::CentralDifference { .. } => "central",
+            JacobianMethod::Variational => "variational",
+            JacobianMethod::Auto => "auto",
+        }
+    }
+
+    /// The method named `name`; `h` is the perturbation of `"central"` (checked where it is used,
+    /// [`stride_jacobian`]), ignored by the others.
+    pub fn from_name(
+        name: &str,
+        h: f64,
+    ) -> core::result::Result<Self, crate::names::UnknownChoice> {
+        match name {
+            "central" => Ok(JacobianMethod::CentralDifference { h }),
+            "variational" => Ok(JacobianMethod::Variational),
+            "auto" => Ok(JacobianMethod::Auto),
+            _ => Err(crate::names::UnknownChoice {
+                what: "jacobian method",
+                got: name.into(),
+                choices: &JacobianMethod::NAMES,
+            }),
+        }
+    }
 }
 
 fn n_step_state<W: Walker<N>, const N: usize>(
@@ -717,6 +781,39 @@ pub struct Walk<const N: usize> {
     pub steps: Vec<StepRecord<N>>,
     /// The fall that ended the walk early, if any.
     pub fall: Option<Fall<N>>,
+}
+
+/// Why a [`Walk`] ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WalkEnd {
+    /// Every requested step was taken.
+    StepsDone,
+    /// The walker fell ([`Walk::fall`]).
+    Fell,
+    /// The time bound of a step was reached.
+    TimeReached,
+}
+
+impl WalkEnd {
+    /// The name used in output: `"steps_done"`, `"fell"` or `"time_reached"`.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            WalkEnd::StepsDone => "steps_done",
+            WalkEnd::Fell => "fell",
+            WalkEnd::TimeReached => "time_reached",
+        }
+    }
+}
+
+impl<const N: usize> Walk<N> {
+    /// Why the walk ended.
+    pub fn end(&self) -> WalkEnd {
+        match (&self.fall, self.trajectory.stop) {
+            (Some(_), _) => WalkEnd::Fell,
+            (None, StopReason::TimeReached) => WalkEnd::TimeReached,
+            (None, _) => WalkEnd::StepsDone,
+        }
+    }
 }
 
 /// Simulates `n_steps` steps from `x0` (just after a heel strike), recording `output` (at most

@@ -107,6 +107,38 @@ pub enum Method {
 }
 
 impl Method {
+    /// The names accepted by [`Method::from_name`].
+    pub const NAMES: [&'static str; 3] = ["dop853", "dopri5", "rk4"];
+
+    /// The method's name: `"rk4"`, `"dopri5"` or `"dop853"`.
+    pub const fn as_str(&self) -> &'static str {
+        match self {
+            Method::Rk4 { .. } => "rk4",
+            Method::Dopri5 => "dopri5",
+            Method::Dop853 => "dop853",
+        }
+    }
+
+    /// The method named `name`; `h` is the fixed step of `"rk4"` (ignored by the others). RK4 without a step
+    /// gets `h = NaN`, which [`OdeOptions::validate`] refuses (the step's rule is checked there only).
+    pub fn from_name(
+        name: &str,
+        h: Option<f64>,
+    ) -> core::result::Result<Self, crate::names::UnknownChoice> {
+        match name {
+            "dop853" => Ok(Method::Dop853),
+            "dopri5" => Ok(Method::Dopri5),
+            "rk4" => Ok(Method::Rk4 {
+                h: h.unwrap_or(f64::NAN),
+            }),
+            _ => Err(crate::names::UnknownChoice {
+                what: "method",
+                got: name.into(),
+                choices: &Method::NAMES,
+            }),
+        }
+    }
+
     /// Order of the propagated solution.
     pub fn order(&self) -> u32 {
         match self {

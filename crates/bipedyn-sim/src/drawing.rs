@@ -42,6 +42,18 @@ pub trait Geometry<const N: usize>: Walker<N> {
     fn point_names(&self) -> Vec<String>;
 }
 
+/// [`Geometry::points`] with its inputs checked: a non-finite state entry is [`crate::Error::NonFinite`], a
+/// non-finite `contact` [`crate::Error::InvalidParameter`].
+pub fn points_checked<W: Geometry<N>, const N: usize>(
+    w: &W,
+    x: &SVec<N>,
+    contact: f64,
+) -> Result<Vec<[f64; 2]>> {
+    crate::error::check_state("x", x.as_slice())?;
+    crate::error::finite("contact", contact)?;
+    Ok(w.points(x, contact))
+}
+
 /// Slope frame (x down the slope, y normal) → world (x horizontal forward, y up): rotation by −γ.
 pub fn to_world(gamma: f64, p: [f64; 2]) -> [f64; 2] {
     let (s, c) = sin_cos(gamma);

@@ -643,6 +643,7 @@ pub fn fixed_point<W: Walker<N>, const N: usize>(
     w.gait_exists()?;
     check_state("guess", guess.as_slice())?;
     positive("FixedPointOptions::tol", fp.tol)?;
+    crate::error::non_negative("FixedPointOptions::margin", fp.margin)?;
     if fp.period == 0 {
         return Err(Error::InvalidParameter {
             name: "FixedPointOptions::period".into(),

@@ -8,6 +8,7 @@
 mod convert;
 mod dynamics;
 mod errors;
+mod fields;
 mod gait;
 mod ik;
 mod model;

@@ -301,6 +301,11 @@ def _legged(sim: Simulation) -> bool:
     return "hip" in sim.point_names
 
 
+def _point(sim: Simulation, name: str) -> int:
+    """Index of the drawing point ``name`` in ``sim.points`` (the names are bipedyn-sim's)."""
+    return sim.point_names.index(name)
+
+
 def _break_at_impacts(t: npt.NDArray[np.float64], *ys: npt.NDArray[np.float64]) -> list[npt.NDArray[np.float64]]:
     """``t`` and each ``y`` with a NaN inserted between the two samples of every impact (recorded twice, at
     the same time, before and after the jump), so that a line plot breaks there instead of drawing the jump
@@ -357,7 +362,7 @@ def stance_swing(
 def _ground(sim: Simulation, margin: float = 0.3) -> npt.NDArray[np.float64]:
     """Two points on the ground line: through the first and last stance contacts (computed by Rust),
     extended ``margin`` beyond everything drawn."""
-    c = sim.points[:, 0, :]
+    c = sim.points[:, _point(sim, "stance_contact" if _legged(sim) else "contact"), :]
     p0, p1 = c[0], c[-1]
     if float(np.hypot(*(p1 - p0))) < 1e-9:
         p1 = p0 + np.array([1.0, 0.0])
@@ -385,9 +390,11 @@ def _draw_walker(a: Any, sim: Simulation, i: int, alpha: float = 1.0, masses: bo
     pts = sim.points[i]
     artists: list[Any] = []
     if _legged(sim):
-        hip = pts[3]
+        p = {name: pts[k] for k, name in enumerate(sim.point_names)}
+        hip = p["hip"]
         parity = int(sim.step_index[i]) % 2
-        legs = ((pts[2], pts[1], pts[7]), (pts[4], pts[5], pts[8]))
+        legs = ((p["stance_ankle"], p["stance_foot_centre"], p["stance_leg_com"]),
+                (p["swing_ankle"], p["swing_foot_centre"], p["swing_leg_com"]))
         for k, (ankle, centre, com) in enumerate(legs):
             colour = _LEG_COLOURS[(k + parity) % 2]
             artists += a.plot([hip[0], ankle[0], centre[0]], [hip[1], ankle[1], centre[1]], color=colour,
@@ -400,8 +407,9 @@ def _draw_walker(a: Any, sim: Simulation, i: int, alpha: float = 1.0, masses: bo
         if masses:
             artists += a.plot([hip[0]], [hip[1]], "o", color="k", markersize=7, alpha=alpha)
     else:
-        hub = pts[1]
-        for spoke in pts[2:]:
+        hub = pts[_point(sim, "hub")]
+        spokes = [pts[k] for k, name in enumerate(sim.point_names) if name.startswith("spoke")]
+        for spoke in spokes:
             artists += a.plot([hub[0], spoke[0]], [hub[1], spoke[1]], color="tab:blue", linewidth=1.6, alpha=alpha)
         artists += a.plot([hub[0]], [hub[1]], "o", color="k", markersize=7, alpha=alpha)
     return artists
@@ -449,10 +457,11 @@ def walking_pattern(
     a.plot(g[:, 0], g[:, 1], color="saddlebrown", linewidth=2.0)
     handles: list[Any] = []
     if _legged(sim):
-        a.plot(sim.points[:, 3, 0], sim.points[:, 3, 1], linestyle=":", color="k", linewidth=0.8)
+        hip = _point(sim, "hip")
+        a.plot(sim.points[:, hip, 0], sim.points[:, hip, 1], linestyle=":", color="k", linewidth=0.8)
         t = np.asarray(sim.t)
         starts = np.concatenate([[0], np.flatnonzero(np.diff(t) == 0.0) + 1])  # first sample of every step
-        c = sim.points[starts, 0, :]
+        c = sim.points[starts, _point(sim, "stance_contact"), :]
         a.plot(c[:, 0], c[:, 1], "^", color="saddlebrown", markersize=5, linestyle="none")
         handles += [Line2D([], [], color=_LEG_COLOURS[0], linewidth=2.2, label="leg 1"),
                     Line2D([], [], color=_LEG_COLOURS[1], linewidth=2.2, label="leg 2"),
@@ -506,7 +515,7 @@ def animate(
     distinct = [i for i in range(len(sim.t)) if i + 1 >= len(sim.t) or sim.t[i + 1] != sim.t[i]]
     idx = distinct[:: max(1, every)]
     g = _ground(sim)
-    centre_idx = 3 if _legged(sim) else 1
+    centre_idx = _point(sim, "hip" if _legged(sim) else "hub")
     span_y = 1.9  # leg lengths shown vertically; the width follows the figure's aspect ratio
     axes_box = (0.11, 0.15, 0.98, 0.9)
     fig.subplots_adjust(*axes_box[:2], axes_box[2], axes_box[3])

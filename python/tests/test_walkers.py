@@ -200,7 +200,7 @@ def test_parameter_validation_and_repr() -> None:
     with pytest.raises(bd.InvalidParameter, match="h"):
         bd.StrideOptions(method="rk4")
     with pytest.raises(bd.InvalidParameter, match="method"):
-        bd.StrideOptions(method="euler")
+        bd.StrideOptions(method="euler")  # type: ignore[arg-type]
     with pytest.raises(bd.InvalidParameter, match="HipPd::p"):
         bd.HipPD(p=math.nan)
     with pytest.raises(TypeError):

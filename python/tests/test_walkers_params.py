@@ -45,7 +45,8 @@ def test_params_are_the_rust_fields() -> None:
     assert isinstance(bd.RimlessWheel().params["spokes"], int)
     assert list(bd.Biped().params)[:3] == ["M", "m", "I"]
     assert bd.Biped(M=5).params["M"] == 5.0
-    assert bd.CompassGait(**bd.CompassGait().params).params == bd.CompassGait().params
+    again = bd.CompassGait(**bd.CompassGait().params)  # type: ignore[arg-type]
+    assert again.params == bd.CompassGait().params
 
 
 def test_controllers_and_options_pickle() -> None:
@@ -76,7 +77,7 @@ def test_keyword_errors_keep_their_types() -> None:
     with pytest.raises(bd.ArgumentTypeError):
         bd.CompassGait(mass=1.0)
     with pytest.raises(bd.ArgumentTypeError):
-        bd.Biped(M="heavy")
+        bd.Biped(M="heavy")  # type: ignore[arg-type]
     with pytest.raises(bd.ArgumentOverflow):
         bd.RimlessWheel(spokes=-3)
     with pytest.raises(bd.ArgumentOverflow):
@@ -96,10 +97,10 @@ def test_keyword_errors_keep_their_types() -> None:
 
 def test_names_of_choices_come_from_bipedyn_sim() -> None:
     with pytest.raises(bd.InvalidParameter, match="'dop853', 'dopri5', 'rk4'") as e:
-        bd.StrideOptions(method="euler")
+        bd.StrideOptions(method="euler")  # type: ignore[arg-type]
     assert e.value.name == "method" and e.value.value == "euler"
     with pytest.raises(bd.InvalidParameter, match="'central', 'variational', 'auto'"):
-        bd.SimplestWalker().stride_jacobian(bd.SimplestWalker().guess(), method="forward")
+        bd.SimplestWalker().stride_jacobian(bd.SimplestWalker().guess(), method="forward")  # type: ignore[arg-type]
     assert {bd.StrideOptions(method=m, h=0.01).method for m in ("dop853", "dopri5", "rk4")} == {"dop853", "dopri5",
                                                                                                "rk4"}
     w = bd.SimplestWalker()

@@ -10,10 +10,10 @@
 //! generic code over `Walker<N>`. The domain logic (drawing points, step bookkeeping, batches, names of
 //! enums) is bipedyn-sim's; the files here convert.
 //!
-//! * [`options`]: `StrideOptions`.
-//! * [`results`]: `Step`, `Gait`, `Simulation`, `Branch`, `Diagram`, `StrideBatch`.
-//! * [`walker`]: the base class `Walker` and its methods.
-//! * [`classes`]: the model classes and their keyword arguments.
+//! * [`options`] — `StrideOptions`.
+//! * [`results`] — `Step`, `Gait`, `Simulation`, `Branch`, `Diagram`, `StrideBatch`.
+//! * [`walker`] — the base class `Walker` and its methods.
+//! * [`classes`] — the model classes and their keyword arguments.
 
 use std::sync::{Arc, Mutex};
 
@@ -184,7 +184,8 @@ impl PyHipPd {
         })
     }
     /// The gains as a dict (the constructor's keyword arguments).
-    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    #[pyo3(name = "to_dict")]
+    fn as_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         crate::fields::to_dict(py, &self.0)
     }
     /// The same controller with some gains changed.

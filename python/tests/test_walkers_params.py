@@ -88,6 +88,17 @@ def test_keyword_errors_keep_their_types() -> None:
         bd.HipPD(gain=1.0)
     with pytest.raises(TypeError):
         bd.SimplestWalker().replace(slope=0.1)
+    # The keyword-only options of the long methods: unknown names and wrong types as for declared parameters.
+    w = bd.SimplestWalker()
+    with pytest.raises(bd.ArgumentTypeError, match="fixed_point.*'tolerance'"):
+        w.fixed_point(tolerance=1e-9)  # type: ignore[call-arg]
+    with pytest.raises(bd.ArgumentOverflow):
+        w.fixed_point(period=-1)
+    with pytest.raises(bd.ArgumentTypeError):
+        w.continuation(w.guess(), 0.01, 3, progress="yes")  # type: ignore[arg-type]
+    with pytest.raises(bd.ArgumentTypeError, match="bifurcation_diagram"):
+        w.bifurcation_diagram([0.01], records=3)  # type: ignore[call-arg]
+    assert w.fixed_point(period=1, tol=1e-10, max_iter=30, jacobian="central", h=1e-5, margin=1e-6).period == 1
     # NaN reaches the Rust validation (not refused by the transport) and is named there.
     with pytest.raises(bd.InvalidParameter, match="SimplestParams::gamma"):
         bd.SimplestWalker(gamma=math.nan)

@@ -331,3 +331,55 @@ pub fn reduce<'py>(
         .call((obj.get_type(),), Some(kwargs))?;
     Ok((partial, PyTuple::empty(py)))
 }
+
+/// The keyword-only arguments of a method, taken one by one with their defaults (each extracted by [`arg`],
+/// so a wrong type is the same `ArgumentTypeError` as for a declared parameter); [`Kwargs::finish`] refuses
+/// a name not taken, as Python does. The method's `text_signature` shows them.
+pub struct Kwargs<'a, 'py> {
+    method: &'static str,
+    dict: Option<&'a Bound<'py, PyDict>>,
+    taken: Vec<&'static str>,
+}
+
+impl<'a, 'py> Kwargs<'a, 'py> {
+    /// The keyword arguments `dict` of `method`.
+    pub fn new(method: &'static str, dict: Option<&'a Bound<'py, PyDict>>) -> Self {
+        Self {
+            method,
+            dict,
+            taken: Vec::new(),
+        }
+    }
+
+    /// The argument `name`, or `default`.
+    pub fn get<T: pyo3::conversion::FromPyObjectOwned<'py>>(
+        &mut self,
+        name: &'static str,
+        default: T,
+    ) -> PyResult<T> {
+        self.taken.push(name);
+        match self.dict {
+            Some(d) => match d.get_item(name)? {
+                Some(v) => arg::<T>(&v),
+                None => Ok(default),
+            },
+            None => Ok(default),
+        }
+    }
+
+    /// Refuses the arguments not taken.
+    pub fn finish(self) -> PyResult<()> {
+        if let Some(d) = self.dict {
+            for k in d.keys() {
+                let key: String = k.extract()?;
+                if !self.taken.contains(&key.as_str()) {
+                    return Err(type_error(format!(
+                        "{}() got an unexpected keyword argument '{key}'",
+                        self.method
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+}

@@ -27,6 +27,7 @@ use super::results::{
 use super::{sim_error, AnyWalker, PyHipPd, SimPy};
 use crate::convert::{self, arr1, vec1};
 use crate::errors::{guard, size_mismatch};
+use crate::fields::Kwargs;
 use crate::watch::watched;
 
 /// A walking model: a hybrid system whose section jumps are heel strikes (base class of `SimplestWalker`,
@@ -295,19 +296,25 @@ impl PyWalker {
     /// A fixed point of the n-step stride map (a gait) by Newton's method with a line search, from
     /// ``guess`` (default `guess()`), then its stride Jacobian (``jacobian``: "auto", "central" (with
     /// ``h``) or "variational") and eigenvalues. Raises `NotConverged`, or `Fell` if the guess falls.
-    #[pyo3(signature = (guess=None, *, period=1, tol=1e-11, max_iter=40, jacobian=String::from("auto"), h=1e-5, margin=1e-6))]
+    #[pyo3(signature = (guess=None, **kwargs))]
+    #[pyo3(
+        text_signature = "($self, guess=None, *, period=1, tol=1e-11, max_iter=40, jacobian='auto', h=1e-05, margin=1e-06)"
+    )]
     fn fixed_point(
         &self,
         py: Python<'_>,
         guess: Option<&Bound<'_, PyAny>>,
-        #[pyo3(from_py_with = crate::errors::arg)] period: usize,
-        #[pyo3(from_py_with = crate::errors::arg)] tol: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] max_iter: usize,
-        #[pyo3(from_py_with = crate::errors::arg)] jacobian: String,
-        #[pyo3(from_py_with = crate::errors::arg)] h: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] margin: f64,
+        kwargs: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<PyGait> {
         guard(|| {
+            let mut kw = Kwargs::new("fixed_point", kwargs);
+            let period = kw.get("period", 1usize)?;
+            let tol = kw.get("tol", 1e-11)?;
+            let max_iter = kw.get("max_iter", 40usize)?;
+            let jacobian = kw.get("jacobian", String::from("auto"))?;
+            let h = kw.get("h", 1e-5)?;
+            let margin = kw.get("margin", 1e-6)?;
+            kw.finish()?;
             with_walker!(&self.w, w, N => {
                 let x = match guess {
                     Some(g) => self.x::<N>(g, "guess")?,
@@ -331,20 +338,26 @@ impl PyWalker {
     /// ``points`` equal steps (secant predictor, Newton corrector), watching for period doubling, folds and
     /// Neimark–Sacker bifurcations (located by ``bisections`` bisection steps). ``progress=True`` shows a
     /// tqdm bar. Returns a `Branch`.
-    #[pyo3(signature = (x0, gamma_end, points=51, *, period=1, tol=1e-11, jacobian=String::from("auto"), bisections=30, progress=false))]
+    #[pyo3(signature = (x0, gamma_end, points=51, **kwargs))]
+    #[pyo3(
+        text_signature = "($self, x0, gamma_end, points=51, *, period=1, tol=1e-11, jacobian='auto', bisections=30, progress=False)"
+    )]
     fn continuation(
         &self,
         py: Python<'_>,
         x0: &Bound<'_, PyAny>,
         #[pyo3(from_py_with = crate::errors::arg)] gamma_end: f64,
         #[pyo3(from_py_with = crate::errors::arg)] points: usize,
-        #[pyo3(from_py_with = crate::errors::arg)] period: usize,
-        #[pyo3(from_py_with = crate::errors::arg)] tol: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] jacobian: String,
-        #[pyo3(from_py_with = crate::errors::arg)] bisections: usize,
-        #[pyo3(from_py_with = crate::errors::arg)] progress: bool,
+        kwargs: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<PyBranch> {
         guard(|| {
+            let mut kw = Kwargs::new("continuation", kwargs);
+            let period = kw.get("period", 1usize)?;
+            let tol = kw.get("tol", 1e-11)?;
+            let jacobian = kw.get("jacobian", String::from("auto"))?;
+            let bisections = kw.get("bisections", 30usize)?;
+            let progress = kw.get("progress", false)?;
+            kw.finish()?;
             with_walker!(&self.w, w, N => {
                 let x = self.x::<N>(x0, "x0")?;
                 let o = ContinuationOptions {
@@ -368,19 +381,25 @@ impl PyWalker {
     /// from the previous attractor; the first from ``x0``, default `guess()`), ``transient`` strides are
     /// discarded and ``record`` recorded; the period is detected to ``period_tol``. ``progress=True`` shows a
     /// tqdm bar. Returns a `Diagram`.
-    #[pyo3(signature = (gammas, x0=None, *, transient=300, record=64, period_tol=1e-6, max_period=32, progress=false))]
+    #[pyo3(signature = (gammas, x0=None, **kwargs))]
+    #[pyo3(
+        text_signature = "($self, gammas, x0=None, *, transient=300, record=64, period_tol=1e-06, max_period=32, progress=False)"
+    )]
     fn bifurcation_diagram(
         &self,
         py: Python<'_>,
         gammas: &Bound<'_, PyAny>,
         x0: Option<&Bound<'_, PyAny>>,
-        #[pyo3(from_py_with = crate::errors::arg)] transient: usize,
-        #[pyo3(from_py_with = crate::errors::arg)] record: usize,
-        #[pyo3(from_py_with = crate::errors::arg)] period_tol: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] max_period: usize,
-        #[pyo3(from_py_with = crate::errors::arg)] progress: bool,
+        kwargs: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<PyDiagram> {
         guard(|| {
+            let mut kw = Kwargs::new("bifurcation_diagram", kwargs);
+            let transient = kw.get("transient", 300usize)?;
+            let record = kw.get("record", 64usize)?;
+            let period_tol = kw.get("period_tol", 1e-6)?;
+            let max_period = kw.get("max_period", 32usize)?;
+            let progress = kw.get("progress", false)?;
+            kw.finish()?;
             with_walker!(&self.w, w, N => {
                 let gs = vec1(gammas, "gammas")?;
                 let o = DiagramOptions { gammas: gs, transient, record, period_tol, max_period, stride: self.opts };

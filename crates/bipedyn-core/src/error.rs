@@ -21,7 +21,6 @@ impl core::fmt::Display for Shown {
 /// Everything that can go wrong in bipedyn-core. Each variant names the parameter, joint, link or frame at
 /// fault so that the message alone tells the user what to fix.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
 pub enum Error {
     /// An input slice or matrix has the wrong length.
     #[error("{what}: expected length {expected}, got {got}")]

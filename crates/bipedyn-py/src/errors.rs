@@ -2,8 +2,13 @@
 //!
 //! The classes are defined in Python (`python/bipedyn/_errors.py`, with multiple inheritance such as
 //! `class InvalidParameter(BipedynError, ValueError)`) and imported once per class ([`PyOnceLock`]). Every
-//! variant of [`bipedyn_core::Error`] maps to a subclass and carries its fields as attributes; the enum is
-//! `#[non_exhaustive]`, so a variant added later falls back to the base class with its message.
+//! variant of [`bipedyn_core::Error`] and [`bipedyn_sim::Error`] maps to a subclass and carries its fields as
+//! attributes.
+//!
+//! The mapping is one table per Rust error enum (`error_table!`): each row names a variant, its exception
+//! class, its attributes and an example; the `match` has no wildcard arm, so a variant added to
+//! `bipedyn_core::Error` or `bipedyn_sim::Error` does not compile until it has a row (and the test
+//! `python/tests/test_errors_table.py` raises every row's example through the binding).
 //!
 //! [`guard`] wraps every binding: a Rust panic becomes `BipedynError("internal error: …")` instead of
 //! pyo3's `PanicException` (a `BaseException` that `except Exception` would not catch).
@@ -11,6 +16,7 @@
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use bipedyn_core::Error;
+use bipedyn_sim::Error as SimError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyType;
@@ -206,149 +212,201 @@ pub(crate) fn obj<'py>(py: Python<'py>, v: impl IntoPyObject<'py>) -> Py<PyAny> 
     }
 }
 
+/// A value that becomes an attribute of a Python exception (the fields of the Rust error variants).
+trait Attr {
+    /// The Python object.
+    fn attr(&self, py: Python<'_>) -> Py<PyAny>;
+}
+
+macro_rules! attr_via_obj {
+    ($($t:ty),*) => {$(
+        impl Attr for $t {
+            fn attr(&self, py: Python<'_>) -> Py<PyAny> {
+                obj(py, *self)
+            }
+        }
+    )*};
+}
+attr_via_obj!(&'static str, f64, usize, u64, Option<usize>);
+
+impl Attr for String {
+    fn attr(&self, py: Python<'_>) -> Py<PyAny> {
+        obj(py, self.as_str())
+    }
+}
+
+impl Attr for bipedyn_sim::stride::FallKind {
+    fn attr(&self, py: Python<'_>) -> Py<PyAny> {
+        obj(py, self.as_str())
+    }
+}
+
+/// The attributes of an exception: each named field of the variant under its own name.
+type Attrs = Vec<(&'static str, Py<PyAny>)>;
+
+/// `attrs![py; a, b]`: the attributes `a` and `b`, from the fields bound under those names.
+macro_rules! attrs {
+    ($py:ident; $($field:ident),* $(,)?) => {
+        vec![$((stringify!($field), Attr::attr($field, $py))),*]
+    };
+}
+
+/// The error table of one Rust error enum, written once: one row per variant with its name, its pattern, the
+/// exception class and attributes it maps to, and an example value of the variant. It defines
+/// - `$map(py, &e) -> (row, (Kind, Attrs))`, an exhaustive `match` without a wildcard arm (a variant added to
+///   the enum does not compile until it has its row);
+/// - `$rows: [&str; N]`, the row names, and `$examples() -> [E; N]`, one example per row (the test hook
+///   `raise_example` raises each and checks that it lands in its own row, so every variant is tested).
+macro_rules! error_table {
+    (
+        $(#[$meta:meta])*
+        fn $map:ident, const $rows:ident, fn $examples:ident ($py:ident, $e:ident: &$ty:ty) {
+            $( $row:literal: $pat:pat => $val:expr, example $ex:expr; )+
+        }
+    ) => {
+        $(#[$meta])*
+        fn $map($py: Python<'_>, $e: &$ty) -> (&'static str, (Kind, Attrs)) {
+            match $e {
+                $( $pat => ($row, $val), )+
+            }
+        }
+
+        /// The names of the table's rows, in order.
+        const $rows: &[&str] = &[$($row),+];
+
+        /// One example of each row's variant, in the rows' order.
+        fn $examples() -> Vec<$ty> {
+            vec![$($ex),+]
+        }
+    };
+}
+
+error_table! {
+    /// The row of a core error: its exception class and attributes.
+    fn core_row, const CORE_ROWS, fn core_examples(py, e: &Error) {
+        "core.SizeMismatch": Error::SizeMismatch { what, expected, got } =>
+            (Kind::SizeMismatch, attrs![py; what, expected, got]),
+            example Error::SizeMismatch { what: "q", expected: 11, got: 3 };
+        "core.NonFinite": Error::NonFinite { what, index, value } =>
+            (Kind::NonFinite, attrs![py; what, index, value]),
+            example Error::NonFinite { what: "v", index: 4, value: f64::NAN };
+        "core.InvalidParameter": Error::InvalidParameter { name, value, reason } =>
+            (Kind::InvalidParameter, attrs![py; name, value, reason]),
+            example Error::InvalidParameter {
+                name: "Segment.mass".into(),
+                value: -2.0,
+                reason: "must be finite and > 0",
+            };
+        "core.JointLimit": Error::JointLimit { joint, value, min, max } =>
+            (Kind::JointLimit, attrs![py; joint, value, min, max]),
+            example Error::JointLimit { joint: "left_knee".into(), value: 2.5, min: 0.0, max: 2.0 };
+        "core.NotConverged": Error::NotConverged { iterations, residual, stopped_by } =>
+            (Kind::NotConverged, attrs![py; iterations, residual, stopped_by]),
+            example Error::NotConverged { iterations: 50, residual: 0.125, stopped_by: "max_iter" };
+        "core.Unreachable": Error::Unreachable { reason } =>
+            (Kind::Unreachable, attrs![py; reason]),
+            example Error::Unreachable { reason: "beyond the leg length".into() };
+        "core.UnknownName": Error::UnknownName { kind, name } =>
+            (Kind::UnknownName, attrs![py; kind, name]),
+            example Error::UnknownName { kind: "frame", name: "nose".into() };
+        "core.IndexOutOfRange": Error::IndexOutOfRange { kind, index, len } =>
+            (Kind::IndexOutOfRange, attrs![py; kind, index, len]),
+            example Error::IndexOutOfRange { kind: "joint", index: 12, len: 11 };
+        "core.InvalidInertia": Error::InvalidInertia { body, reason } =>
+            (Kind::InvalidInertia, attrs![py; body, reason]),
+            example Error::InvalidInertia { body: "torso".into(), reason: "negative mass".into() };
+        "core.InvalidModel": Error::InvalidModel { reason } =>
+            (Kind::InvalidModel, attrs![py; reason]),
+            example Error::InvalidModel { reason: "duplicate joint 'hip'".into() };
+        "core.Urdf": Error::Urdf { reason } => (Kind::Urdf, attrs![py; reason]),
+            example Error::Urdf { reason: "no <robot> element".into() };
+        "core.Singular": Error::Singular { what } => (Kind::Singular, attrs![py; what]),
+            example Error::Singular { what: "aba".into() };
+        "core.Unstable": Error::Unstable { time, reason } =>
+            (Kind::Unstable, attrs![py; time, reason]),
+            example Error::Unstable { time: 1.5, reason: "ZMP outside the support polygon".into() };
+        "core.Allocation": Error::Allocation { what, bytes } =>
+            (Kind::TooLarge, attrs![py; what, bytes]),
+            example Error::Allocation { what: "Christoffel workspace (nv³)", bytes: usize::MAX };
+        "core.TooLarge": Error::TooLarge { what, requested, limit, hint: _ } =>
+            (Kind::TooLarge, attrs![py; what, requested, limit]),
+            example Error::TooLarge {
+                what: "WalkParams.sample_rate: gait samples",
+                requested: 1_000_000_000,
+                limit: 100_000_000,
+                hint: "lower the sample rate",
+            };
+        "core.ModelDataMismatch": Error::ModelDataMismatch { what, model, data } =>
+            (Kind::SizeMismatch, attrs![py; what, model, data]),
+            example Error::ModelDataMismatch { what: "nq", model: 6, data: 12 };
+        "core.NonFiniteResult": Error::NonFiniteResult { what, index, value } =>
+            (Kind::NonFinite, attrs![py; what, index, value]),
+            example Error::NonFiniteResult { what: "tau", index: 2, value: f64::INFINITY };
+        "core.Interrupted": Error::Interrupted { during } => (Kind::Base, attrs![py; during]),
+            example Error::Interrupted { during: "gait planning" };
+        "core.Serde": Error::Serde { reason } => (Kind::Serde, attrs![py; reason]),
+            example Error::Serde { reason: "expected a number at line 1".into() };
+    }
+}
+
+error_table! {
+    /// The row of a simulator error: its exception class and attributes (a core error inside: the core's).
+    fn sim_row, const SIM_ROWS, fn sim_examples(py, e: &SimError) {
+        "sim.InvalidParameter": SimError::InvalidParameter { name, value, reason } =>
+            (Kind::InvalidParameter, attrs![py; name, value, reason]),
+            example SimError::InvalidParameter {
+                name: "SimplestParams.gamma".into(),
+                value: 0.5,
+                reason: "must be in (-0.2, 0.2)",
+            };
+        "sim.NonFinite": SimError::NonFinite { what, index, value } =>
+            (Kind::NonFinite, attrs![py; what, index, value]),
+            example SimError::NonFinite { what: "x0", index: 1, value: f64::NAN };
+        "sim.StepSizeTooSmall": SimError::StepSizeTooSmall { t, h: _ } =>
+            (Kind::Integration, attrs![py; t]),
+            example SimError::StepSizeTooSmall { t: 0.25, h: 1e-14 };
+        "sim.MaxSteps": SimError::MaxSteps { t, max_steps: _ } => (Kind::Integration, attrs![py; t]),
+            example SimError::MaxSteps { max_steps: 1000, t: 0.5 };
+        "sim.TooManyEvents": SimError::TooManyEvents { t, max_events: _ } =>
+            (Kind::Integration, attrs![py; t]),
+            example SimError::TooManyEvents { max_events: 8, t: 0.75 };
+        "sim.NotConverged": SimError::NotConverged { iterations, residual, what: _ } =>
+            (Kind::NotConverged, attrs![py; iterations, residual]),
+            example SimError::NotConverged { what: "fixed point", iterations: 20, residual: 0.01 };
+        "sim.Singular": SimError::Singular { what } => (Kind::Singular, attrs![py; what]),
+            example SimError::Singular { what: "Newton step" };
+        "sim.Fell": SimError::Fell { during, kind } => (Kind::Fell, attrs![py; during, kind]),
+            example SimError::Fell {
+                during: "stride",
+                kind: bipedyn_sim::stride::FallKind::NoHeelStrike,
+            };
+        "sim.Interrupted": SimError::Interrupted { t } => (Kind::Base, attrs![py; t]),
+            example SimError::Interrupted { t: 2.0 };
+        "sim.TooLarge": SimError::TooLarge { what, requested, limit } =>
+            (Kind::TooLarge, attrs![py; what, requested, limit]),
+            example SimError::TooLarge { what: "recorded samples", requested: 1 << 40, limit: None };
+        "sim.Core": SimError::Core(c) => core_row(py, c).1,
+            example SimError::Core(Error::UnknownName { kind: "joint", name: "tail".into() });
+    }
+}
+
 /// Converts a core error into its Python exception (class per variant, fields as attributes).
 pub fn core_error(e: &Error) -> PyErr {
     Python::attach(|py| {
-        let msg = e.to_string();
-        let (kind, attrs): (Kind, Vec<(&str, Py<PyAny>)>) = match e {
-            Error::SizeMismatch {
-                what,
-                expected,
-                got,
-            } => (
-                Kind::SizeMismatch,
-                vec![
-                    ("what", obj(py, *what)),
-                    ("expected", obj(py, *expected)),
-                    ("got", obj(py, *got)),
-                ],
-            ),
-            Error::NonFinite { what, index, value } => (
-                Kind::NonFinite,
-                vec![
-                    ("what", obj(py, *what)),
-                    ("index", obj(py, *index)),
-                    ("value", obj(py, *value)),
-                ],
-            ),
-            Error::InvalidParameter {
-                name,
-                value,
-                reason,
-            } => (
-                Kind::InvalidParameter,
-                vec![
-                    ("name", obj(py, name.as_str())),
-                    ("value", obj(py, *value)),
-                    ("reason", obj(py, *reason)),
-                ],
-            ),
-            Error::JointLimit {
-                joint,
-                value,
-                min,
-                max,
-            } => (
-                Kind::JointLimit,
-                vec![
-                    ("joint", obj(py, joint.as_str())),
-                    ("value", obj(py, *value)),
-                    ("min", obj(py, *min)),
-                    ("max", obj(py, *max)),
-                ],
-            ),
-            Error::NotConverged {
-                iterations,
-                residual,
-                stopped_by,
-            } => (
-                Kind::NotConverged,
-                vec![
-                    ("iterations", obj(py, *iterations)),
-                    ("residual", obj(py, *residual)),
-                    ("stopped_by", obj(py, *stopped_by)),
-                ],
-            ),
-            Error::Unreachable { reason } => (
-                Kind::Unreachable,
-                vec![("reason", obj(py, reason.as_str()))],
-            ),
-            Error::UnknownName { kind, name } => (
-                Kind::UnknownName,
-                vec![("kind", obj(py, *kind)), ("name", obj(py, name.as_str()))],
-            ),
-            Error::IndexOutOfRange { kind, index, len } => (
-                Kind::IndexOutOfRange,
-                vec![
-                    ("kind", obj(py, *kind)),
-                    ("index", obj(py, *index)),
-                    ("len", obj(py, *len)),
-                ],
-            ),
-            Error::InvalidInertia { body, reason } => (
-                Kind::InvalidInertia,
-                vec![
-                    ("body", obj(py, body.as_str())),
-                    ("reason", obj(py, reason.as_str())),
-                ],
-            ),
-            Error::InvalidModel { reason } => (
-                Kind::InvalidModel,
-                vec![("reason", obj(py, reason.as_str()))],
-            ),
-            Error::Urdf { reason } => (Kind::Urdf, vec![("reason", obj(py, reason.as_str()))]),
-            Error::Singular { what } => (Kind::Singular, vec![("what", obj(py, what.as_str()))]),
-            Error::Serde { reason } => (Kind::Serde, vec![("reason", obj(py, reason.as_str()))]),
-            Error::Interrupted { during } => (Kind::Base, vec![("during", obj(py, *during))]),
-            Error::TooLarge {
-                what,
-                requested,
-                limit,
-                hint: _,
-            } => (
-                Kind::TooLarge,
-                vec![
-                    ("what", obj(py, *what)),
-                    ("requested", obj(py, *requested)),
-                    ("limit", obj(py, *limit)),
-                ],
-            ),
-            Error::Allocation { what, bytes } => (
-                Kind::TooLarge,
-                vec![("what", obj(py, *what)), ("bytes", obj(py, *bytes))],
-            ),
-            Error::ModelDataMismatch { what, model, data } => (
-                Kind::SizeMismatch,
-                vec![
-                    ("what", obj(py, *what)),
-                    ("model", obj(py, *model)),
-                    ("data", obj(py, *data)),
-                ],
-            ),
-            Error::NonFiniteResult { what, index, value } => (
-                Kind::NonFinite,
-                vec![
-                    ("what", obj(py, *what)),
-                    ("index", obj(py, *index)),
-                    ("value", obj(py, *value)),
-                ],
-            ),
-            Error::Unstable { time, reason } => (
-                Kind::Unstable,
-                vec![
-                    ("time", obj(py, *time)),
-                    ("reason", obj(py, reason.as_str())),
-                ],
-            ),
-            // A variant added to the core after these bindings: the base class with the core's message.
-            #[allow(unreachable_patterns)]
-            _ => (Kind::Base, Vec::new()),
-        };
-        make(py, kind, &msg, &attrs)
+        let (_, (kind, attrs)) = core_row(py, e);
+        make(py, kind, &e.to_string(), &attrs)
     })
 }
 
-/// `?`-friendly conversion of core results.
+/// Converts a simulator error into its Python exception (class per variant, fields as attributes).
+pub fn sim_error(e: &SimError) -> PyErr {
+    Python::attach(|py| {
+        let (_, (kind, attrs)) = sim_row(py, e);
+        make(py, kind, &e.to_string(), &attrs)
+    })
+}
+
+/// `?`-friendly conversion of core and simulator results.
 pub trait IntoPy<T> {
     /// Maps the error to its Python exception.
     fn py(self) -> PyResult<T>;
@@ -358,6 +416,48 @@ impl<T> IntoPy<T> for bipedyn_core::Result<T> {
     fn py(self) -> PyResult<T> {
         self.map_err(|e| core_error(&e))
     }
+}
+
+impl<T> IntoPy<T> for bipedyn_sim::Result<T> {
+    fn py(self) -> PyResult<T> {
+        self.map_err(|e| sim_error(&e))
+    }
+}
+
+/// The walker bindings' name of [`IntoPy`] (one trait for both crates' results).
+pub use self::IntoPy as SimPy;
+
+/// The rows of both error tables (core, then simulator), in order: a hidden test hook.
+pub fn example_rows() -> Vec<&'static str> {
+    CORE_ROWS.iter().chain(SIM_ROWS).copied().collect()
+}
+
+/// Raises the example of the table row `row` through the same mapping as every binding (a hidden test hook);
+/// an example that lands in another row than its own is reported as such.
+pub fn raise_example(row: &str) -> PyResult<()> {
+    Python::attach(|py| {
+        let core = CORE_ROWS.iter().position(|r| *r == row);
+        let sim = SIM_ROWS.iter().position(|r| *r == row);
+        let (hit, e) = match (core, sim) {
+            (Some(i), _) => {
+                let e = core_examples().swap_remove(i);
+                (core_row(py, &e).0, core_error(&e))
+            }
+            (None, Some(i)) => {
+                let e = sim_examples().swap_remove(i);
+                (sim_row(py, &e).0, sim_error(&e))
+            }
+            (None, None) => return Err(err(Kind::ArgumentValue, format!("no error row {row:?}"))),
+        };
+        if hit == row {
+            Err(e)
+        } else {
+            Err(err(
+                Kind::Base,
+                format!("the example of row {row} lands in row {hit}"),
+            ))
+        }
+    })
 }
 
 /// The message of a panic payload.

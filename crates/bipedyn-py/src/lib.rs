@@ -61,6 +61,22 @@ fn _error_kinds_for_tests() -> Vec<&'static str> {
     errors::kind_names()
 }
 
+/// The rows of the error tables (`"core.SizeMismatch"`, …, `"sim.Fell"`, …), one per variant of the core's and
+/// the simulator's error enums (a hidden test hook).
+#[pyfunction]
+fn _error_rows_for_tests() -> Vec<&'static str> {
+    errors::example_rows()
+}
+
+/// Raises the example error of the table row `row` through the bindings' error mapping (a hidden test hook).
+#[pyfunction]
+fn _raise_example_for_tests(
+    #[pyo3(from_py_with = crate::errors::arg)] row: pyo3::pybacked::PyBackedStr,
+) -> PyResult<()> {
+    let row: &str = &row;
+    errors::raise_example(row)
+}
+
 /// The compiled module.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -94,6 +110,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(_raise_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(_error_kinds_for_tests, m)?)?;
+    m.add_function(wrap_pyfunction!(_error_rows_for_tests, m)?)?;
+    m.add_function(wrap_pyfunction!(_raise_example_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_in_thread_for_tests, m)?)?;
     Ok(())
 }

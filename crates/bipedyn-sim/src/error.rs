@@ -8,7 +8,6 @@ use alloc::string::String;
 
 /// Everything that can go wrong in bipedyn-sim. Each variant names what is at fault.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
 pub enum Error {
     /// A model, controller or solver parameter is out of its domain.
     #[error("invalid parameter {name} = {}: {reason}", bipedyn_core::error::Shown(*.value))]

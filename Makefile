@@ -24,10 +24,15 @@ demo: py-install
 ## Every test: formatting, lints (clippy, rustdoc), Rust tests, the no_std build, pytest.
 test: lint rust-test nostd py-test
 
-lint:
+## Python: ruff (rules and line length in pyproject.toml) and mypy --strict on python/bipedyn, both installed into
+## .venv with the packages the code imports (no wheel build needed: mypy reads the stubs of bipedyn._native).
+lint: $(PY)
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps
+	$(PY) -m pip install -q -r requirements-test.txt numpy matplotlib
+	$(PY) -m ruff check python/bipedyn
+	$(PY) -m mypy python/bipedyn
 
 ## The sim crate's generated-code test needs sympy: installed into the project's .venv (never into the system
 ## Python, which may be "externally managed", PEP 668), and the test runs that interpreter (BIPEDYN_PYTHON).

@@ -27,13 +27,13 @@ The paper's section VI, the slope walker and its gait::
     >>> bool(np.allclose(x, gait.x, atol=1e-9))
     True
 
-Submodules: :mod:`bipedyn.gait` (walking-pattern planning of biped11), :mod:`bipedyn.plot` (figures and animations; imports matplotlib lazily), ``python -m bipedyn
-demo`` (the paper's section VI, figures into ``out/``).
+Submodules: :mod:`bipedyn.gait` (walking-pattern planning of biped11), :mod:`bipedyn.plot` (figures and
+animations; imports matplotlib lazily), ``python -m bipedyn demo`` (the paper's section VI, figures into ``out/``).
 """
 
 from __future__ import annotations
 
-from . import _native
+from . import _native, gait
 from ._errors import (
     ArgumentOverflow,
     ArgumentTypeError,
@@ -51,43 +51,39 @@ from ._errors import (
     SerdeError,
     Singular,
     SizeMismatch,
+    TooLarge,
     UnknownName,
     Unreachable,
     Unstable,
-    TooLarge,
     UrdfError,
 )
 from ._native import (
     Biped,
     Biped11Limits,
     Biped11Params,
+    Branch,
+    CompassGait,
+    Diagram,
     Eq26Report,
+    Gait,
+    HipPD,
     IkResult,
     JointLimits,
     LegIk,
     LegSolution,
     Model,
-    Segment,
-    TorqueProfile,
-    WalkParams,
-    WalkResult,
-)
-from ._native import (
-    Branch,
-    CompassGait,
-    Diagram,
-    Gait,
-    HipPD,
     RimlessWheel,
+    Segment,
     SimplestWalker,
     Simulation,
     Step,
     StrideBatch,
     StrideOptions,
+    TorqueProfile,
     Walker,
+    WalkParams,
+    WalkResult,
 )
-
-from . import gait
 
 __version__: str = _native.__version__
 

@@ -1,11 +1,11 @@
 # Type stubs of the compiled extension bipedyn._native (crates/bipedyn-py), checked by mypy.stubtest.
 import os
-from typing import Any, Callable, Optional, Sequence, Union, final
-
-from typing_extensions import Self, disjoint_base
+from collections.abc import Sequence
+from typing import Any, Callable, final
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import Self, disjoint_base
 
 __version__: str
 __all__ = [
@@ -47,15 +47,15 @@ __all__ = [
 _FloatArray = npt.NDArray[np.float64]
 _ComplexArray = npt.NDArray[np.complex128]
 _IntArray = npt.NDArray[np.int64]
-_FrameRef = Union[str, int]
+_FrameRef = str | int
 
 @final
 class Segment:
     def __new__(
         cls,
         mass: float = 0.0,
-        com: Optional[npt.ArrayLike] = None,
-        inertia: Optional[npt.ArrayLike] = None,
+        com: npt.ArrayLike | None = None,
+        inertia: npt.ArrayLike | None = None,
     ) -> Segment: ...
     @property
     def mass(self) -> float: ...
@@ -217,21 +217,21 @@ class Biped11Params:
 @final
 class Model:
     @staticmethod
-    def biped11(params: Optional[Biped11Params] = None) -> Model: ...
+    def biped11(params: Biped11Params | None = None) -> Model: ...
     @staticmethod
     def from_dh(
         table: npt.ArrayLike,
         *,
         convention: str,
-        joint_types: Union[str, Sequence[str], None] = None,
-        names: Optional[Sequence[str]] = None,
-        lower: Optional[npt.ArrayLike] = None,
-        upper: Optional[npt.ArrayLike] = None,
-        masses: Optional[npt.ArrayLike] = None,
-        coms: Optional[npt.ArrayLike] = None,
-        inertias: Optional[npt.ArrayLike] = None,
+        joint_types: str | Sequence[str] | None = None,
+        names: Sequence[str] | None = None,
+        lower: npt.ArrayLike | None = None,
+        upper: npt.ArrayLike | None = None,
+        masses: npt.ArrayLike | None = None,
+        coms: npt.ArrayLike | None = None,
+        inertias: npt.ArrayLike | None = None,
         name: str = ...,
-        base: Optional[npt.ArrayLike] = None,
+        base: npt.ArrayLike | None = None,
     ) -> Model: ...
     @property
     def name(self) -> str: ...
@@ -274,7 +274,7 @@ class Model:
     @property
     def link_masses(self) -> _FloatArray: ...
     @property
-    def params(self) -> Optional[Biped11Params]: ...
+    def params(self) -> Biped11Params | None: ...
     def neutral(self) -> _FloatArray: ...
     def with_gravity(self, g: npt.ArrayLike) -> Model: ...
     def frame_id(self, name: str) -> int: ...
@@ -315,28 +315,28 @@ class Model:
         self,
         t: npt.ArrayLike,
         q: npt.ArrayLike,
-        v: Optional[npt.ArrayLike] = None,
-        a: Optional[npt.ArrayLike] = None,
+        v: npt.ArrayLike | None = None,
+        a: npt.ArrayLike | None = None,
     ) -> Eq26Report: ...
     def torque_profile(
         self,
         t: npt.ArrayLike,
         q: npt.ArrayLike,
-        v: Optional[npt.ArrayLike] = None,
-        a: Optional[npt.ArrayLike] = None,
-        support: Union[str, Sequence[str], None] = None,
+        v: npt.ArrayLike | None = None,
+        a: npt.ArrayLike | None = None,
+        support: str | Sequence[str] | None = None,
     ) -> TorqueProfile: ...
     def integrate(self, q: npt.ArrayLike, v: npt.ArrayLike, dt: float) -> _FloatArray: ...
     def difference(self, q0: npt.ArrayLike, q1: npt.ArrayLike) -> _FloatArray: ...
     def with_free_flyer(self, name: str = ...) -> Model: ...
     def rerooted(
-        self, frame: _FrameRef, gravity: Optional[npt.ArrayLike] = None
+        self, frame: _FrameRef, gravity: npt.ArrayLike | None = None
     ) -> tuple[Model, list[int], _FloatArray]: ...
     def ik(
         self,
         frame: _FrameRef,
         target: npt.ArrayLike,
-        q0: Optional[npt.ArrayLike] = None,
+        q0: npt.ArrayLike | None = None,
         *,
         tolerance: float = 1e-10,
         max_iterations: int = 200,
@@ -349,10 +349,10 @@ class Model:
         restart_seed: int = 0,
     ) -> IkResult: ...
     @staticmethod
-    def from_urdf(text: str, *, floating_base: bool = False, root_link: Optional[str] = None) -> Model: ...
+    def from_urdf(text: str, *, floating_base: bool = False, root_link: str | None = None) -> Model: ...
     @staticmethod
     def from_urdf_file(
-        path: Union[str, "os.PathLike[str]"], *, floating_base: bool = False, root_link: Optional[str] = None
+        path: str | os.PathLike[str], *, floating_base: bool = False, root_link: str | None = None
     ) -> Model: ...
     def to_urdf(self) -> str: ...
     def to_json(self) -> str: ...
@@ -471,7 +471,7 @@ class LegIk:
 @final
 class HipPD:
     def __new__(
-        cls, *, p: Optional[float] = None, d: Optional[float] = None, q3_ref: Optional[float] = None
+        cls, *, p: float | None = None, d: float | None = None, q3_ref: float | None = None
     ) -> HipPD: ...
     @property
     def p(self) -> float: ...
@@ -489,7 +489,7 @@ class StrideOptions:
         method: str = ...,
         rtol: float = 1e-10,
         atol: float = 1e-10,
-        h: Optional[float] = None,
+        h: float | None = None,
         t_max: float = 20.0,
         event_tol: float = 1e-12,
         max_steps: int = 100000,
@@ -508,11 +508,11 @@ class Step:
     @property
     def fell(self) -> bool: ...
     @property
-    def fall_kind(self) -> Optional[str]: ...
+    def fall_kind(self) -> str | None: ...
     @property
     def x(self) -> _FloatArray: ...
     @property
-    def x_strike(self) -> Optional[_FloatArray]: ...
+    def x_strike(self) -> _FloatArray | None: ...
     @property
     def t(self) -> float: ...
     @property
@@ -586,7 +586,7 @@ class Simulation:
     @property
     def step_x(self) -> _FloatArray: ...
     @property
-    def fall(self) -> Optional[dict[str, Any]]: ...
+    def fall(self) -> dict[str, Any] | None: ...
     @property
     def stop(self) -> str: ...
     @property
@@ -613,7 +613,7 @@ class Branch:
     @property
     def bifurcations(self) -> list[tuple[float, str]]: ...
     @property
-    def lost(self) -> Optional[tuple[float, str]]: ...
+    def lost(self) -> tuple[float, str] | None: ...
 
 @final
 class Diagram:
@@ -624,7 +624,7 @@ class Diagram:
     @property
     def period(self) -> _IntArray: ...
     @property
-    def fell(self) -> list[Optional[str]]: ...
+    def fell(self) -> list[str | None]: ...
     @property
     def attractor(self) -> list[str]: ...
     @property
@@ -637,7 +637,7 @@ class StrideBatch:
     @property
     def fell(self) -> npt.NDArray[np.bool_]: ...
     @property
-    def fall_kind(self) -> list[Optional[str]]: ...
+    def fall_kind(self) -> list[str | None]: ...
     @property
     def time(self) -> _FloatArray: ...
     @property
@@ -662,7 +662,7 @@ class Walker:
     @property
     def params(self) -> dict[str, float]: ...
     def guess(self) -> _FloatArray: ...
-    def energy(self, x: npt.ArrayLike) -> Optional[float]: ...
+    def energy(self, x: npt.ArrayLike) -> float | None: ...
     def stride(self, x: npt.ArrayLike) -> _FloatArray: ...
     def step(self, x: npt.ArrayLike) -> Step: ...
     def stride_n(self, x: npt.ArrayLike, n: int) -> _FloatArray: ...
@@ -670,7 +670,7 @@ class Walker:
     def eigenvalues(self, x: npt.ArrayLike, h: float = 1e-5, *, method: str = ..., n: int = 1) -> _ComplexArray: ...
     def fixed_point(
         self,
-        guess: Optional[npt.ArrayLike] = None,
+        guess: npt.ArrayLike | None = None,
         *,
         period: int = 1,
         tol: float = 1e-11,
@@ -694,7 +694,7 @@ class Walker:
     def bifurcation_diagram(
         self,
         gammas: npt.ArrayLike,
-        x0: Optional[npt.ArrayLike] = None,
+        x0: npt.ArrayLike | None = None,
         *,
         transient: int = 300,
         record: int = 64,
@@ -702,18 +702,18 @@ class Walker:
         max_period: int = 32,
         progress: bool = False,
     ) -> Diagram: ...
-    def simulate(self, x0: npt.ArrayLike, steps: int = 10, *, dt: Optional[float] = None) -> Simulation: ...
+    def simulate(self, x0: npt.ArrayLike, steps: int = 10, *, dt: float | None = None) -> Simulation: ...
     def points(self, x: npt.ArrayLike, contact: float = 0.0) -> _FloatArray: ...
     def stride_batch(
-        self, X: npt.ArrayLike, n: int = 1, *, threads: Optional[int] = None, progress: bool = False
+        self, X: npt.ArrayLike, n: int = 1, *, threads: int | None = None, progress: bool = False
     ) -> StrideBatch: ...
     def simulate_batch(
         self,
         X: npt.ArrayLike,
         steps: int = 10,
         *,
-        dt: Optional[float] = None,
-        threads: Optional[int] = None,
+        dt: float | None = None,
+        threads: int | None = None,
         progress: bool = False,
     ) -> list[Simulation]: ...
     def with_slope(self, gamma: float) -> Self: ...
@@ -722,21 +722,21 @@ class Walker:
 
 @final
 class SimplestWalker(Walker):
-    def __new__(cls, *, gamma: Optional[float] = None, options: Optional[StrideOptions] = None) -> SimplestWalker: ...
+    def __new__(cls, *, gamma: float | None = None, options: StrideOptions | None = None) -> SimplestWalker: ...
 
 @final
 class CompassGait(Walker):
     def __new__(
         cls,
         *,
-        m_h: Optional[float] = None,
-        m: Optional[float] = None,
-        a: Optional[float] = None,
-        b: Optional[float] = None,
-        g: Optional[float] = None,
-        gamma: Optional[float] = None,
-        scuff_angle: Optional[float] = None,
-        options: Optional[StrideOptions] = None,
+        m_h: float | None = None,
+        m: float | None = None,
+        a: float | None = None,
+        b: float | None = None,
+        g: float | None = None,
+        gamma: float | None = None,
+        scuff_angle: float | None = None,
+        options: StrideOptions | None = None,
     ) -> CompassGait: ...
 
 @final
@@ -744,27 +744,27 @@ class Biped(Walker):
     def __new__(
         cls,
         *,
-        M: Optional[float] = None,
-        m: Optional[float] = None,
-        I: Optional[float] = None,
-        l: Optional[float] = None,
-        c: Optional[float] = None,
-        w: Optional[float] = None,
-        r: Optional[float] = None,
-        d: Optional[float] = None,
-        g: Optional[float] = None,
-        gamma: Optional[float] = None,
-        scuff_angle: Optional[float] = None,
-        controller: Union[None, HipPD, Callable[[float, _FloatArray], float]] = None,
-        options: Optional[StrideOptions] = None,
+        M: float | None = None,
+        m: float | None = None,
+        I: float | None = None,
+        l: float | None = None,
+        c: float | None = None,
+        w: float | None = None,
+        r: float | None = None,
+        d: float | None = None,
+        g: float | None = None,
+        gamma: float | None = None,
+        scuff_angle: float | None = None,
+        controller: None | HipPD | Callable[[float, _FloatArray], float] = None,
+        options: StrideOptions | None = None,
     ) -> Biped: ...
     @staticmethod
-    def paper_slope(*, options: Optional[StrideOptions] = None) -> Biped: ...
+    def paper_slope(*, options: StrideOptions | None = None) -> Biped: ...
     @staticmethod
     def paper_flat_ground(
         *,
-        controller: Union[None, HipPD, Callable[[float, _FloatArray], float]] = None,
-        options: Optional[StrideOptions] = None,
+        controller: None | HipPD | Callable[[float, _FloatArray], float] = None,
+        options: StrideOptions | None = None,
     ) -> Biped: ...
     def foot_height(self, x: npt.ArrayLike) -> float: ...
 
@@ -773,11 +773,11 @@ class RimlessWheel(Walker):
     def __new__(
         cls,
         *,
-        spokes: Optional[int] = None,
-        l: Optional[float] = None,
-        g: Optional[float] = None,
-        gamma: Optional[float] = None,
-        options: Optional[StrideOptions] = None,
+        spokes: int | None = None,
+        l: float | None = None,
+        g: float | None = None,
+        gamma: float | None = None,
+        options: StrideOptions | None = None,
     ) -> RimlessWheel: ...
     def fixed_point_closed_form(self) -> tuple[_FloatArray, float]: ...
 
@@ -785,7 +785,7 @@ class RimlessWheel(Walker):
 class WalkParams:
     def __new__(
         cls,
-        biped: Optional[Biped11Params] = None,
+        biped: Biped11Params | None = None,
         **kwargs: Any,
     ) -> WalkParams: ...
     @staticmethod

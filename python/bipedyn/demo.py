@@ -5,8 +5,9 @@ Every number printed comes from Rust; this module only orchestrates, prints tabl
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Callable, List, Sequence
+from typing import Callable
 
 import numpy as np
 
@@ -65,14 +66,15 @@ def _gait_table(name: str, w: Walker, g: Gait) -> None:
     print(f"step time {g.period_time:.6f}, step length {g.period_length:.6f} (units of the model: l = g = 1)")
 
 
-def walkers(out: Path, fast: bool, wrote: Callable[[Path], None]) -> List[Gait]:
+def walkers(out: Path, fast: bool, wrote: Callable[[Path], None]) -> list[Gait]:
     """Section VI.C and VI.D: the slope walker and the flat-ground powered walker."""
     import scipy.optimize  # type: ignore[import-untyped, unused-ignore]
 
     steps = 4 if fast else 10
     dt = 0.1 if fast else 0.04
     gaits = []
-    _section("VI.C  Passive walking down the slope (M = 1000, m = 1, I = 0, l = 1, w = 0, c = 1, r = 0, d = 0, g = 1, gam = 0.009)")
+    _section("VI.C  Passive walking down the slope "
+             "(M = 1000, m = 1, I = 0, l = 1, w = 0, c = 1, r = 0, d = 0, g = 1, gam = 0.009)")
     slope = Biped.paper_slope()
     g = slope.fixed_point()
     _gait_table("slope walker", slope, g)
@@ -81,22 +83,28 @@ def walkers(out: Path, fast: bool, wrote: Callable[[Path], None]) -> List[Gait]:
           f"{np.abs(x - g.x).max():.2e}")
     gaits.append(g)
     sim = slope.simulate(g.x, steps, dt=dt)
-    wrote(plot.save(plot.walking_pattern(sim, title="Walking pattern on the slope (Fig. 4)"), out / "fig4_walking_slope.png"))
-    wrote(plot.save(plot.stance_swing(sim, title="Stance and swing angles, slope (Fig. 5)"), out / "fig5_angles_slope.png"))
+    wrote(plot.save(plot.walking_pattern(sim, title="Walking pattern on the slope (Fig. 4)"),
+                    out / "fig4_walking_slope.png"))
+    wrote(plot.save(plot.stance_swing(sim, title="Stance and swing angles, slope (Fig. 5)"),
+                    out / "fig5_angles_slope.png"))
     anim = slope.simulate(g.x, 2 if fast else 4, dt=0.2 if fast else 0.08)
     wrote(plot.animate(anim, out / "walker_slope.gif", fps=12 if fast else 20))
 
-    _section("VI.D  Powered walking on flat ground (M = 1, m = 0.5, I = 0.02, l = 1, w = 0, c = 0.5, r = 0.2, d = 0, g = 1, gam = 0) with the hip PD state machine")
+    _section("VI.D  Powered walking on flat ground (M = 1, m = 0.5, I = 0.02, l = 1, w = 0, c = 0.5, r = 0.2, "
+             "d = 0, g = 1, gam = 0) with the hip PD state machine")
     flat = Biped.paper_flat_ground()
     gf = flat.fixed_point()
     _gait_table("flat-ground walker", flat, gf)
     gaits.append(gf)
     simf = flat.simulate(gf.x, steps, dt=dt)
-    wrote(plot.save(plot.walking_pattern(simf, title="Walking pattern on flat ground (Fig. 6)"), out / "fig6_walking_flat.png"))
-    wrote(plot.save(plot.stance_swing(simf, title="Stance and swing angles, flat ground (Fig. 7)"), out / "fig7_angles_flat.png"))
+    wrote(plot.save(plot.walking_pattern(simf, title="Walking pattern on flat ground (Fig. 6)"),
+                    out / "fig6_walking_flat.png"))
+    wrote(plot.save(plot.stance_swing(simf, title="Stance and swing angles, flat ground (Fig. 7)"),
+                    out / "fig7_angles_flat.png"))
     animf = flat.simulate(gf.x, 2 if fast else 4, dt=0.2 if fast else 0.08)
     wrote(plot.animate(animf, out / "walker_flat.gif", fps=12 if fast else 20))
-    wrote(plot.save(plot.eigenvalues(g, more=[gf], labels=["slope walker", "flat-ground walker"]), out / "eigenvalues.png"))
+    wrote(plot.save(plot.eigenvalues(g, more=[gf], labels=["slope walker", "flat-ground walker"]),
+                    out / "eigenvalues.png"))
     return gaits
 
 
@@ -193,11 +201,11 @@ def walking(out: Path, fast: bool, wrote: Callable[[Path], None]) -> None:
     wrote(plot.animate_walk(short, out / "gait_walk.gif", every=40 if fast else 16))
 
 
-def run(out: str = "out", fast: bool = False) -> List[Path]:
+def run(out: str = "out", fast: bool = False) -> list[Path]:
     """Runs the demo, writes the figures into ``out`` and prints each path; returns the paths."""
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
-    written: List[Path] = []
+    written: list[Path] = []
 
     def wrote(p: Path) -> None:
         written.append(p)

@@ -14,7 +14,7 @@ forwards the parameters.
 
 from __future__ import annotations
 
-from typing import Any, Optional
+from typing import Any
 
 from ._errors import ArgumentTypeError
 from ._native import Biped11Params, WalkParams, WalkResult, plan_walk
@@ -25,7 +25,7 @@ __all__ = ["WalkParams", "WalkResult", "plan", "SUPPORT_NAMES"]
 SUPPORT_NAMES = ("double", "left", "right")
 
 
-def plan(biped: Optional[Biped11Params] = None, params: Optional[WalkParams] = None,
+def plan(biped: Biped11Params | None = None, params: WalkParams | None = None,
          **walk_params: Any) -> WalkResult:
     """Plans a walk of biped11 built from ``biped`` (default: the human preset) and checks it under the ZMP
     criterion.
@@ -47,8 +47,8 @@ def plan(biped: Optional[Biped11Params] = None, params: Optional[WalkParams] = N
         (N, 11), ``torso``/``left_sole``/``right_sole`` (N, 4, 4), ``com``/``com_ref`` (N, 3),
         ``zmp``/``zmp_ref``/``cart_zmp`` (N, 2), ``zmp_margin`` (N,), ``min_margin``, ``min_margin_time``,
         ``torque`` (N, 11), ``support_polygons`` (the distinct (k, 2) polygons, one per support stretch),
-        ``support_polygon_index`` (N,) int64 (each sample's polygon), ``support_polygon(i)``, ``footsteps`` (list of dicts),
-        ``limit_violations`` (list of dicts), ``servo`` (`TorqueProfile`).
+        ``support_polygon_index`` (N,) int64 (each sample's polygon), ``support_polygon(i)``, ``footsteps``
+        (list of dicts), ``limit_violations`` (list of dicts), ``servo`` (`TorqueProfile`).
 
     Raises
     ------

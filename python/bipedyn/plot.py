@@ -22,8 +22,9 @@ returns the figure, and writes it to ``path`` when one is given. The numbers com
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Optional, Sequence, Union, cast
+from typing import TYPE_CHECKING, Any, Union, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -87,7 +88,7 @@ def _release(fig: Figure) -> None:
         plt.close(fig)
 
 
-def save(fig: Figure, path: PathLike, dpi: Optional[int] = None) -> Path:
+def save(fig: Figure, path: PathLike, dpi: int | None = None) -> Path:
     """Writes ``fig`` to ``path`` (format from the suffix), creating the folder; returns the path. The pixel
     size is the figure size times ``dpi`` (default the figure's own), without tight cropping, so that it is
     predictable."""
@@ -101,7 +102,7 @@ def _figure_of(ax: Axes) -> Figure:
     return cast("Figure", ax.figure)
 
 
-def _axes3d(fig: Figure, ax: Optional[Axes]) -> Any:
+def _axes3d(fig: Figure, ax: Axes | None) -> Any:
     if ax is not None:
         return ax
     return fig.add_subplot(projection="3d")
@@ -164,17 +165,17 @@ def _joint_labels(ax: Any, joints: npt.NDArray[np.float64], world: npt.NDArray[n
 
 def biped3d(
     model: Model,
-    q: Optional[npt.ArrayLike] = None,
+    q: npt.ArrayLike | None = None,
     *,
-    ax: Optional[Axes] = None,
+    ax: Axes | None = None,
     frames: bool = True,
     labels: bool = True,
-    axis_length: Optional[float] = None,
-    title: Optional[str] = "11-DOF biped with its D-H frames (Fig. 2)",
+    axis_length: float | None = None,
+    title: str | None = "11-DOF biped with its D-H frames (Fig. 2)",
     view: Sequence[float] = (18.0, -62.0),
-    base: Optional[npt.ArrayLike] = None,
-    limits: Optional[npt.ArrayLike] = None,
-    path: Optional[PathLike] = None,
+    base: npt.ArrayLike | None = None,
+    limits: npt.ArrayLike | None = None,
+    path: PathLike | None = None,
 ) -> Figure:
     """The biped in 3-D at configuration ``q`` (default zeros) with the D-H frame of every joint — the
     paper's Fig. 2.
@@ -250,7 +251,8 @@ def biped3d(
             _joint_labels(a, joints, world, 0.09 * extent)
     if ax is None or frames:
         _biped3d_legend(a, frames=frames, feet=params is not None and "left_sole" in model.frame_names)
-    _set_equal_3d(a, allpts if limits is None else np.asarray(limits, dtype=float), margin=0.12 if limits is None else 0.0)
+    _set_equal_3d(a, allpts if limits is None else np.asarray(limits, dtype=float),
+                  margin=0.12 if limits is None else 0.0)
     a.view_init(elev=float(view[0]), azim=float(view[1]))
     _label_3d(a)
     if title:
@@ -268,12 +270,14 @@ def _biped3d_legend(a: Any, *, frames: bool, feet: bool) -> None:
 
     handles = [Line2D([], [], color="0.25", linewidth=3.0, label="links (joint to joint)")]
     if frames:
-        handles += [Line2D([], [], color=c, linewidth=1.6, label=f"frame {n} axis" + (" = joint axis" if n == "z" else ""))
+        handles += [Line2D([], [], color=c, linewidth=1.6,
+                           label=f"frame {n} axis" + (" = joint axis" if n == "z" else ""))
                     for c, n in zip(_AXIS_COLOURS, "xyz")]
     if feet:
         handles += [Line2D([], [], color="tab:brown", linewidth=2.0, label="soles"),
                     Line2D([], [], color="0.45", linewidth=6.0, alpha=0.6, label="torso"),
-                    Line2D([], [], color="tab:purple", marker="o", linestyle=":", label="centre of mass, ground projection")]
+                    Line2D([], [], color="tab:purple", marker="o", linestyle=":",
+                           label="centre of mass, ground projection")]
     a.legend(handles=handles, loc="upper left", bbox_to_anchor=(0.0, 1.0), fontsize=7, framealpha=0.9)
 
 
@@ -291,7 +295,7 @@ def _label_3d(a: Any) -> None:
     a.tick_params(axis="z", pad=8)
 
 
-def _axes2d(fig: Figure, ax: Optional[Axes]) -> Axes:
+def _axes2d(fig: Figure, ax: Axes | None) -> Axes:
     if ax is not None:
         return ax
     return fig.add_subplot()
@@ -317,9 +321,9 @@ _WALKER_TIME = "time (units of √(l/g))"
 def stance_swing(
     sim: Simulation,
     *,
-    ax: Optional[Axes] = None,
-    title: Optional[str] = "Stance and swing angles against time",
-    path: Optional[PathLike] = None,
+    ax: Axes | None = None,
+    title: str | None = "Stance and swing angles against time",
+    path: PathLike | None = None,
 ) -> Figure:
     """The stance angle (q1 or θ) and the swing angle (q3 or φ, the swing leg relative to the stance leg) of
     a simulation against time (units of √(l/g)) — the paper's Fig. 5 (slope) and Fig. 7 (flat ground).
@@ -426,9 +430,9 @@ def walking_pattern(
     sim: Simulation,
     *,
     frames: int = 9,
-    ax: Optional[Axes] = None,
-    title: Optional[str] = "Walking pattern",
-    path: Optional[PathLike] = None,
+    ax: Axes | None = None,
+    title: str | None = "Walking pattern",
+    path: PathLike | None = None,
 ) -> Figure:
     """The walker as stick figures at ``frames`` instants of one step cycle (heel strike to heel strike), on
     its slope or flat ground — the paper's Fig. 4 (slope) and Fig. 6 (flat ground) — with the hip path and
@@ -458,7 +462,8 @@ def walking_pattern(
                     Line2D([], [], color=_LEG_COLOURS[1], linewidth=2.2, label="leg 2"),
                     Line2D([], [], color="k", marker="o", linestyle="none", label="hip mass"),
                     Line2D([], [], color="k", linestyle=":", linewidth=0.8, label="hip path"),
-                    Line2D([], [], color="saddlebrown", marker="^", linestyle="none", label="contact at each heel strike")]
+                    Line2D([], [], color="saddlebrown", marker="^", linestyle="none",
+                           label="contact at each heel strike")]
     t0, t1 = float(sim.t[idx[0]]), float(sim.t[idx[-1]])
     handles += [Line2D([], [], color="0.2", alpha=alphas[0], linewidth=2.2, label=f"t = {t0:.2f} (light)"),
                 Line2D([], [], color="0.2", alpha=1.0, linewidth=2.2, label=f"t = {t1:.2f} √(l/g) (dark)")]
@@ -485,7 +490,7 @@ def animate(
     width: float = 6.4,
     height: float = 3.6,
     dpi: int = 80,
-    title: Optional[str] = None,
+    title: str | None = None,
 ) -> Path:
     """An animation of the walker, one frame per ``every``-th sample of ``sim`` (simulate with ``dt`` for
     uniform time), written to ``path``: ``.gif`` through Pillow, ``.mp4`` through ffmpeg (raises
@@ -546,9 +551,9 @@ def joint_trajectories(
     profile: TorqueProfile,
     q: npt.ArrayLike,
     *,
-    joints: Optional[Sequence[int]] = None,
-    title: Optional[str] = "Joint angles and torques against time",
-    path: Optional[PathLike] = None,
+    joints: Sequence[int] | None = None,
+    title: str | None = "Joint angles and torques against time",
+    path: PathLike | None = None,
 ) -> Figure:
     """Joint angles (top, degrees) and joint torques (bottom, N·m) against time, for the DOFs ``joints``
     (default every DOF that moves or carries torque). ``profile`` is a `TorqueProfile` (from
@@ -586,10 +591,10 @@ def joint_trajectories(
 
 def bifurcation(
     diagram: Diagram,
-    branch: Optional[Branch] = None,
+    branch: Branch | None = None,
     *,
-    title: Optional[str] = "Bifurcation diagram",
-    path: Optional[PathLike] = None,
+    title: str | None = "Bifurcation diagram",
+    path: PathLike | None = None,
 ) -> Figure:
     """The stance angle at heel strike against the slope (a `Diagram`: period 1, 2, 4 … then chaos), the
     slopes where the walker falls shaded red, and, with a `Branch` from `Walker.continuation`, the spectral
@@ -652,13 +657,13 @@ def _fall_spans(gamma: npt.NDArray[np.float64], fell: npt.NDArray[np.bool_]) -> 
 
 
 def eigenvalues(
-    values: Union[Gait, npt.ArrayLike],
+    values: Gait | npt.ArrayLike,
     *,
-    labels: Optional[Sequence[str]] = None,
-    more: Sequence[Union[Gait, npt.ArrayLike]] = (),
-    ax: Optional[Axes] = None,
-    title: Optional[str] = "Stride-map eigenvalues and the unit circle",
-    path: Optional[PathLike] = None,
+    labels: Sequence[str] | None = None,
+    more: Sequence[Gait | npt.ArrayLike] = (),
+    ax: Axes | None = None,
+    title: str | None = "Stride-map eigenvalues and the unit circle",
+    path: PathLike | None = None,
 ) -> Figure:
     """Eigenvalues (of a `Gait`, or any complex array) in the complex plane against the unit circle: inside
     means stable. ``more`` adds further sets, ``labels`` names every set. Eigenvalues closer than 1e-3 to
@@ -739,7 +744,7 @@ _TORQUE_SIGNS = ("the joint's torque on its distal link (away from the torso) ab
                  "where it drives the joint's angle positive (" + _ANGLE_SIGNS.split(": ", 1)[1] + ")")
 
 
-def _per_leg(walk: WalkResult, values: npt.NDArray[np.float64], ylabel: str, title: Optional[str],
+def _per_leg(walk: WalkResult, values: npt.NDArray[np.float64], ylabel: str, title: str | None,
              note: str) -> Figure:
     names = walk.joint_names
     fig = new_figure(10.0, 8.0, 100)
@@ -780,8 +785,8 @@ def _per_leg(walk: WalkResult, values: npt.NDArray[np.float64], ylabel: str, tit
 def gait_joint_angles(
     walk: WalkResult,
     *,
-    title: Optional[str] = "biped11 walking: joint angles against time",
-    path: Optional[PathLike] = None,
+    title: str | None = "biped11 walking: joint angles against time",
+    path: PathLike | None = None,
 ) -> Figure:
     """Every joint angle of a planned walk (`bipedyn.gait.plan`) against time, in degrees: one panel for the
     left leg, one for the right, one for the waist — the paper's graphs of the joint angles against time.
@@ -795,8 +800,8 @@ def gait_joint_angles(
 def gait_torques(
     walk: WalkResult,
     *,
-    title: Optional[str] = "biped11 walking: joint torques against time (full multibody model)",
-    path: Optional[PathLike] = None,
+    title: str | None = "biped11 walking: joint torques against time (full multibody model)",
+    path: PathLike | None = None,
 ) -> Figure:
     """The joint torques of a planned walk (N·m) against time, panels as in :func:`gait_joint_angles`."""
     fig = _per_leg(walk, np.asarray(walk.torque), "torque (N·m)", title, "Joint torques: " + _TORQUE_SIGNS + ".")
@@ -813,9 +818,9 @@ def _foot_rectangle(params: Any, x: float, y: float) -> npt.NDArray[np.float64]:
 def gait_zmp(
     walk: WalkResult,
     *,
-    ax: Optional[Axes] = None,
-    title: Optional[str] = "biped11 walking, top view: CoM and ZMP over the footprints",
-    path: Optional[PathLike] = None,
+    ax: Axes | None = None,
+    title: str | None = "biped11 walking, top view: CoM and ZMP over the footprints",
+    path: PathLike | None = None,
 ) -> Figure:
     """Top view of a planned walk: the footprints (rectangles, left blue, right orange), the support polygon
     of every single- and double-support phase (shaded), the ZMP reference, the cart-table ZMP, the ZMP of the
@@ -866,9 +871,9 @@ def animate_walk(
     path: PathLike,
     *,
     every: int = 16,
-    fps: Optional[float] = None,
-    start: Optional[float] = None,
-    stop: Optional[float] = None,
+    fps: float | None = None,
+    start: float | None = None,
+    stop: float | None = None,
     width: float = 9.0,
     height: float = 9.0,
     dpi: int = 70,

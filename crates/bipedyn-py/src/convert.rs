@@ -11,7 +11,7 @@ use numpy::{
 };
 use pyo3::prelude::*;
 
-use crate::errors::{conversion_error, err, size_mismatch, Kind};
+use crate::errors::{conversion_error, err, size_mismatch, IntoPy, Kind};
 
 /// Any array-like as a float64 array (numpy's `asarray(x, dtype=float)` rules): complex arrays are refused
 /// (numpy would drop the imaginary part), and conversion errors are `BipedynError` subclasses.
@@ -178,8 +178,9 @@ pub fn poses<'py>(py: Python<'py>, ms: &[SE3]) -> Bound<'py, PyArray3<f64>> {
     Array3::from_shape_fn((ms.len(), 4, 4), |(k, i, j)| homogeneous(&ms[k], i, j)).into_pyarray(py)
 }
 
-/// A 4 × 4 homogeneous matrix given by the user, checked to be a finite rigid transform.
-pub fn se3_from(ob: &Bound<'_, PyAny>, what: &str) -> PyResult<SE3> {
+/// A 4 × 4 homogeneous matrix given by the user, converted (its checks, finite and rigid, are the core's
+/// [`SE3::try_from_homogeneous`]).
+pub fn se3_from(ob: &Bound<'_, PyAny>, what: &'static str) -> PyResult<SE3> {
     let a = float_array(ob, what)?;
     let view = a.as_array();
     if view.shape() != [4, 4] {
@@ -189,27 +190,6 @@ pub fn se3_from(ob: &Bound<'_, PyAny>, what: &str) -> PyResult<SE3> {
             &format!("shape {}", shape_str(view.shape())),
         ));
     }
-    let mut h = bipedyn_core::math::Matrix4::zeros();
-    for i in 0..4 {
-        for j in 0..4 {
-            h[(i, j)] = view[[i, j]];
-        }
-    }
-    if h.iter().any(|x| !x.is_finite()) {
-        return Err(crate::errors::invalid_parameter(
-            what,
-            f64::NAN,
-            "must be finite",
-        ));
-    }
-    let m = SE3::from_homogeneous(&h);
-    let bottom_ok =
-        (h[(3, 0)].abs() + h[(3, 1)].abs() + h[(3, 2)].abs() + (h[(3, 3)] - 1.0).abs()) < 1e-9;
-    if !bottom_ok || !m.is_rigid(1e-9) {
-        return Err(crate::errors::err(
-            crate::errors::Kind::InvalidParameter,
-            format!("{what}: not a rigid transform (rotation must be orthonormal with det +1, last row [0 0 0 1])"),
-        ));
-    }
-    Ok(m)
+    let h = bipedyn_core::math::Matrix4::from_fn(|i, j| view[[i, j]]);
+    SE3::try_from_homogeneous(what, &h).py()
 }

@@ -11,7 +11,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::convert::{self, arr1, matrix};
-use crate::errors::{guard, invalid_choice, invalid_parameter, IntoPy};
+use crate::errors::{guard, invalid_choice, IntoPy};
 use crate::model::PyModel;
 
 fn tensor3<'py>(py: Python<'py>, n: usize, data: &[f64]) -> Bound<'py, PyArray3<f64>> {
@@ -563,9 +563,6 @@ impl PyModel {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         guard(|| {
             let (q, v) = (self.q(q)?, self.v(v, "v")?);
-            if !dt.is_finite() {
-                return Err(invalid_parameter("dt", dt, "must be finite"));
-            }
             let mut out = vec![0.0; self.model.nq()];
             bipedyn_core::integrate(&self.model, &q, &v, dt, &mut out).py()?;
             Ok(arr1(py, &out))

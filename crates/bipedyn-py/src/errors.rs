@@ -406,6 +406,14 @@ pub fn sim_error(e: &SimError) -> PyErr {
     })
 }
 
+/// `SerdeError` (the core's `Error::Serde`: message `serialisation: {e}`, attribute `reason`) for a parser's
+/// error.
+pub fn serde_error(e: impl std::fmt::Display) -> PyErr {
+    core_error(&Error::Serde {
+        reason: e.to_string(),
+    })
+}
+
 /// `?`-friendly conversion of core and simulator results.
 pub trait IntoPy<T> {
     /// Maps the error to its Python exception.

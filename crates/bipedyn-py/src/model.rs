@@ -130,18 +130,15 @@ fn index_out_of_range(kind: &'static str, index: i64, len: usize) -> PyErr {
 }
 
 impl PyModel {
-    /// `q` checked against the model (length nq, finite).
+    /// `q` as a vector (converted only: its length and finiteness are the core's checks, in the algorithm
+    /// it is given to).
     pub(crate) fn q(&self, q: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
-        let q = vec1(q, "q")?;
-        self.model.check_q(&q).py()?;
-        Ok(q)
+        vec1(q, "q")
     }
 
-    /// A velocity-sized vector checked against the model (length nv, finite).
+    /// A velocity-sized argument `what` as a vector (converted only, like [`PyModel::q`]).
     pub(crate) fn v(&self, v: &Bound<'_, PyAny>, what: &'static str) -> PyResult<Vec<f64>> {
-        let v = vec1(v, what)?;
-        self.model.check_v(what, &v).py()?;
-        Ok(v)
+        vec1(v, what)
     }
 }
 

@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::convert::vec3;
-use crate::errors::{guard, invalid_parameter, IntoPy};
+use crate::errors::{guard, IntoPy};
 use crate::model::PyModel;
 
 fn fmt_f(x: Real) -> String {
@@ -79,29 +79,7 @@ impl PySegment {
                 com: com.unwrap_or([0.0; 3]),
                 inertia: inertia.unwrap_or([0.0; 3]),
             };
-            if !s.mass.is_finite() || s.mass < 0.0 {
-                return Err(invalid_parameter(
-                    "Segment.mass",
-                    s.mass,
-                    "must be finite and ≥ 0",
-                ));
-            }
-            for k in 0..3 {
-                if !s.com[k].is_finite() {
-                    return Err(invalid_parameter(
-                        &format!("Segment.com[{k}]"),
-                        s.com[k],
-                        "must be finite",
-                    ));
-                }
-                if !s.inertia[k].is_finite() || s.inertia[k] < 0.0 {
-                    return Err(invalid_parameter(
-                        &format!("Segment.inertia[{k}]"),
-                        s.inertia[k],
-                        "must be finite and ≥ 0",
-                    ));
-                }
-            }
+            s.validate("Segment").py()?;
             Ok(Self(s))
         })
     }
@@ -146,26 +124,6 @@ impl PySegment {
 #[derive(Clone, PartialEq)]
 pub struct PyJointLimits(pub JointLimits);
 
-pub(crate) fn check_limits(name: &str, l: &JointLimits) -> PyResult<()> {
-    if l.lower.is_nan() || l.upper.is_nan() || l.lower > l.upper {
-        return Err(invalid_parameter(
-            &format!("{name}.lower"),
-            l.lower,
-            "lower limit must be ≤ upper limit and not NaN",
-        ));
-    }
-    for (what, x) in [("velocity", l.velocity), ("effort", l.effort)] {
-        if x.is_nan() || x < 0.0 {
-            return Err(invalid_parameter(
-                &format!("{name}.{what}"),
-                x,
-                "must be ≥ 0 (inf for none)",
-            ));
-        }
-    }
-    Ok(())
-}
-
 #[pymethods]
 impl PyJointLimits {
     #[new]
@@ -178,7 +136,7 @@ impl PyJointLimits {
                 velocity,
                 effort,
             };
-            check_limits("JointLimits", &l)?;
+            l.validate("JointLimits").py()?;
             Ok(Self(l))
         })
     }
@@ -287,13 +245,7 @@ impl PyBiped11Limits {
             va.copy_from_slice(&v);
             ea.copy_from_slice(&e);
             let l = Biped11Limits::paper(va, ea);
-            for k in 0..6 {
-                let mut c = l;
-                check_limits(
-                    &format!("Biped11Limits.{}", LIMIT_FIELDS[k]),
-                    limits_field(&mut c, k),
-                )?;
-            }
+            l.validate("Biped11Limits").py()?;
             Ok(Self(l))
         })
     }
@@ -450,26 +402,6 @@ impl PyBiped11Params {
         // Symmetric legs unless asked, a changed set's own name, validation: the core's rule.
         let explicit: Vec<&str> = explicit.iter().map(String::as_str).collect();
         let p = p.derived_from(&base, &explicit).py()?;
-        for (k, name) in SEGMENT_FIELDS.iter().enumerate() {
-            let mut c = p.clone();
-            let s = *segment_field(&mut c, k);
-            for (i, x) in s.inertia.iter().enumerate() {
-                if *x < 0.0 {
-                    return Err(invalid_parameter(
-                        &format!("Biped11Params.{name}.inertia[{i}]"),
-                        *x,
-                        "must be ≥ 0",
-                    ));
-                }
-            }
-        }
-        for (k, name) in LIMIT_FIELDS.iter().enumerate() {
-            let mut l = p.limits;
-            check_limits(
-                &format!("Biped11Params.limits.{name}"),
-                limits_field(&mut l, k),
-            )?;
-        }
         Ok(Self(p))
     }
 }
@@ -512,16 +444,14 @@ impl PyBiped11Params {
     /// The parameters as JSON text (every field; readable back with `from_json`).
     fn to_json(&self) -> PyResult<String> {
         guard(|| {
-            let serde = |m: String| crate::errors::err(crate::errors::Kind::Serde, m);
-            let text = serde_json::to_string_pretty(&self.0)
-                .map_err(|e| serde(format!("serialisation: {e}")))?;
+            let text = serde_json::to_string_pretty(&self.0).map_err(crate::errors::serde_error)?;
             // JSON has no infinity (serde_json writes null, which does not read back): refuse rather than
             // write a file that `from_json` rejects.
             match serde_json::from_str::<Biped11Params>(&text) {
                 Ok(back) if back == self.0 => Ok(text),
-                _ => Err(serde(String::from(
-                    "serialisation: these parameters do not survive JSON (an infinite limit?); JSON has no infinity",
-                ))),
+                _ => Err(crate::errors::serde_error(
+                    "these parameters do not survive JSON (an infinite limit?); JSON has no infinity",
+                )),
             }
         })
     }
@@ -533,9 +463,8 @@ impl PyBiped11Params {
     ) -> PyResult<Self> {
         let text: &str = &text;
         guard(|| {
-            let p: Biped11Params = serde_json::from_str(text).map_err(|e| {
-                crate::errors::err(crate::errors::Kind::Serde, format!("serialisation: {e}"))
-            })?;
+            let p: Biped11Params =
+                serde_json::from_str(text).map_err(crate::errors::serde_error)?;
             Self::apply(p, None)
         })
     }

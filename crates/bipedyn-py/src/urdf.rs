@@ -4,7 +4,7 @@ use bipedyn_core::urdf::{FloatingBase, UrdfOptions};
 use bipedyn_core::Model;
 use pyo3::prelude::*;
 
-use crate::errors::{err, guard, IntoPy, Kind};
+use crate::errors::{guard, IntoPy};
 use crate::model::PyModel;
 
 fn options(floating_base: bool, root_link: Option<String>) -> UrdfOptions {
@@ -61,10 +61,7 @@ impl PyModel {
 
     /// The model as JSON (its builder: joints, inertias, limits, frames); exact round trip with `from_json`.
     fn to_json(&self) -> PyResult<String> {
-        guard(|| {
-            serde_json::to_string_pretty(&*self.model)
-                .map_err(|e| err(Kind::Serde, format!("serialisation: {e}")))
-        })
+        guard(|| serde_json::to_string_pretty(&*self.model).map_err(crate::errors::serde_error))
     }
 
     /// A model from JSON written by `to_json` (every model check runs again). Raises `SerdeError`.
@@ -74,8 +71,7 @@ impl PyModel {
     ) -> PyResult<PyModel> {
         let text: &str = &text;
         guard(|| {
-            let m: Model = serde_json::from_str(text)
-                .map_err(|e| err(Kind::Serde, format!("serialisation: {e}")))?;
+            let m: Model = serde_json::from_str(text).map_err(crate::errors::serde_error)?;
             PyModel::new(m, None)
         })
     }

@@ -107,6 +107,33 @@ impl Segment {
         com: [0.0; 3],
         inertia: [0.0; 3],
     };
+
+    /// Checks the segment on its own: the mass finite and ≥ 0, the CoM finite, the principal moments finite and
+    /// ≥ 0 (whether they make a physical body is [`Biped11Params::validate`]'s check). The error names the
+    /// field at fault as `{name}.mass`, `{name}.com[k]` or `{name}.inertia[k]` (e.g. `Segment.inertia[2]`).
+    pub fn validate(&self, name: &str) -> Result<()> {
+        let bad = |field: String, value: Real, reason: &'static str| Error::InvalidParameter {
+            name: format!("{name}.{field}"),
+            value,
+            reason,
+        };
+        if !self.mass.is_finite() || self.mass < 0.0 {
+            return Err(bad("mass".into(), self.mass, "must be finite and ≥ 0"));
+        }
+        for k in 0..3 {
+            if !self.com[k].is_finite() {
+                return Err(bad(format!("com[{k}]"), self.com[k], "must be finite"));
+            }
+            if !self.inertia[k].is_finite() || self.inertia[k] < 0.0 {
+                return Err(bad(
+                    format!("inertia[{k}]"),
+                    self.inertia[k],
+                    "must be finite and ≥ 0",
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Per-joint limits of one leg (applied to both legs) and of the waist.
@@ -147,6 +174,28 @@ impl Biped11Limits {
             ankle_roll: l(-60.0, 50.0, 5),
         }
     }
+
+    /// The groups with their field names, in the order of [`Biped11Limits::paper`]'s arrays.
+    pub fn groups(&self) -> [(&'static str, &JointLimits); 6] {
+        [
+            ("waist", &self.waist),
+            ("hip_roll", &self.hip_roll),
+            ("hip_pitch", &self.hip_pitch),
+            ("knee", &self.knee),
+            ("ankle_pitch", &self.ankle_pitch),
+            ("ankle_roll", &self.ankle_roll),
+        ]
+    }
+
+    /// Checks every group ([`JointLimits::validate`]); the error names the field as
+    /// `{name}.{group}.{field}`, e.g. `Biped11Limits.knee.effort`.
+    pub fn validate(&self, name: &str) -> Result<()> {
+        for (group, l) in self.groups() {
+            l.validate(&format!("{name}.{group}"))?;
+        }
+        Ok(())
+    }
+
     fn leg(&self) -> [JointLimits; 5] {
         [
             self.hip_roll,
@@ -482,25 +531,10 @@ impl Biped11Params {
             });
         }
         for (name, s) in self.segments() {
-            if !s.mass.is_finite() || s.mass < 0.0 {
-                return Err(Error::InvalidParameter {
-                    name: format!("Biped11Params.{name}.mass"),
-                    value: s.mass,
-                    reason: "must be finite and ≥ 0",
-                });
-            }
-            for k in 0..3 {
-                if !s.com[k].is_finite() {
-                    return Err(Error::InvalidParameter {
-                        name: format!("Biped11Params.{name}.com[{k}]"),
-                        value: s.com[k],
-                        reason: "must be finite",
-                    });
-                }
-            }
+            s.validate(&format!("Biped11Params.{name}"))?;
             segment_inertia(s).validate(name)?;
         }
-        Ok(())
+        self.limits.validate("Biped11Params.limits")
     }
 
     fn segments(&self) -> [(&'static str, &Segment); 7] {

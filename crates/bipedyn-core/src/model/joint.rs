@@ -1,7 +1,9 @@
 //! Joints: kinds, limits and the joint transform.
 
+use alloc::format;
 use alloc::string::String;
 
+use crate::error::{Error, Result};
 use crate::math::{skew, Matrix3, Real, Vector3};
 use crate::spatial::{Motion, SE3};
 
@@ -104,6 +106,34 @@ impl JointLimits {
             upper,
             ..Self::unlimited()
         }
+    }
+
+    /// Checks the limits: `lower ≤ upper`, neither NaN, `velocity` and `effort` ≥ 0 (infinite for none). The
+    /// error names the field at fault as `{name}.lower` (`.upper`, `.velocity`, `.effort`), e.g.
+    /// `JointLimits.lower` or `Biped11Params.limits.knee.effort`.
+    pub fn validate(&self, name: &str) -> Result<()> {
+        let bad = |field: &str, value: Real, reason: &'static str| Error::InvalidParameter {
+            name: format!("{name}.{field}"),
+            value,
+            reason,
+        };
+        // Blame the value at fault: the NaN one, else the lower limit above the upper one.
+        if self.upper.is_nan() && !self.lower.is_nan() {
+            return Err(bad("upper", self.upper, "upper limit must not be NaN"));
+        }
+        if self.lower.is_nan() || self.lower > self.upper {
+            return Err(bad(
+                "lower",
+                self.lower,
+                "lower limit must be ≤ upper limit and not NaN",
+            ));
+        }
+        for (field, x) in [("velocity", self.velocity), ("effort", self.effort)] {
+            if x.is_nan() || x < 0.0 {
+                return Err(bad(field, x, "must be ≥ 0 (infinity for none)"));
+            }
+        }
+        Ok(())
     }
 }
 

@@ -1,5 +1,6 @@
 use core::ops::Mul;
 
+use crate::error::{Error, Result};
 use crate::math::{axis_angle, sin_cos, Matrix3, Matrix4, Real, Vector3};
 use crate::spatial::{Force, Motion};
 
@@ -153,6 +154,39 @@ impl SE3 {
         h.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.rotation);
         h.fixed_view_mut::<3, 1>(0, 3).copy_from(&self.translation);
         h
+    }
+    /// From a 4×4 homogeneous matrix given by a user, checked: every entry finite (else `NonFinite` naming
+    /// `what` and the row-major index of the first bad entry), the last row `[0 0 0 1]` and the rotation
+    /// orthonormal with determinant +1 within `1e-9` (else `InvalidParameter` naming `what`, with the largest
+    /// deviation as its value).
+    pub fn try_from_homogeneous(what: &'static str, h: &Matrix4) -> Result<Self> {
+        for i in 0..4 {
+            for j in 0..4 {
+                let x = h[(i, j)];
+                if !x.is_finite() {
+                    return Err(Error::NonFinite {
+                        what,
+                        index: 4 * i + j,
+                        value: x,
+                    });
+                }
+            }
+        }
+        let m = Self::from_homogeneous(h);
+        let bottom = h[(3, 0)].abs() + h[(3, 1)].abs() + h[(3, 2)].abs() + (h[(3, 3)] - 1.0).abs();
+        let e = m.rotation.tr_mul(&m.rotation) - Matrix3::identity();
+        let deviation = bottom
+            .max(e.abs().max())
+            .max((m.rotation.determinant() - 1.0).abs());
+        if bottom < 1e-9 && m.is_rigid(1e-9) {
+            Ok(m)
+        } else {
+            Err(Error::InvalidParameter {
+                name: what.into(),
+                value: deviation,
+                reason: "not a rigid transform (rotation must be orthonormal with det +1, last row [0 0 0 1])",
+            })
+        }
     }
     /// From a 4×4 homogeneous matrix (the last row is ignored).
     pub fn from_homogeneous(h: &Matrix4) -> Self {

@@ -1,7 +1,7 @@
 # Type stubs of the compiled extension bipedyn._native (crates/bipedyn-py), checked by mypy.stubtest.
 import os
 from collections.abc import Sequence
-from typing import Any, Callable, final
+from typing import Any, Callable, Literal, final
 
 import numpy as np
 import numpy.typing as npt
@@ -48,9 +48,24 @@ _FloatArray = npt.NDArray[np.float64]
 _ComplexArray = npt.NDArray[np.complex128]
 _IntArray = npt.NDArray[np.int64]
 _FrameRef = str | int
+_Reference = Literal["world", "local"]
+_Support = Literal["left", "right", "double"]
+_Side = Literal["left", "right"]
 
 @final
 class Segment:
+    """Mass properties of one biped11 segment at the zero pose, in torso axes (x forward, y left, z up).
+
+    Parameters
+    ----------
+    mass : float
+        Mass in kg (≥ 0).
+    com : array_like, shape (3,)
+        Centre of mass relative to the segment's proximal joint, torso axes at q = 0, for the **left** leg
+        (the right leg is mirrored), in m.
+    inertia : array_like, shape (3,)
+        Principal moments of inertia about the centre of mass along the torso axes x, y, z, in kg·m².
+    """
     def __new__(
         cls,
         mass: float = 0.0,
@@ -58,14 +73,28 @@ class Segment:
         inertia: npt.ArrayLike | None = None,
     ) -> Segment: ...
     @property
-    def mass(self) -> float: ...
+    def mass(self) -> float:
+        """Mass (kg)."""
     @property
-    def com(self) -> tuple[float, float, float]: ...
+    def com(self) -> tuple[float, float, float]:
+        """Centre of mass relative to the proximal joint, torso axes (m), shape (3,)."""
     @property
-    def inertia(self) -> tuple[float, float, float]: ...
+    def inertia(self) -> tuple[float, float, float]:
+        """Principal moments about the centre of mass along x, y, z (kg·m²), shape (3,)."""
 
 @final
 class JointLimits:
+    """Position, speed and effort limits of a 1-DOF joint; infinite values mean "no limit".
+
+    Parameters
+    ----------
+    lower, upper : float
+        Position range (rad or m), ``lower ≤ upper``.
+    velocity : float
+        Largest speed magnitude (rad/s or m/s), ≥ 0.
+    effort : float
+        Largest torque (N·m) or force (N) magnitude, ≥ 0.
+    """
     def __new__(
         cls,
         lower: float = ...,
@@ -74,16 +103,27 @@ class JointLimits:
         effort: float = ...,
     ) -> JointLimits: ...
     @property
-    def lower(self) -> float: ...
+    def lower(self) -> float:
+        """Lowest position (rad or m)."""
     @property
-    def upper(self) -> float: ...
+    def upper(self) -> float:
+        """Highest position (rad or m)."""
     @property
-    def velocity(self) -> float: ...
+    def velocity(self) -> float:
+        """Largest speed (rad/s or m/s)."""
     @property
-    def effort(self) -> float: ...
+    def effort(self) -> float:
+        """Largest effort (N·m or N)."""
 
 @final
 class Biped11Limits:
+    """Joint limits of biped11 per joint group (both legs share them).
+
+    ``Biped11Limits.paper(velocity, effort)`` gives the paper's ranges (section II) with the given speed and
+    effort limits per group ``[waist, hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll]``. The constructor
+    takes a `JointLimits` per group (keywords ``waist``, ``hip_roll``, ``hip_pitch``, ``knee``,
+    ``ankle_pitch``, ``ankle_roll``); groups not given keep the paper's ranges with no speed or effort limit.
+    """
     def __new__(
         cls,
         *,
@@ -95,7 +135,10 @@ class Biped11Limits:
         ankle_roll: JointLimits = ...,
     ) -> Biped11Limits: ...
     @staticmethod
-    def paper(velocity: npt.ArrayLike, effort: npt.ArrayLike) -> Biped11Limits: ...
+    def paper(velocity: npt.ArrayLike, effort: npt.ArrayLike) -> Biped11Limits:
+        """The paper's ranges with speed limits ``velocity`` (rad/s) and effort limits ``effort`` (N·m), each of
+        shape (6,) in the order waist, hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll.
+        """
     def replace(
         self,
         *,
@@ -105,22 +148,40 @@ class Biped11Limits:
         knee: JointLimits = ...,
         ankle_pitch: JointLimits = ...,
         ankle_roll: JointLimits = ...,
-    ) -> Biped11Limits: ...
+    ) -> Biped11Limits:
+        """A validated copy with some groups replaced (keywords as in the constructor)."""
     @property
-    def waist(self) -> JointLimits: ...
+    def waist(self) -> JointLimits:
+        """Torso (waist) joint θ1."""
     @property
-    def hip_roll(self) -> JointLimits: ...
+    def hip_roll(self) -> JointLimits:
+        """Hip roll θ2 / θ7."""
     @property
-    def hip_pitch(self) -> JointLimits: ...
+    def hip_pitch(self) -> JointLimits:
+        """Hip pitch θ3 / θ8."""
     @property
-    def knee(self) -> JointLimits: ...
+    def knee(self) -> JointLimits:
+        """Knee θ4 / θ9."""
     @property
-    def ankle_pitch(self) -> JointLimits: ...
+    def ankle_pitch(self) -> JointLimits:
+        """Ankle pitch θ5 / θ10."""
     @property
-    def ankle_roll(self) -> JointLimits: ...
+    def ankle_roll(self) -> JointLimits:
+        """Ankle roll θ6 / θ11."""
 
 @final
 class Biped11Params:
+    """Every parameter of the paper's 11-DOF biped (section II, Tables 1–2). Lengths in m, masses in kg.
+
+    The constructor starts from ``Biped11Params.human(1.75, 70.0)`` and replaces the fields given as keywords:
+    ``name`` (str); the lengths ``l2`` (left hip offset, Table 1 a₁), ``l4``, ``l5`` (left thigh, shank),
+    ``l7``, ``l9``, ``l10`` (the right leg's: each follows its left counterpart unless given too, so the legs
+    stay symmetric unless asked), ``ankle_height``, ``foot_length``, ``foot_width``,
+    ``heel_to_ankle`` (float); the segments ``torso``, ``pelvis``, ``hip_link``, ``thigh``, ``shank``,
+    ``ankle_link``, ``foot`` (`Segment`); ``limits`` (`Biped11Limits`). The result is validated: a bad value
+    raises `InvalidParameter` naming the field, an unknown keyword raises `TypeError`. A set that differs
+    from the one it started from gets its own name, ``<preset name>-custom``, unless ``name`` is given.
+    """
     def __new__(
         cls,
         *,
@@ -145,9 +206,16 @@ class Biped11Params:
         limits: Biped11Limits = ...,
     ) -> Biped11Params: ...
     @staticmethod
-    def human(height: float = 1.75, mass: float = 70.0) -> Biped11Params: ...
+    def human(height: float = 1.75, mass: float = 70.0) -> Biped11Params:
+        """A human of ``height`` (m) and ``mass`` (kg), scaled from published body-segment tables (Drillis &
+        Contini 1966 lengths, de Leva 1996 masses and inertias, Winter 2009 head–arms–trunk). Raises
+        `InvalidParameter` for a non-positive or non-finite height or mass.
+        """
     @staticmethod
-    def servo_robot() -> Biped11Params: ...
+    def servo_robot() -> Biped11Params:
+        """A 0.33 m, 1.4 kg hobby-servo biped in the style of the paper's acrylic robot (1.5 N·m, 5.2 rad/s
+        servos).
+        """
     def replace(
         self,
         *,
@@ -170,59 +238,90 @@ class Biped11Params:
         ankle_link: Segment = ...,
         foot: Segment = ...,
         limits: Biped11Limits = ...,
-    ) -> Biped11Params: ...
-    def build(self) -> Model: ...
-    def to_json(self) -> str: ...
+    ) -> Biped11Params:
+        """A validated copy with some fields replaced (keywords as in the constructor)."""
+    def build(self) -> Model:
+        """Builds the `Model`."""
+    def to_json(self) -> str:
+        """The parameters as JSON text (every field; readable back with `from_json`)."""
     @staticmethod
-    def from_json(text: str) -> Biped11Params: ...
+    def from_json(text: str) -> Biped11Params:
+        """Parameters from JSON text written by `to_json` (validated). Raises `SerdeError` for malformed text."""
     @property
-    def name(self) -> str: ...
+    def name(self) -> str:
+        """Preset name (used as the model name)."""
     @property
-    def l2(self) -> float: ...
+    def l2(self) -> float:
+        """Lateral offset of the left hip from the torso origin (Table 1, a₁), m."""
     @property
-    def l4(self) -> float: ...
+    def l4(self) -> float:
+        """Left thigh length (Table 1, a₃), m."""
     @property
-    def l5(self) -> float: ...
+    def l5(self) -> float:
+        """Left shank length (Table 1, a₄), m."""
     @property
-    def l7(self) -> float: ...
+    def l7(self) -> float:
+        """Lateral offset of the right hip (Table 2, a₁, used as −l7), m."""
     @property
-    def l9(self) -> float: ...
+    def l9(self) -> float:
+        """Right thigh length (Table 2, a₈), m."""
     @property
-    def l10(self) -> float: ...
+    def l10(self) -> float:
+        """Right shank length (Table 2, a₉), m."""
     @property
-    def ankle_height(self) -> float: ...
+    def ankle_height(self) -> float:
+        """Height of the ankle joint above the sole, m."""
     @property
-    def foot_length(self) -> float: ...
+    def foot_length(self) -> float:
+        """Foot length, heel to toe, m."""
     @property
-    def foot_width(self) -> float: ...
+    def foot_width(self) -> float:
+        """Foot width, m."""
     @property
-    def heel_to_ankle(self) -> float: ...
+    def heel_to_ankle(self) -> float:
+        """Distance from the heel forward to the point below the ankle, m."""
     @property
-    def torso(self) -> Segment: ...
+    def torso(self) -> Segment:
+        """Torso (head, arms, trunk); CoM relative to the torso origin."""
     @property
-    def pelvis(self) -> Segment: ...
+    def pelvis(self) -> Segment:
+        """Link between the waist joint and the hips."""
     @property
-    def hip_link(self) -> Segment: ...
+    def hip_link(self) -> Segment:
+        """Link between hip roll and hip pitch."""
     @property
-    def thigh(self) -> Segment: ...
+    def thigh(self) -> Segment:
+        """Thigh; CoM relative to the hip."""
     @property
-    def shank(self) -> Segment: ...
+    def shank(self) -> Segment:
+        """Shank; CoM relative to the knee."""
     @property
-    def ankle_link(self) -> Segment: ...
+    def ankle_link(self) -> Segment:
+        """Link between ankle pitch and ankle roll."""
     @property
-    def foot(self) -> Segment: ...
+    def foot(self) -> Segment:
+        """Foot; CoM relative to the ankle."""
     @property
-    def limits(self) -> Biped11Limits: ...
+    def limits(self) -> Biped11Limits:
+        """Joint limits."""
 
 @final
 class Model:
+    """A kinematic tree with its inertias (immutable), and a private workspace for the computations.
+
+    Build one with `Model.biped11()` (the paper's 11-DOF biped), `Biped11Params.build()`,
+    `Model.from_dh(...)` or `Model.from_urdf(...)`. Joint 0 is the root (the torso of biped11). Every method
+    takes numpy arrays (or anything ``numpy.asarray`` accepts) and returns new float64 arrays; all poses are in
+    the root frame, linear parts come first in 6-vectors and Jacobian rows.
+    """
     @staticmethod
-    def biped11(params: Biped11Params | None = None) -> Model: ...
+    def biped11(params: Biped11Params | None = None) -> Model:
+        """The paper's 11-DOF biped built from ``params`` (default: a 1.75 m, 70 kg human)."""
     @staticmethod
     def from_dh(
         table: npt.ArrayLike,
         *,
-        convention: str,
+        convention: Literal["modified", "standard"],
         joint_types: str | Sequence[str] | None = None,
         names: Sequence[str] | None = None,
         lower: npt.ArrayLike | None = None,
@@ -232,106 +331,245 @@ class Model:
         inertias: npt.ArrayLike | None = None,
         name: str = ...,
         base: npt.ArrayLike | None = None,
-    ) -> Model: ...
+    ) -> Model:
+        """A serial chain from a Denavit–Hartenberg table.
+
+        Parameters
+        ----------
+        table : array_like, shape (N, 4)
+            One row per joint: ``(alpha, a, d, theta)`` in rad and m. For the modified (Craig) convention row i
+            holds ``alpha_{i-1}, a_{i-1}, d_i, theta_i`` (the column headers of the paper's Tables 1–2); for the
+            standard convention ``alpha_i, a_i, d_i, theta_i`` (eq. 1 of the paper). The entry of the joint
+            variable (theta for revolute rows, d for prismatic ones) is the joint's offset.
+        convention : {"modified", "standard"}
+            Required: the paper's tables and its eq. 1 disagree, so the choice is explicit.
+        joint_types : str or list of str, optional
+            ``"RRP"`` or ``["revolute", "prismatic", ...]``; default all revolute.
+        names : list of str, optional
+            Joint names (default ``joint1 … jointN``); each row's D-H link frame is named ``<name>_link``
+            (standard convention: the link's body frame at its joint is ``<name>_link_proximal``), and the
+            chain's end (the last D-H frame) is the frame ``tool``. Every frame name is unique.
+        lower, upper : array_like, shape (N,), optional
+            Position limits (default unlimited).
+        masses : array_like, shape (N,), optional
+            Link masses (default 0).
+        coms : array_like, shape (N, 3), optional
+            Link centres of mass in each row's D-H link frame (default the frame origin).
+        inertias : array_like, shape (N, 3, 3), optional
+            Link rotational inertias about their centres of mass, in the D-H link frame axes (default 0).
+        name : str
+            Model name.
+        base : array_like, shape (4, 4), optional
+            Placement of the D-H frame 0 in the root frame (default identity).
+        """
     @property
-    def name(self) -> str: ...
+    def name(self) -> str:
+        """Model name."""
     @property
-    def nq(self) -> int: ...
+    def nq(self) -> int:
+        """Length of the configuration vector q."""
     @property
-    def nv(self) -> int: ...
+    def nv(self) -> int:
+        """Length of the velocity vector v (degrees of freedom)."""
     @property
-    def njoints(self) -> int: ...
+    def njoints(self) -> int:
+        """Number of joints, the root (joint 0) included."""
     @property
-    def nframes(self) -> int: ...
+    def nframes(self) -> int:
+        """Number of frames."""
     @property
-    def joint_names(self) -> list[str]: ...
+    def joint_names(self) -> list[str]:
+        """Joint names, index 0 = ``"root"``; length njoints."""
     @property
-    def joint_parents(self) -> list[int]: ...
+    def joint_parents(self) -> list[int]:
+        """Parent joint of each joint (the root's parent is 0); length njoints."""
     @property
-    def joint_types(self) -> list[str]: ...
+    def joint_types(self) -> list[str]:
+        """Joint types (``"root"``, ``"revolute"``, ``"prismatic"``, ``"floating"``); length njoints."""
     @property
-    def dof_names(self) -> list[str]: ...
+    def dof_names(self) -> list[str]:
+        """Name of the degree of freedom behind each entry of v (joint name; free-flyers get ``name[k]``);
+        length nv.
+        """
     @property
-    def link_names(self) -> list[str]: ...
+    def link_names(self) -> list[str]:
+        """Link names, index 0 = the root link; length njoints."""
     @property
-    def frame_names(self) -> list[str]: ...
+    def frame_names(self) -> list[str]:
+        """Frame names; length nframes. A link's body frame and its D-H frame share the link's name."""
     @property
-    def frame_kinds(self) -> list[str]: ...
+    def frame_kinds(self) -> list[Literal["joint", "body", "fixed", "operational"]]:
+        """Frame kinds (``"joint"``, ``"body"``, ``"fixed"``, ``"operational"``); length nframes."""
     @property
-    def frame_parents(self) -> list[int]: ...
+    def frame_parents(self) -> list[int]:
+        """The joint carrying each frame; length nframes."""
     @property
-    def lower_limits(self) -> _FloatArray: ...
+    def lower_limits(self) -> _FloatArray:
+        """Lower position limits, shape (nq,)."""
     @property
-    def upper_limits(self) -> _FloatArray: ...
+    def upper_limits(self) -> _FloatArray:
+        """Upper position limits, shape (nq,)."""
     @property
-    def velocity_limits(self) -> _FloatArray: ...
+    def velocity_limits(self) -> _FloatArray:
+        """Speed limits, shape (nv,)."""
     @property
-    def effort_limits(self) -> _FloatArray: ...
+    def effort_limits(self) -> _FloatArray:
+        """Effort limits, shape (nv,)."""
     @property
-    def gravity(self) -> _FloatArray: ...
+    def gravity(self) -> _FloatArray:
+        """Gravity acceleration in the root frame (m/s²), shape (3,)."""
     @property
-    def total_mass(self) -> float: ...
+    def total_mass(self) -> float:
+        """Total mass (kg), root link included."""
     @property
-    def link_masses(self) -> _FloatArray: ...
+    def link_masses(self) -> _FloatArray:
+        """Link masses (kg), index 0 = the root link; shape (njoints,)."""
     @property
-    def params(self) -> Biped11Params | None: ...
-    def neutral(self) -> _FloatArray: ...
-    def with_gravity(self, g: npt.ArrayLike) -> Model: ...
-    def frame_id(self, name: str) -> int: ...
-    def joint_id(self, name: str) -> int: ...
-    def check_limits(self, q: npt.ArrayLike) -> None: ...
-    def fk(self, q: npt.ArrayLike) -> _FloatArray: ...
-    def joint_placements(self, q: npt.ArrayLike) -> _FloatArray: ...
-    def frame_poses(self, q: npt.ArrayLike) -> dict[str, _FloatArray]: ...
-    def frame_placement(self, q: npt.ArrayLike, frame: _FrameRef) -> _FloatArray: ...
-    def relative_placement(self, q: npt.ArrayLike, a: _FrameRef, b: _FrameRef) -> _FloatArray: ...
-    def sole_poses(self, q: npt.ArrayLike) -> _FloatArray: ...
-    def frame_jacobian(self, q: npt.ArrayLike, frame: _FrameRef, *, reference: str) -> _FloatArray: ...
+    def params(self) -> Biped11Params | None:
+        """The parameters a biped11 model was built from (None for other models)."""
+    def neutral(self) -> _FloatArray:
+        """The neutral configuration (zeros; identity quaternions for free-flyers), shape (nq,)."""
+    def with_gravity(self, g: npt.ArrayLike) -> Model:
+        """The same model with another gravity vector ``g`` (root frame, shape (3,))."""
+    def frame_id(self, name: str) -> int:
+        """Index of the frame called ``name``."""
+    def joint_id(self, name: str) -> int:
+        """Index of the joint called ``name``."""
+    def check_limits(self, q: npt.ArrayLike) -> None:
+        """Raises `JointLimit` naming the first joint of ``q`` outside its range."""
+    def fk(self, q: npt.ArrayLike) -> _FloatArray:
+        """Forward kinematics (eq. 2–3): the pose of every frame in the root frame, shape (nframes, 4, 4),
+        in the order of `frame_names`.
+        """
+    def joint_placements(self, q: npt.ArrayLike) -> _FloatArray:
+        """The pose of every joint frame in the root frame, shape (njoints, 4, 4) (index 0 = identity)."""
+    def frame_poses(self, q: npt.ArrayLike) -> dict[str, _FloatArray]:
+        """Frame poses by name, ``{name: (4, 4) array}``; where a body frame and a D-H frame share a name, the
+        D-H (fixed) frame is given, as `frame_id` resolves it.
+        """
+    def frame_placement(self, q: npt.ArrayLike, frame: _FrameRef) -> _FloatArray:
+        """Pose of one frame (name or index) in the root frame, shape (4, 4); computes only its support."""
+    def relative_placement(self, q: npt.ArrayLike, a: _FrameRef, b: _FrameRef) -> _FloatArray:
+        """Pose of frame ``b`` in frame ``a`` (``aMb``), shape (4, 4), e.g. one sole in the other's frame."""
+    def sole_poses(self, q: npt.ArrayLike) -> _FloatArray:
+        """Poses of the left and right soles of a biped11 model, shape (2, 4, 4). Raises `UnknownName` for a
+        model without ``left_sole``/``right_sole`` frames.
+        """
+    def frame_jacobian(self, q: npt.ArrayLike, frame: _FrameRef, *, reference: _Reference) -> _FloatArray:
+        """Geometric Jacobian of a frame (eq. 4), shape (6, nv), linear rows first: ``[v; ω] = J q̇``.
+
+        ``reference`` is required: ``"world"`` gives the velocity of the frame origin and the angular velocity
+        in root-frame axes (the paper's eq. 4; Pinocchio's LOCAL_WORLD_ALIGNED), ``"local"`` the same
+        velocities in the frame's own axes.
+        """
     def point_jacobian(
-        self, q: npt.ArrayLike, joint: _FrameRef, point: npt.ArrayLike, *, reference: str
-    ) -> _FloatArray: ...
+        self, q: npt.ArrayLike, joint: _FrameRef, point: npt.ArrayLike, *, reference: _Reference
+    ) -> _FloatArray:
+        """Jacobian of a point fixed on a joint's body (``point`` in that joint's frame, shape (3,)), shape
+        (6, nv); e.g. a link's centre of mass as in eq. 5–6. ``reference`` as in `frame_jacobian` (``"local"``
+        = the joint frame's axes).
+        """
     def frame_jacobian_dot_times_v(
-        self, q: npt.ArrayLike, v: npt.ArrayLike, frame: _FrameRef, *, reference: str
-    ) -> _FloatArray: ...
-    def com(self, q: npt.ArrayLike) -> _FloatArray: ...
-    def com_jacobian(self, q: npt.ArrayLike) -> _FloatArray: ...
-    def kinetic_energy(self, q: npt.ArrayLike, v: npt.ArrayLike) -> float: ...
-    def potential_energy(self, q: npt.ArrayLike) -> float: ...
-    def energy(self, q: npt.ArrayLike, v: npt.ArrayLike) -> float: ...
-    def mass_matrix(self, q: npt.ArrayLike) -> _FloatArray: ...
-    def mass_matrix_derivatives(self, q: npt.ArrayLike) -> _FloatArray: ...
-    def mass_matrix_dot(self, q: npt.ArrayLike, v: npt.ArrayLike) -> _FloatArray: ...
-    def christoffel(self, q: npt.ArrayLike) -> _FloatArray: ...
-    def coriolis_matrix(self, q: npt.ArrayLike, v: npt.ArrayLike, *, method: str = ...) -> _FloatArray: ...
-    def gravity_torques(self, q: npt.ArrayLike) -> _FloatArray: ...
-    def nonlinear_effects(self, q: npt.ArrayLike, v: npt.ArrayLike) -> _FloatArray: ...
-    def rnea(self, q: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> _FloatArray: ...
-    def aba(self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike) -> _FloatArray: ...
+        self, q: npt.ArrayLike, v: npt.ArrayLike, frame: _FrameRef, *, reference: _Reference
+    ) -> _FloatArray:
+        """The acceleration drift ``J̇(q, v) v`` of a frame, shape (6,): ``[a; α] = J v̇ + J̇ v``; ``reference`` as
+        in `frame_jacobian`.
+        """
+    def com(self, q: npt.ArrayLike) -> _FloatArray:
+        """Whole-body centre of mass in the root frame (m), shape (3,)."""
+    def com_jacobian(self, q: npt.ArrayLike) -> _FloatArray:
+        """Jacobian of the whole-body centre of mass, shape (3, nv), root-frame axes."""
+    def kinetic_energy(self, q: npt.ArrayLike, v: npt.ArrayLike) -> float:
+        """Kinetic energy K(q, q̇) (eq. 11), J. ``q``: (nq,), ``v``: (nv,)."""
+    def potential_energy(self, q: npt.ArrayLike) -> float:
+        """Potential energy P(q) = −Σ mᵢ gᵀ cᵢ (eq. 17), J, zero at the root origin."""
+    def energy(self, q: npt.ArrayLike, v: npt.ArrayLike) -> float:
+        """Mechanical energy K + P, J."""
+    def mass_matrix(self, q: npt.ArrayLike) -> _FloatArray:
+        """Joint-space mass matrix D(q) (eq. 14–15, by CRBA), shape (nv, nv), symmetric positive definite."""
+    def mass_matrix_derivatives(self, q: npt.ArrayLike) -> _FloatArray:
+        """∂D/∂q analytically, shape (nv, nv, nv): ``dD[k, i, j] = ∂D_ij/∂q_k``."""
+    def mass_matrix_dot(self, q: npt.ArrayLike, v: npt.ArrayLike) -> _FloatArray:
+        """Ḋ(q, q̇) = Σ_k ∂D/∂q_k q̇_k, shape (nv, nv)."""
+    def christoffel(self, q: npt.ArrayLike) -> _FloatArray:
+        """Christoffel symbols of the first kind (eq. 23), shape (nv, nv, nv):
+        ``C[i, j, k] = ½ (∂d_kj/∂q_i + ∂d_ki/∂q_j − ∂d_ij/∂q_k)``, symmetric in i, j, so that eq. 25 reads
+        ``τ_k = Σ_j d_kj q̈_j + Σ_ij C[i, j, k] q̇_i q̇_j + g_k``. Raises `InvalidModel` for free-flyer models.
+        """
+    def coriolis_matrix(
+        self, q: npt.ArrayLike, v: npt.ArrayLike, *, method: Literal["spatial", "christoffel"] = ...
+    ) -> _FloatArray:
+        """Coriolis matrix C(q, q̇) of eq. 25, shape (nv, nv), with ``C q̇`` the velocity torques and
+        ``Ḋ − 2C`` skew-symmetric. ``method``: ``"spatial"`` (default, O(n²) from spatial quantities) or
+        ``"christoffel"`` (``C_kj = Σ_i C[i, j, k] q̇_i`` from eq. 23).
+        """
+    def gravity_torques(self, q: npt.ArrayLike) -> _FloatArray:
+        """Generalised gravity g(q) = ∂P/∂q (eq. 24), shape (nv,): the torques that hold the robot still."""
+    def nonlinear_effects(self, q: npt.ArrayLike, v: npt.ArrayLike) -> _FloatArray:
+        """Nonlinear effects C(q, q̇) q̇ + g(q), shape (nv,)."""
+    def rnea(self, q: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> _FloatArray:
+        """Inverse dynamics τ = D(q) q̈ + C(q, q̇) q̇ + g(q) (eq. 25) by recursive Newton–Euler, shape (nv,).
+        ``q``: (nq,), ``v``, ``a``: (nv,).
+        """
+    def aba(self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike) -> _FloatArray:
+        """Forward dynamics q̈ = D⁻¹ (τ − C q̇ − g) by the articulated-body algorithm, shape (nv,). Raises
+        `Singular` when a joint moves a massless subtree.
+        """
     def forward_dynamics(
-        self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike, *, method: str = ...
-    ) -> _FloatArray: ...
-    def eq26_torques(self, q: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> _FloatArray: ...
+        self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike, *, method: Literal["aba", "cholesky"] = ...
+    ) -> _FloatArray:
+        """Forward dynamics, shape (nv,): ``method="aba"`` (default) or ``"cholesky"`` (D from CRBA, factorised; an
+        independent route). Raises `Singular` if D is not positive definite.
+        """
+    def eq26_torques(self, q: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> _FloatArray:
+        """The paper's simplified torques, eq. 26: ``τ_k = Σ_j d_kj q̈_j + Σ_i C[i, i, k] q̇_i² + g_k`` — the
+        Coriolis terms (i ≠ j) dropped. An approximation, not the dynamics: compare with `rnea`, or along a
+        motion with `eq26_deviation`. Shape (nv,).
+        """
     def eq26_deviation(
         self,
         t: npt.ArrayLike,
         q: npt.ArrayLike,
         v: npt.ArrayLike | None = None,
         a: npt.ArrayLike | None = None,
-    ) -> Eq26Report: ...
+    ) -> Eq26Report:
+        """Compares the eq. 26 torques with the exact ones (RNEA) at every sample of a trajectory: ``t`` (N,),
+        ``q`` (N, nq), ``v`` and ``a`` (N, nv) or neither (then differentiated from q by a not-a-knot cubic
+        spline, N ≥ 4). Returns an `Eq26Report`.
+        """
     def torque_profile(
         self,
         t: npt.ArrayLike,
         q: npt.ArrayLike,
         v: npt.ArrayLike | None = None,
         a: npt.ArrayLike | None = None,
-        support: str | Sequence[str] | None = None,
-    ) -> TorqueProfile: ...
-    def integrate(self, q: npt.ArrayLike, v: npt.ArrayLike, dt: float) -> _FloatArray: ...
-    def difference(self, q0: npt.ArrayLike, q1: npt.ArrayLike) -> _FloatArray: ...
-    def with_free_flyer(self, name: str = ...) -> Model: ...
+        support: _Support | Sequence[_Support] | None = None,
+    ) -> TorqueProfile:
+        """Joint torques and powers along a trajectory (exact inverse dynamics, eq. 25), their peaks and the
+        torque and speed limits of the model that are exceeded. Arguments as in `eq26_deviation`, and
+        ``support``: None holds the torso fixed (the legs in the air, the paper's eq. 25); "left", "right" or
+        "double" (or a sequence of those, one per sample) stands the biped11 on that sole or on both, flat
+        on level ground (`bipedyn::gait::supported`: the model re-rooted at the sole; in double support the
+        gait planner's load distribution) — only for a model built from `Biped11Params`. Returns a
+        `TorqueProfile`.
+        """
+    def integrate(self, q: npt.ArrayLike, v: npt.ArrayLike, dt: float) -> _FloatArray:
+        """The configuration reached from ``q`` moving with velocity ``v`` for ``dt`` seconds (quaternion-aware
+        for free-flyers), shape (nq,).
+        """
+    def difference(self, q0: npt.ArrayLike, q1: npt.ArrayLike) -> _FloatArray:
+        """The velocity that takes ``q0`` to ``q1`` in unit time (the inverse of `integrate`), shape (nv,)."""
+    def with_free_flyer(self, name: str = ...) -> Model:
+        """The same mechanism with a free-flyer (floating base) named ``name`` between the world and the root
+        link: q gains 7 leading coordinates ``[x, y, z, qx, qy, qz, qw]``, v gains 6.
+        """
     def rerooted(
         self, frame: _FrameRef, gravity: npt.ArrayLike | None = None
-    ) -> tuple[Model, list[int], _FloatArray]: ...
+    ) -> tuple[Model, list[int], _FloatArray]:
+        """The model re-rooted at ``frame`` (name or index; e.g. a sole): that frame becomes the fixed root, with
+        gravity ``gravity`` (shape (3,), in the new root frame; default (0, 0, −9.80665)). Returns
+        ``(model, q_index, q_sign)``: old ``q[k]`` is ``q_sign[k] * q_new[q_index[k]]``.
+        """
     def ik(
         self,
         frame: _FrameRef,
@@ -347,126 +585,238 @@ class Model:
         respect_limits: bool = True,
         max_restarts: int = 10,
         restart_seed: int = 0,
-    ) -> IkResult: ...
+    ) -> IkResult:
+        """Inverse kinematics of one frame by Levenberg–Marquardt (Sugihara 2011) with joint limits.
+
+        Parameters
+        ----------
+        frame : str or int
+            The frame that must reach the target.
+        target : array_like
+            A pose of shape (4, 4) (6 equations) or a position of shape (3,) (orientation free), root frame.
+        q0 : array_like, shape (nq,), optional
+            Seed (default the neutral configuration).
+        tolerance, max_iterations, damping, position_weight, orientation_weight, max_step, respect_limits,
+        max_restarts, restart_seed
+            Solver options (validated; see ``IkOptions`` in the Rust docs). Defaults: 1e-10, 200, 1e-6, 1, 1,
+            0.5, True, 10, 0.
+
+        Returns an `IkResult` (non-convergence is not an error; call ``require_converged()``).
+        """
     @staticmethod
-    def from_urdf(text: str, *, floating_base: bool = False, root_link: str | None = None) -> Model: ...
+    def from_urdf(text: str, *, floating_base: bool = False, root_link: str | None = None) -> Model:
+        """A model from URDF text. Fixed joints are merged (their links stay available as frames); with
+        ``floating_base=True`` a free-flyer ``root_joint`` carries the root link; ``root_link`` imports only
+        the subtree below that link. Raises `UrdfError` (naming the joint or link) for unreadable or
+        unsupported documents, `InvalidInertia` for unphysical links.
+        """
     @staticmethod
     def from_urdf_file(
         path: str | os.PathLike[str], *, floating_base: bool = False, root_link: str | None = None
-    ) -> Model: ...
-    def to_urdf(self) -> str: ...
-    def to_json(self) -> str: ...
+    ) -> Model:
+        """A model from a URDF file (see `from_urdf`)."""
+    def to_urdf(self) -> str:
+        """The model as URDF text (joint offsets folded into the origins; extra frames as fixed joints), so that
+        `from_urdf` gives back the same kinematics and inertias to rounding.
+        """
+    def to_json(self) -> str:
+        """The model as JSON (its builder: joints, inertias, limits, frames); exact round trip with `from_json`."""
     @staticmethod
-    def from_json(text: str) -> Model: ...
+    def from_json(text: str) -> Model:
+        """A model from JSON written by `to_json` (every model check runs again). Raises `SerdeError`."""
 
 @final
 class TorqueProfile:
+    """Torques and powers of every degree of freedom along a trajectory, their peaks and the limits exceeded
+    (`Model.torque_profile`). Arrays: ``t`` (N,), ``torque`` and ``power`` (N, nv); per DOF (nv,):
+    ``max_abs_torque``, ``torque_time``, ``rms_torque``, ``max_abs_speed``, ``speed_time``, ``max_power``,
+    ``min_power``, ``power_time``, ``positive_work``, ``torque_limit``, ``speed_limit``; ``dof_names``; and
+    ``violations``, a list of dicts (``joint``, ``dof``, ``kind`` = "torque" or "speed", ``limit``, ``peak``,
+    ``peak_time``, ``first_time``, ``last_time``, ``samples``); ``support`` (per sample: "torso", "left",
+    "right", "double") and ``left_load`` (N,).
+    """
     @property
-    def t(self) -> _FloatArray: ...
+    def t(self) -> _FloatArray:
+        """Sample times (s), shape (N,)."""
     @property
-    def torque(self) -> _FloatArray: ...
+    def torque(self) -> _FloatArray:
+        """Joint torques (N·m or N), shape (N, nv)."""
     @property
-    def power(self) -> _FloatArray: ...
+    def power(self) -> _FloatArray:
+        """Joint powers τ·q̇ (W), shape (N, nv)."""
     @property
-    def dof_names(self) -> list[str]: ...
+    def dof_names(self) -> list[str]:
+        """Names of the degrees of freedom, length nv."""
     @property
-    def max_abs_torque(self) -> _FloatArray: ...
+    def max_abs_torque(self) -> _FloatArray:
+        """Largest |τ| per DOF, shape (nv,)."""
     @property
-    def torque_time(self) -> _FloatArray: ...
+    def torque_time(self) -> _FloatArray:
+        """Time of the largest |τ|, shape (nv,)."""
     @property
-    def rms_torque(self) -> _FloatArray: ...
+    def rms_torque(self) -> _FloatArray:
+        """Root-mean-square torque, shape (nv,)."""
     @property
-    def max_abs_speed(self) -> _FloatArray: ...
+    def max_abs_speed(self) -> _FloatArray:
+        """Largest |q̇|, shape (nv,)."""
     @property
-    def speed_time(self) -> _FloatArray: ...
+    def speed_time(self) -> _FloatArray:
+        """Time of the largest |q̇|, shape (nv,)."""
     @property
-    def max_power(self) -> _FloatArray: ...
+    def max_power(self) -> _FloatArray:
+        """Largest power (W), shape (nv,)."""
     @property
-    def min_power(self) -> _FloatArray: ...
+    def min_power(self) -> _FloatArray:
+        """Smallest (most negative) power (W), shape (nv,)."""
     @property
-    def power_time(self) -> _FloatArray: ...
+    def power_time(self) -> _FloatArray:
+        """Time of the largest |power|, shape (nv,)."""
     @property
-    def positive_work(self) -> _FloatArray: ...
+    def positive_work(self) -> _FloatArray:
+        """Positive work (J), shape (nv,)."""
     @property
-    def torque_limit(self) -> _FloatArray: ...
+    def torque_limit(self) -> _FloatArray:
+        """The model's effort limits, shape (nv,)."""
     @property
-    def speed_limit(self) -> _FloatArray: ...
+    def speed_limit(self) -> _FloatArray:
+        """The model's speed limits, shape (nv,)."""
     @property
-    def support(self) -> list[str]: ...
+    def support(self) -> list[_Support]:
+        """What carries the robot at each sample: "torso" (held fixed, legs in the air), "left", "right" or
+        "double" (soles flat on level ground), length N.
+        """
     @property
-    def left_load(self) -> _FloatArray: ...
+    def left_load(self) -> _FloatArray:
+        """Fraction of the ground force on the left foot per sample, shape (N,) (NaN with the torso fixed)."""
     @property
-    def violations(self) -> list[dict[str, Any]]: ...
+    def violations(self) -> list[dict[str, Any]]:
+        """Limits exceeded (list of dicts, see the class docs)."""
 
 @final
 class Eq26Report:
+    """How far the paper's simplified eq. 26 torques are from the exact ones along a trajectory
+    (`Model.eq26_deviation`). Per DOF (nv,): ``max_abs_error``, ``max_error_time``, ``rms_error``,
+    ``max_abs_torque``; overall: ``samples``, ``overall_max_abs_error``, ``overall_relative_error``.
+    """
     @property
-    def samples(self) -> int: ...
+    def samples(self) -> int:
+        """Number of samples compared."""
     @property
-    def max_abs_error(self) -> _FloatArray: ...
+    def max_abs_error(self) -> _FloatArray:
+        """Largest |τ_eq26 − τ_exact| per DOF, shape (nv,)."""
     @property
-    def max_error_time(self) -> _FloatArray: ...
+    def max_error_time(self) -> _FloatArray:
+        """Time of that error, shape (nv,)."""
     @property
-    def rms_error(self) -> _FloatArray: ...
+    def rms_error(self) -> _FloatArray:
+        """RMS error per DOF, shape (nv,)."""
     @property
-    def max_abs_torque(self) -> _FloatArray: ...
+    def max_abs_torque(self) -> _FloatArray:
+        """Largest exact |τ| per DOF, shape (nv,)."""
     @property
-    def overall_max_abs_error(self) -> float: ...
+    def overall_max_abs_error(self) -> float:
+        """Largest error over all DOFs and samples."""
     @property
-    def overall_relative_error(self) -> float: ...
+    def overall_relative_error(self) -> float:
+        """That error relative to the largest exact |τ|."""
 
 @final
 class IkResult:
+    """The outcome of `Model.ik`: ``q`` (nq,) — the solution if ``converged``, else the best iterate —,
+    ``status`` (``"converged"``, ``"stalled"``: the error stopped decreasing above the tolerance, target out
+    of reach or a local minimum; ``"max_iterations"``), ``residual`` (weighted), ``position_error`` (m),
+    ``orientation_error`` (rad), ``iterations`` and ``restarts``. Non-convergence is a result, not an error:
+    `require_converged()` raises `NotConverged`.
+    """
     @property
-    def q(self) -> _FloatArray: ...
+    def q(self) -> _FloatArray:
+        """The configuration found, shape (nq,)."""
     @property
-    def converged(self) -> bool: ...
+    def converged(self) -> bool:
+        """True when the residual is within the tolerance."""
     @property
-    def status(self) -> str: ...
+    def status(self) -> Literal["converged", "stalled", "max_iterations"]:
+        """Why the solver stopped."""
     @property
-    def residual(self) -> float: ...
+    def residual(self) -> float:
+        """Weighted residual √(eᵀ W e)."""
     @property
-    def position_error(self) -> float: ...
+    def position_error(self) -> float:
+        """Position error (m)."""
     @property
-    def orientation_error(self) -> float: ...
+    def orientation_error(self) -> float:
+        """Orientation error (rad; 0 for a position target)."""
     @property
-    def iterations(self) -> int: ...
+    def iterations(self) -> int:
+        """Iterations used, over all restarts."""
     @property
-    def restarts(self) -> int: ...
-    def require_converged(self) -> IkResult: ...
+    def restarts(self) -> int:
+        """Restarts used."""
+    def require_converged(self) -> IkResult:
+        """``self`` if converged, else raises `NotConverged` (with ``iterations`` and ``residual``)."""
 
 @final
 class LegSolution:
+    """One solution branch of the closed-form leg IK: ``q`` (5,) in chain order (hip roll, hip pitch, knee,
+    ankle pitch, ankle roll), ``within_limits``, ``out_of_limits`` (5 bools), ``position_error`` (m) and
+    ``orientation_error`` (rad) of the closed-form forward kinematics against the target.
+    """
     @property
-    def q(self) -> _FloatArray: ...
+    def q(self) -> _FloatArray:
+        """Joint angles (rad), shape (5,): hip roll, hip pitch, knee, ankle pitch, ankle roll."""
     @property
-    def within_limits(self) -> bool: ...
+    def within_limits(self) -> bool:
+        """True if every angle is inside its joint's range."""
     @property
-    def out_of_limits(self) -> list[bool]: ...
+    def out_of_limits(self) -> list[bool]:
+        """For each of the five joints, True if outside its range."""
     @property
-    def position_error(self) -> float: ...
+    def position_error(self) -> float:
+        """Position error of the reached sole (m)."""
     @property
-    def orientation_error(self) -> float: ...
+    def orientation_error(self) -> float:
+        """Orientation (or normal) error of the reached sole (rad)."""
 
 @final
 class LegIk:
-    def __new__(cls, model: Model, side: str) -> LegIk: ...
+    """The closed-form inverse kinematics of one leg of a biped11 model (``side="left"`` or ``"right"``).
+
+    ``solve(waist, target)`` gives every branch (up to 4) reaching a sole pose (4, 4) in the torso frame at
+    waist angle ``waist``; ``solve_normal(waist, position, normal)`` leaves the foot yaw free (up to 8
+    branches). Raises `Unreachable` (naming why) for targets out of reach, `Singular` where branches are not
+    determined. ``write_q(q, waist, solution)`` puts a solution into a full configuration.
+    """
+    def __new__(cls, model: Model, side: _Side) -> LegIk: ...
     @property
-    def side(self) -> str: ...
+    def side(self) -> _Side:
+        """``"left"`` or ``"right"``."""
     @property
-    def thigh(self) -> float: ...
+    def thigh(self) -> float:
+        """Thigh length (m)."""
     @property
-    def shank(self) -> float: ...
+    def shank(self) -> float:
+        """Shank length (m)."""
     @property
-    def ankle_height(self) -> float: ...
+    def ankle_height(self) -> float:
+        """Ankle height above the sole (m)."""
     @property
-    def hip_centre(self) -> _FloatArray: ...
+    def hip_centre(self) -> _FloatArray:
+        """Hip centre in the torso frame at waist angle 0, shape (3,)."""
     @property
-    def q_indices(self) -> list[int]: ...
-    def solve(self, waist: float, target: npt.ArrayLike) -> list[LegSolution]: ...
-    def solve_normal(self, waist: float, position: npt.ArrayLike, normal: npt.ArrayLike) -> list[LegSolution]: ...
-    def forward(self, waist: float, q: npt.ArrayLike) -> _FloatArray: ...
-    def write_q(self, q: npt.ArrayLike, waist: float, solution: LegSolution) -> _FloatArray: ...
+    def q_indices(self) -> list[int]:
+        """Indices in q of the five leg joints."""
+    def solve(self, waist: float, target: npt.ArrayLike) -> list[LegSolution]:
+        """Every solution branch for the sole pose ``target`` (4, 4) at waist angle ``waist`` (rad)."""
+    def solve_normal(self, waist: float, position: npt.ArrayLike, normal: npt.ArrayLike) -> list[LegSolution]:
+        """Every solution branch for the sole ``position`` (3,) and unit sole ``normal`` (3,), torso frame."""
+    def forward(self, waist: float, q: npt.ArrayLike) -> _FloatArray:
+        """Closed-form forward kinematics: the sole pose (4, 4) for waist angle ``waist`` and leg angles ``q``
+        (5,) in chain order.
+        """
+    def write_q(self, q: npt.ArrayLike, waist: float, solution: LegSolution) -> _FloatArray:
+        """A copy of the full configuration ``q`` (nq,) with the waist set to ``waist`` and this leg's joints
+        set to ``solution``.
+        """
 
 @final
 class HipPD:
@@ -783,101 +1133,185 @@ class RimlessWheel(Walker):
 
 @final
 class WalkParams:
+    """Walking parameters of biped11 (lengths in m, times in s, angles in rad). ``WalkParams(biped=None,
+    **fields)``: every field left out keeps its default for ``biped`` (a `Biped11Params`; default the human
+    preset), see `WalkParams.for_biped`. Fields: ``step_length``, ``step_height``, ``step_period``,
+    ``double_support_fraction``, ``pelvis_height``, ``lateral_sway``, ``torso_pitch``, ``settle_time``,
+    ``zmp_margin``, ``sample_rate`` (float), ``steps`` (int ≥ 1), ``preview`` (dict with ``q_error``,
+    ``r_jerk``, ``horizon``; keys left out keep their defaults). The parameters are validated against the
+    biped: a bad value raises `InvalidParameter` naming it (``WalkParams.step_length`` …), an unknown field
+    `InvalidParameter` too.
+    """
     def __new__(
         cls,
         biped: Biped11Params | None = None,
         **kwargs: Any,
     ) -> WalkParams: ...
     @staticmethod
-    def for_biped(params: Biped11Params) -> WalkParams: ...
-    def to_dict(self) -> dict[str, Any]: ...
-    def replace(self, **kwargs: Any) -> WalkParams: ...
+    def for_biped(params: Biped11Params) -> WalkParams:
+        """The defaults for ``params`` (a `Biped11Params`): step length 0.3 l, clearance 0.06 l, period
+        0.9 s·√(l / 0.8 m), 20 % double support, pelvis at 92 % of the straight-leg height, 6 steps, 200 Hz,
+        1.6 s settling, 5 mm ZMP margin (l = thigh + shank).
+        """
+    def to_dict(self) -> dict[str, Any]:
+        """Every field as a dict (``preview`` as a nested dict)."""
+    def replace(self, **kwargs: Any) -> WalkParams:
+        """The same parameters with some fields changed (keyword arguments as in the constructor)."""
     @property
-    def duration(self) -> float: ...
+    def duration(self) -> float:
+        """Total duration of the walk (s): settling, weight shift, ``steps + 1`` steps, weight shift, settling."""
     @property
-    def biped(self) -> Biped11Params: ...
+    def biped(self) -> Biped11Params:
+        """The biped these parameters are for (a `Biped11Params`)."""
     @property
-    def steps(self) -> int: ...
+    def steps(self) -> int:
+        """Number of steps after the start."""
     @property
-    def step_length(self) -> float: ...
+    def step_length(self) -> float:
+        """Distance between consecutive footprints (m)."""
     @property
-    def step_period(self) -> float: ...
+    def step_period(self) -> float:
+        """Duration of one step (s)."""
     @property
-    def sample_rate(self) -> float: ...
+    def sample_rate(self) -> float:
+        """Sample rate (Hz)."""
     @property
-    def zmp_margin(self) -> float: ...
+    def zmp_margin(self) -> float:
+        """Required ZMP margin (m)."""
 
 @final
 class WalkResult:
-    @property
-    def dt(self) -> float: ...
-    @property
-    def t(self) -> _FloatArray: ...
-    @property
-    def support(self) -> npt.NDArray[np.int8]: ...
-    @property
-    def support_names(self) -> list[str]: ...
-    @property
-    def joint_names(self) -> list[str]: ...
-    @property
-    def q(self) -> _FloatArray: ...
-    @property
-    def qd(self) -> _FloatArray: ...
-    @property
-    def qdd(self) -> _FloatArray: ...
-    @property
-    def torso(self) -> _FloatArray: ...
-    @property
-    def left_sole(self) -> _FloatArray: ...
-    @property
-    def right_sole(self) -> _FloatArray: ...
-    @property
-    def com(self) -> _FloatArray: ...
-    @property
-    def com_ref(self) -> _FloatArray: ...
-    @property
-    def com_height(self) -> float: ...
-    @property
-    def zmp(self) -> _FloatArray: ...
-    @property
-    def zmp_ref(self) -> _FloatArray: ...
-    @property
-    def cart_zmp(self) -> _FloatArray: ...
-    @property
-    def zmp_margin(self) -> _FloatArray: ...
-    @property
-    def min_margin(self) -> float: ...
-    @property
-    def min_margin_time(self) -> float: ...
-    @property
-    def support_polygons(self) -> list[_FloatArray]: ...
-    @property
-    def support_polygon_index(self) -> _IntArray: ...
-    def support_polygon(self, i: int) -> _FloatArray: ...
-    @property
-    def footsteps(self) -> list[dict[str, Any]]: ...
-    @property
-    def torque(self) -> _FloatArray: ...
-    @property
-    def vertical_force(self) -> _FloatArray: ...
-    @property
-    def left_load(self) -> _FloatArray: ...
-    @property
-    def left_wrench(self) -> _FloatArray: ...
-    @property
-    def right_wrench(self) -> _FloatArray: ...
-    @property
-    def wrench_residual(self) -> float: ...
-    @property
-    def servo(self) -> TorqueProfile: ...
-    @property
-    def limit_violations(self) -> list[dict[str, Any]]: ...
-    @property
-    def com_tracking_error(self) -> float: ...
-    @property
-    def params(self) -> WalkParams: ...
+    """A planned walk of biped11 (`bipedyn.gait.plan`). N samples at ``dt``; every array is float64 unless said:
 
-def plan_walk(params: WalkParams) -> WalkResult: ...
+    * ``t`` (N,); ``support`` (N,) int8: 0 double, 1 left, 2 right (``support_names`` maps them);
+    * ``q``, ``qd``, ``qdd`` (N, 11) joint angles (rad), speeds, accelerations in biped11 order
+      (``joint_names``); ``torso``, ``left_sole``, ``right_sole`` (N, 4, 4) world poses;
+    * ``com`` (N, 3) full-model CoM, ``com_ref`` (N, 3) cart-table CoM (preview control), ``com_height``;
+    * ``zmp`` (N, 2) full-model ZMP, ``zmp_ref`` (N, 2) ZMP reference, ``cart_zmp`` (N, 2) cart-table ZMP,
+      ``zmp_margin`` (N,) signed distance inside the support polygon, ``min_margin``, ``min_margin_time``;
+    * ``support_polygons`` list of the distinct support polygons, one (k, 2) array (CCW) per stretch of
+      samples over which the feet on the ground do not move; ``support_polygon_index`` (N,) int64, the
+      index in ``support_polygons`` of each sample's polygon; ``support_polygon(i)`` sample i's polygon;
+      ``footsteps`` list of dicts (``foot`` "left" or "right", ``x``, ``y``, ``time``);
+    * ``torque`` (N, 11) joint torques (N·m); ``vertical_force`` (N,); ``left_load`` (N,);
+      ``left_wrench``, ``right_wrench`` (N, 6) ``[f; n]`` about the sole origin, world axes;
+      ``wrench_residual``; ``servo`` a `TorqueProfile` (peaks and servo-limit violations);
+    * ``limit_violations`` list of dicts (``joint``, ``start``, ``end``, ``worst_value``, ``by``, ``min``,
+      ``max``); ``com_tracking_error`` (m); ``params`` the `WalkParams`.
+    """
+    @property
+    def dt(self) -> float:
+        """Sample period (s)."""
+    @property
+    def t(self) -> _FloatArray:
+        """Sample times (s), shape (N,)."""
+    @property
+    def support(self) -> npt.NDArray[np.int8]:
+        """Support phase, shape (N,), int8: 0 double, 1 left, 2 right."""
+    @property
+    def support_names(self) -> list[str]:
+        """Names of the support codes: ``("double", "left", "right")``."""
+    @property
+    def joint_names(self) -> list[str]:
+        """Joint names, length 11."""
+    @property
+    def q(self) -> _FloatArray:
+        """Joint angles (rad), shape (N, 11)."""
+    @property
+    def qd(self) -> _FloatArray:
+        """Joint speeds (rad/s), shape (N, 11)."""
+    @property
+    def qdd(self) -> _FloatArray:
+        """Joint accelerations (rad/s²), shape (N, 11)."""
+    @property
+    def torso(self) -> _FloatArray:
+        """Torso pose in the world, shape (N, 4, 4)."""
+    @property
+    def left_sole(self) -> _FloatArray:
+        """Left sole pose in the world, shape (N, 4, 4)."""
+    @property
+    def right_sole(self) -> _FloatArray:
+        """Right sole pose in the world, shape (N, 4, 4)."""
+    @property
+    def com(self) -> _FloatArray:
+        """Full-model CoM (world), shape (N, 3)."""
+    @property
+    def com_ref(self) -> _FloatArray:
+        """Cart-table (preview control) CoM, shape (N, 3)."""
+    @property
+    def com_height(self) -> float:
+        """CoM height of the cart-table model (m)."""
+    @property
+    def zmp(self) -> _FloatArray:
+        """Full-model ZMP, shape (N, 2)."""
+    @property
+    def zmp_ref(self) -> _FloatArray:
+        """ZMP reference, shape (N, 2)."""
+    @property
+    def cart_zmp(self) -> _FloatArray:
+        """Cart-table ZMP, shape (N, 2)."""
+    @property
+    def zmp_margin(self) -> _FloatArray:
+        """Signed distance of the ZMP inside the support polygon (m), shape (N,)."""
+    @property
+    def min_margin(self) -> float:
+        """Smallest margin (m)."""
+    @property
+    def min_margin_time(self) -> float:
+        """When the smallest margin occurs (s)."""
+    @property
+    def support_polygons(self) -> list[_FloatArray]:
+        """The distinct support polygons, one per stretch of samples with the same feet on the ground: list of
+        (k, 2) arrays, counter-clockwise, in time order.
+        """
+    @property
+    def support_polygon_index(self) -> _IntArray:
+        """For each sample, the index of its polygon in ``support_polygons``, shape (N,), int64."""
+    def support_polygon(self, i: int) -> _FloatArray:
+        """The support polygon of sample ``i`` (a (k, 2) array, counter-clockwise; the same object as
+        ``support_polygons[support_polygon_index[i]]``). Negative ``i`` counts from the end; out of range
+        raises `IndexOutOfRange`.
+        """
+    @property
+    def footsteps(self) -> list[dict[str, Any]]:
+        """Footprints: list of dicts ``foot``, ``x``, ``y``, ``time``."""
+    @property
+    def torque(self) -> _FloatArray:
+        """Joint torques (N·m), shape (N, 11)."""
+    @property
+    def vertical_force(self) -> _FloatArray:
+        """Total vertical ground force (N), shape (N,)."""
+    @property
+    def left_load(self) -> _FloatArray:
+        """Share of the ground force on the left foot, shape (N,)."""
+    @property
+    def left_wrench(self) -> _FloatArray:
+        """Left contact wrench ``[f; n]``, shape (N, 6)."""
+    @property
+    def right_wrench(self) -> _FloatArray:
+        """Right contact wrench ``[f; n]``, shape (N, 6)."""
+    @property
+    def wrench_residual(self) -> float:
+        """Largest contact-wrench mismatch (consistency check)."""
+    @property
+    def servo(self) -> TorqueProfile:
+        """Torque and speed peaks and servo-limit violations."""
+    @property
+    def limit_violations(self) -> list[dict[str, Any]]:
+        """Joint-limit violations: list of dicts."""
+    @property
+    def com_tracking_error(self) -> float:
+        """Largest horizontal distance between the full-model CoM and the cart-table CoM (m)."""
+    @property
+    def params(self) -> WalkParams:
+        """The parameters of the walk."""
+
+def plan_walk(params: WalkParams) -> WalkResult:
+    """Plans a walk of biped11 and checks it under the ZMP criterion (`bipedyn.gait.plan` wraps this).
+    ``params`` is a `WalkParams` (its biped is used). The GIL is released while planning. Raises `Unstable`
+    (with ``time``) when the full-model ZMP comes closer than ``params.zmp_margin`` to the edge of the support
+    polygon, `Unreachable` when a sole pose is out of reach. Returns a `WalkResult`.
+    """
 
 def _panic_for_tests(message: str) -> None: ...
 def _panic_in_thread_for_tests(message: str) -> None: ...

@@ -264,3 +264,98 @@ def test_from_dh_frame_names_are_unique_with_a_tool_frame(convention: str) -> No
     poses = m.frame_poses(np.zeros(2))
     assert len(poses) == m.nframes
     np.testing.assert_allclose(poses["tool"][:3, 3], [0.5, 0.0, 0.0], atol=1e-15)
+
+
+# ------------------------------------------------------------------------------------------------------------
+# Bindings only convert (issue 19 item 2): every entry point reports a NaN through the core's check, with the
+# argument's name and the index of the entry at fault.
+
+_Z = np.zeros(11)
+_ENTRY_POINTS = {
+    # name: (call, argument names in order; each is an 11-vector)
+    "fk": (lambda m, q: m.fk(q), ("q",)),
+    "joint_placements": (lambda m, q: m.joint_placements(q), ("q",)),
+    "frame_placement": (lambda m, q: m.frame_placement(q, "left_sole"), ("q",)),
+    "frame_jacobian": (lambda m, q: m.frame_jacobian(q, "left_sole", reference="world"), ("q",)),
+    "frame_jacobian_dot_times_v": (
+        lambda m, q, v: m.frame_jacobian_dot_times_v(q, v, "left_sole", reference="local"),
+        ("q", "v"),
+    ),
+    "com": (lambda m, q: m.com(q), ("q",)),
+    "com_jacobian": (lambda m, q: m.com_jacobian(q), ("q",)),
+    "kinetic_energy": (lambda m, q, v: m.kinetic_energy(q, v), ("q", "v")),
+    "potential_energy": (lambda m, q: m.potential_energy(q), ("q",)),
+    "energy": (lambda m, q, v: m.energy(q, v), ("q", "v")),
+    "mass_matrix": (lambda m, q: m.mass_matrix(q), ("q",)),
+    "mass_matrix_derivatives": (lambda m, q: m.mass_matrix_derivatives(q), ("q",)),
+    "mass_matrix_dot": (lambda m, q, v: m.mass_matrix_dot(q, v), ("q", "v")),
+    "christoffel": (lambda m, q: m.christoffel(q), ("q",)),
+    "coriolis_matrix": (lambda m, q, v: m.coriolis_matrix(q, v), ("q", "v")),
+    "coriolis_matrix christoffel": (lambda m, q, v: m.coriolis_matrix(q, v, method="christoffel"), ("q", "v")),
+    "gravity_torques": (lambda m, q: m.gravity_torques(q), ("q",)),
+    "nonlinear_effects": (lambda m, q, v: m.nonlinear_effects(q, v), ("q", "v")),
+    "rnea": (lambda m, q, v, a: m.rnea(q, v, a), ("q", "v", "a")),
+    "aba": (lambda m, q, v, tau: m.aba(q, v, tau), ("q", "v", "tau")),
+    "forward_dynamics cholesky": (
+        lambda m, q, v, tau: m.forward_dynamics(q, v, tau, method="cholesky"),
+        ("q", "v", "tau"),
+    ),
+    "eq26_torques": (lambda m, q, v, a: m.eq26_torques(q, v, a), ("q", "v", "a")),
+    "integrate": (lambda m, q, v: m.integrate(q, v, 0.1), ("q", "v")),
+    "difference": (lambda m, q0, q1: m.difference(q0, q1), ("q0", "q1")),
+    "ik q0": (lambda m, q0: m.ik("left_sole", [0.0, 0.1, -0.8], q0), ("q0",)),
+}
+
+
+@pytest.mark.parametrize("entry", sorted(_ENTRY_POINTS))
+def test_a_nan_is_reported_by_the_core_with_its_index(biped: Model, entry: str) -> None:
+    call, args = _ENTRY_POINTS[entry]
+    for k, bad in enumerate(args):
+        index = 3 + 2 * k
+        values = [_Z.copy() for _ in args]
+        values[k][index] = np.nan
+        with pytest.raises(bd.NonFinite) as e:
+            call(biped, *values)
+        # difference names both configurations "q" (the core's name for a configuration).
+        assert e.value.what in (bad, "q"), (entry, bad, e.value.what)
+        assert e.value.index == index, (entry, bad)
+        assert math.isnan(e.value.value)
+
+
+def test_a_nan_dt_a_target_or_a_base_is_reported_with_its_index(biped: Model) -> None:
+    with pytest.raises(bd.NonFinite) as e:
+        biped.integrate(_Z, _Z, float("inf"))
+    assert (e.value.what, e.value.index) == ("dt", 0)
+    target = np.eye(4)
+    target[1, 3] = np.nan
+    with pytest.raises(bd.NonFinite) as e:
+        biped.ik("left_sole", target)
+    assert (e.value.what, e.value.index) == ("target", 7)
+    with pytest.raises(bd.NonFinite) as e:
+        Model.from_dh([[0.0, 1.0, 0.0, 0.0]], convention="modified", base=np.diag([1.0, 1.0, np.inf, 1.0]))
+    assert (e.value.what, e.value.index) == ("base", 10)
+    with pytest.raises(bd.InvalidParameter, match="not a rigid transform") as e2:
+        Model.from_dh([[0.0, 1.0, 0.0, 0.0]], convention="modified", base=np.diag([2.0, 1.0, 1.0, 1.0]))
+    assert e2.value.name == "base" and e2.value.value == 3.0
+
+
+def test_parameter_checks_are_the_cores_and_name_the_field() -> None:
+    with pytest.raises(bd.InvalidParameter) as e:
+        Segment(inertia=[0.0, -1.0, 0.0])
+    assert (e.value.name, e.value.value) == ("Segment.inertia[1]", -1.0)
+    with pytest.raises(bd.InvalidParameter) as e:
+        JointLimits(effort=-1.0)
+    assert e.value.name == "JointLimits.effort"
+    with pytest.raises(bd.InvalidParameter) as e:
+        JointLimits(upper=float("nan"))
+    assert e.value.name == "JointLimits.upper"
+    with pytest.raises(bd.InvalidParameter) as e:
+        Biped11Limits.paper([1.0] * 6, [1.0, 1.0, 1.0, -1.0, 1.0, 1.0])
+    assert (e.value.name, e.value.value) == ("Biped11Limits.knee.effort", -1.0)
+    text = Biped11Params.servo_robot().to_json().replace('"effort": 1.5', '"effort": -1.5', 1)
+    with pytest.raises(bd.InvalidParameter) as e:
+        Biped11Params.from_json(text)
+    assert e.value.name.startswith("Biped11Params.limits.") and e.value.name.endswith(".effort")
+    with pytest.raises(bd.SerdeError) as e3:
+        Biped11Params.from_json("{")
+    assert str(e3.value).startswith("serialisation: ") and e3.value.reason == str(e3.value)[len("serialisation: "):]

@@ -435,8 +435,8 @@ impl PyModel {
         })
     }
 
-    /// Forward dynamics, shape (nv,): ``method=String::from("aba")`` (default) or ``"cholesky"`` (D from CRBA, factorised;
-    /// an independent route). Raises `Singular` if D is not positive definite.
+    /// Forward dynamics, shape (nv,): ``method="aba"`` (default) or ``"cholesky"`` (D from CRBA, factorised; an
+    /// independent route). Raises `Singular` if D is not positive definite.
     #[pyo3(signature = (q, v, tau, *, method=String::from("aba")))]
     fn forward_dynamics<'py>(
         &self,

@@ -30,101 +30,12 @@ use pyo3::types::PyDict;
 
 use crate::convert;
 use crate::errors::guard;
+pub(crate) use crate::errors::{sim_error, SimPy};
 
 pub use classes::{PyBiped, PyCompassGait, PyRimlessWheel, PySimplestWalker};
 pub use options::PyStrideOptions;
 pub use results::{PyBranch, PyDiagram, PyGait, PySimulation, PyStep, PyStrideBatch};
 pub use walker::PyWalker;
-
-// ---------------------------------------------------------------------------------------------------------
-// Errors of the simulator.
-
-/// Converts a simulator error into its Python exception.
-pub fn sim_error(e: &bipedyn_sim::Error) -> PyErr {
-    use crate::errors::{make, obj, Kind};
-    use bipedyn_sim::Error as E;
-    Python::attach(|py| {
-        let msg = e.to_string();
-        let r = |k: Kind, attrs: Vec<(&str, Py<PyAny>)>| make(py, k, &msg, &attrs);
-        match e {
-            E::InvalidParameter {
-                name,
-                value,
-                reason,
-            } => r(
-                Kind::InvalidParameter,
-                vec![
-                    ("name", obj(py, name.as_str())),
-                    ("value", obj(py, *value)),
-                    ("reason", obj(py, *reason)),
-                ],
-            ),
-            E::NonFinite { what, index, value } => r(
-                Kind::NonFinite,
-                vec![
-                    ("what", obj(py, *what)),
-                    ("index", obj(py, *index)),
-                    ("value", obj(py, *value)),
-                ],
-            ),
-            E::StepSizeTooSmall { t, .. } | E::MaxSteps { t, .. } | E::TooManyEvents { t, .. } => {
-                r(Kind::Integration, vec![("t", obj(py, *t))])
-            }
-            E::NotConverged {
-                iterations,
-                residual,
-                ..
-            } => r(
-                Kind::NotConverged,
-                vec![
-                    ("iterations", obj(py, *iterations)),
-                    ("residual", obj(py, *residual)),
-                ],
-            ),
-            E::Singular { what } => r(Kind::Singular, vec![("what", obj(py, *what))]),
-            E::Fell { during, kind } => r(
-                Kind::Fell,
-                vec![
-                    ("during", obj(py, *during)),
-                    ("kind", obj(py, fall_name(*kind))),
-                ],
-            ),
-            E::TooLarge {
-                what,
-                requested,
-                limit,
-            } => r(
-                Kind::TooLarge,
-                vec![
-                    ("what", obj(py, *what)),
-                    ("requested", obj(py, *requested)),
-                    ("limit", obj(py, *limit)),
-                ],
-            ),
-            E::Interrupted { t } => r(Kind::Base, vec![("t", obj(py, *t))]),
-            E::Core(c) => crate::errors::core_error(c),
-            #[allow(unreachable_patterns)]
-            _ => r(Kind::Base, Vec::new()),
-        }
-    })
-}
-
-/// `?`-friendly conversion of simulator results.
-pub trait SimPy<T> {
-    /// Maps the error to its Python exception.
-    fn py(self) -> PyResult<T>;
-}
-
-impl<T> SimPy<T> for bipedyn_sim::Result<T> {
-    fn py(self) -> PyResult<T> {
-        self.map_err(|e| sim_error(&e))
-    }
-}
-
-/// The name of a fall (for [`sim_error`] until it moves to `errors.rs`; the names are bipedyn-sim's).
-fn fall_name(k: FallKind) -> &'static str {
-    k.as_str()
-}
 
 // ---------------------------------------------------------------------------------------------------------
 // Controllers.
@@ -134,9 +45,9 @@ fn fall_name(k: FallKind) -> &'static str {
 /// ``T_h`` enters the swing-leg equation as ``−T_h``, so positive gains stabilise, e.g.
 /// ``HipPD(p=0.1, d=0.5, q3_ref=0)``); once the swing angle falls through ``q3_ref`` the machine is HipFree
 /// (no torque) until the next heel strike. ``torque`` returns the generalised force of q3, ``−T_h`` (the
-/// convention of callable controllers). The paper gives no gains; the defaults ``p = −0.2``, ``d = −0.4``,
-/// ``q3_ref = −0.4`` (from a gain scan in bipedyn-sim) give the most stable period-one gait found of the
-/// flat-ground walker.
+/// convention of callable controllers). The paper gives no gains; the defaults (bipedyn-sim's
+/// ``HipPd::default``: ``p = 0.1``, ``d = 0.5``, ``q3_ref = 0``) give a stable period-one gait of the
+/// flat-ground walker (spectral radius 0.707).
 #[pyclass(frozen, eq, name = "HipPD", module = "bipedyn._native")]
 #[derive(Clone, Copy, PartialEq)]
 pub struct PyHipPd(pub HipPd);

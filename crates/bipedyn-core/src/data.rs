@@ -44,12 +44,16 @@ pub struct Data {
     pub(crate) q_sin: Vec<Real>,
     /// Scratch: see `q_sin`.
     pub(crate) q_cos: Vec<Real>,
-    /// Scratch: per-joint velocities (world-aligned, at each joint origin). Length `njoints`.
-    pub(crate) vel: Vec<Motion>,
-    /// Scratch: per-joint accelerations (world-aligned, classical, at each joint origin). Length `njoints`.
-    pub(crate) acc: Vec<Motion>,
-    /// Scratch: mass and mass-weighted CoM of each subtree. Length `njoints`.
+    /// Scratch of [`frame_jacobian_dot_times_v`](crate::frame_jacobian_dot_times_v): per-joint velocities
+    /// (world-aligned, at each joint origin). Length `njoints`.
+    pub(crate) jdot_velocity: Vec<Motion>,
+    /// Scratch of [`frame_jacobian_dot_times_v`](crate::frame_jacobian_dot_times_v): per-joint accelerations
+    /// (world-aligned, classical, at each joint origin). Length `njoints`.
+    pub(crate) jdot_acceleration: Vec<Motion>,
+    /// Scratch of the centre-of-mass passes: mass of each subtree. Length `njoints`.
     pub(crate) subtree_mass: Vec<f64>,
+    /// Scratch of the centre-of-mass passes: mass-weighted centre of mass `Σ m c` of each subtree, root
+    /// frame. Length `njoints`.
     pub(crate) subtree_mc: Vec<Vector3>,
 
     // ---- Dynamics (section V of the paper). ----
@@ -94,48 +98,48 @@ pub struct Data {
     /// Written by [`potential_energy`](crate::potential_energy).
     pub potential_energy: Real,
     /// Scratch: motion-subspace column of each DOF, root frame at the root origin. Length nv.
-    pub(crate) dyn_s: Vec<Motion>,
+    pub(crate) dof_subspace: Vec<Motion>,
     /// Scratch: time derivative of each subspace column, root frame. Length nv.
-    pub(crate) dyn_sdot: Vec<Motion>,
+    pub(crate) dof_subspace_dot: Vec<Motion>,
     /// Scratch: body inertias in the root frame about the root origin (after CRBA: the composite inertias,
     /// accumulated in place). Length njoints.
-    pub(crate) dyn_inertia: Vec<WorldInertia>,
+    pub(crate) body_inertia: Vec<WorldInertia>,
     /// Scratch: composite (subtree) inertias in the root frame. Length njoints.
-    pub(crate) dyn_composite: Vec<WorldInertia>,
+    pub(crate) composite_inertia: Vec<WorldInertia>,
     /// Scratch: body spatial velocities, root frame at the root origin (each body's own joint frame after
     /// RNEA). Length njoints.
-    pub(crate) dyn_v: Vec<Motion>,
+    pub(crate) body_velocity: Vec<Motion>,
     /// Scratch: body spatial accelerations, root frame at the root origin (joint frames after RNEA; ABA
     /// keeps the bias accelerations `v × S q̇` here between its passes). Length njoints.
-    pub(crate) dyn_a: Vec<Motion>,
+    pub(crate) body_acceleration: Vec<Motion>,
     /// Scratch: body or subtree spatial forces, root frame at the root origin (joint frames after RNEA;
     /// articulated bias forces in ABA). Length njoints.
-    pub(crate) dyn_f: Vec<Force>,
-    /// Scratch: articulated-body inertias (ABA) or composite `Σ (v×*) I` (Coriolis), root frame, 6×6.
-    /// Length njoints.
-    pub(crate) dyn_mat: Vec<Matrix6>,
-    /// Scratch: second 6×6 per joint (ABA: inverse of the joint-space articulated inertia `D = SᵀU`).
-    /// Length njoints.
-    pub(crate) dyn_mat2: Vec<Matrix6>,
-    /// Scratch: per-DOF forces (ABA: `U = Iᴬ S`; Christoffel: `Ic S`), root frame. Length nv.
-    pub(crate) dyn_u: Vec<Force>,
-    /// Scratch: per-joint × per-DOF forces `Ic_e S_i` (Christoffel), root frame. Length njoints · nv once
-    /// the Christoffel workspace is allocated, empty before.
-    pub(crate) dyn_ics: Vec<Force>,
-    /// Scratch: per-DOF scalars (ABA `u = τ − Sᵀ pᴬ`). Length nv.
-    pub(crate) dyn_scalar: DVector,
-    /// Topology: `dyn_ancestor[a · njoints + b]` is true if joint `a` is `b` or an ancestor of `b`.
-    /// Length njoints².
-    pub(crate) dyn_ancestor: Vec<bool>,
-    /// Topology: for each DOF, the previous DOF on its path to the root (the DOF before it in the same
-    /// joint, else the last DOF of the nearest ancestor joint that has DOFs); `nv` for none. Length nv.
-    pub(crate) dof_parent: Vec<usize>,
-    /// Number of joints (row length of `dyn_ancestor`).
-    pub(crate) dyn_njoints: usize,
-    /// `nq`, `nv`, number of frames and structure fingerprint of the model this Data was made for.
+    pub(crate) body_force: Vec<Force>,
+    /// Scratch of [`aba`](crate::aba): articulated-body inertias `Iᴬ`, root frame, 6×6. Length njoints.
+    pub(crate) aba_inertia: Vec<Matrix6>,
+    /// Scratch of [`aba`](crate::aba): inverse of each joint's joint-space articulated inertia `D = Sᵀ U`
+    /// (top-left `nv_j × nv_j` block used). Length njoints.
+    pub(crate) aba_d_inv: Vec<Matrix6>,
+    /// Scratch of [`aba`](crate::aba): per-DOF forces `U = Iᴬ S`, root frame. Length nv.
+    pub(crate) aba_u: Vec<Force>,
+    /// Scratch of [`aba`](crate::aba): per-DOF scalars `u = τ − Sᵀ pᴬ`. Length nv.
+    pub(crate) aba_tau_u: DVector,
+    /// Scratch of the Coriolis passes ([`coriolis_matrix`](crate::coriolis_matrix),
+    /// [`mass_matrix_time_derivative`](crate::mass_matrix_time_derivative)): composite `Σ (v×*) I` of each
+    /// subtree, root frame, 6×6. Length njoints.
+    pub(crate) coriolis_cross: Vec<Matrix6>,
+    /// Scratch of [`mass_matrix_derivatives`](crate::mass_matrix_derivatives): per-joint × per-DOF forces
+    /// `Ic_e S_i`, root frame. Length njoints · nv once the Christoffel workspace is allocated, empty before.
+    pub(crate) christoffel_ics: Vec<Force>,
+    /// `nq` of the model this Data was made for.
     pub(crate) model_nq: usize,
+    /// `nv` of the model this Data was made for.
     pub(crate) model_nv: usize,
+    /// Number of joints of the model this Data was made for.
+    pub(crate) model_njoints: usize,
+    /// Number of frames of the model this Data was made for.
     pub(crate) model_nframes: usize,
+    /// Structure fingerprint of the model this Data was made for (see [`Data::check_model`]).
     pub(crate) model_structure: u64,
 }
 
@@ -166,17 +170,12 @@ impl Data {
             })?;
             Ok(DMatrix::from_vec(nv, nv, try_vec(what, len, 0.0)?))
         };
-        let nn = n.checked_mul(n).ok_or(Error::Allocation {
-            what: "joint ancestor table (njoints²)",
-            bytes: usize::MAX,
-        })?;
         // The fallible checks first, so that nothing large is allocated before a refusal.
-        let dyn_ancestor = try_vec("joint ancestor table (njoints²)", nn, false)?;
         let mass_matrix = matrix("mass matrix (nv²)")?;
         let mass_matrix_cholesky = matrix("Cholesky factor (nv²)")?;
         let coriolis_matrix = matrix("Coriolis matrix (nv²)")?;
         let mass_matrix_dot = matrix("mass matrix derivative (nv²)")?;
-        let mut d = Self {
+        Ok(Self {
             joint_placements: vec![SE3::identity(); n],
             local_placements: vec![SE3::identity(); n],
             frame_placements: vec![SE3::identity(); model.frames().len()],
@@ -185,8 +184,8 @@ impl Data {
             com_jacobian: Matrix3xX::zeros(nv),
             q_sin: vec![0.0; model.nq()],
             q_cos: vec![1.0; model.nq()],
-            vel: vec![Motion::zero(); n],
-            acc: vec![Motion::zero(); n],
+            jdot_velocity: vec![Motion::zero(); n],
+            jdot_acceleration: vec![Motion::zero(); n],
             subtree_mass: vec![0.0; n],
             subtree_mc: vec![Vector3::zeros(); n],
             mass_matrix,
@@ -202,28 +201,25 @@ impl Data {
             tau_eq26: DVector::zeros(nv),
             kinetic_energy: 0.0,
             potential_energy: 0.0,
-            dyn_s: vec![Motion::zero(); nv],
-            dyn_sdot: vec![Motion::zero(); nv],
-            dyn_inertia: vec![WorldInertia::zero(); n],
-            dyn_composite: vec![WorldInertia::zero(); n],
-            dyn_v: vec![Motion::zero(); n],
-            dyn_a: vec![Motion::zero(); n],
-            dyn_f: vec![Force::zero(); n],
-            dyn_mat: vec![Matrix6::zeros(); n],
-            dyn_mat2: vec![Matrix6::zeros(); n],
-            dyn_u: vec![Force::zero(); nv],
-            dyn_ics: Vec::new(),
-            dyn_scalar: DVector::zeros(nv),
-            dyn_ancestor,
-            dof_parent: dof_parent_table(model),
-            dyn_njoints: n,
+            dof_subspace: vec![Motion::zero(); nv],
+            dof_subspace_dot: vec![Motion::zero(); nv],
+            body_inertia: vec![WorldInertia::zero(); n],
+            composite_inertia: vec![WorldInertia::zero(); n],
+            body_velocity: vec![Motion::zero(); n],
+            body_acceleration: vec![Motion::zero(); n],
+            body_force: vec![Force::zero(); n],
+            aba_inertia: vec![Matrix6::zeros(); n],
+            aba_d_inv: vec![Matrix6::zeros(); n],
+            aba_u: vec![Force::zero(); nv],
+            aba_tau_u: DVector::zeros(nv),
+            coriolis_cross: vec![Matrix6::zeros(); n],
+            christoffel_ics: Vec::new(),
             model_nq: model.nq(),
             model_nv: nv,
+            model_njoints: n,
             model_nframes: model.frames().len(),
             model_structure: model.structure,
-        };
-        fill_ancestor_table(model, &mut d.dyn_ancestor);
-        Ok(d)
+        })
     }
 
     /// Allocates the nv³ Christoffel workspace ([`Data::dmass_dq`] and [`Data::christoffel`], 16·nv³ bytes
@@ -246,12 +242,16 @@ impl Data {
         if self.christoffel.len() != len {
             self.christoffel = try_vec(what, len, 0.0)?;
         }
-        let nnv = self.dyn_njoints.checked_mul(nv).ok_or(Error::Allocation {
-            what: "Christoffel scratch (njoints · nv)",
-            bytes: usize::MAX,
-        })?;
-        if self.dyn_ics.len() != nnv {
-            self.dyn_ics = try_vec("Christoffel scratch (njoints · nv)", nnv, Force::zero())?;
+        let nnv = self
+            .model_njoints
+            .checked_mul(nv)
+            .ok_or(Error::Allocation {
+                what: "Christoffel scratch (njoints · nv)",
+                bytes: usize::MAX,
+            })?;
+        if self.christoffel_ics.len() != nnv {
+            self.christoffel_ics =
+                try_vec("Christoffel scratch (njoints · nv)", nnv, Force::zero())?;
         }
         Ok(())
     }
@@ -262,7 +262,7 @@ impl Data {
         let pairs = [
             ("nq", model.nq() as u64, self.model_nq as u64),
             ("nv", model.nv() as u64, self.model_nv as u64),
-            ("njoints", model.njoints() as u64, self.dyn_njoints as u64),
+            ("njoints", model.njoints() as u64, self.model_njoints as u64),
             (
                 "nframes",
                 model.frames().len() as u64,
@@ -281,44 +281,4 @@ impl Data {
         }
         Ok(())
     }
-}
-
-/// `t[a · n + b]` is true if joint `a` is `b` or an ancestor of `b`.
-fn fill_ancestor_table(model: &Model, t: &mut [bool]) {
-    let n = model.njoints();
-    for b in 0..n {
-        t[b] = true; // the root is everyone's ancestor
-        t[b * n + b] = true;
-        for &a in model.support(b) {
-            t[a * n + b] = true;
-        }
-    }
-}
-
-/// For each DOF, the previous DOF on its path to the root, `nv` for none.
-fn dof_parent_table(model: &Model) -> Vec<usize> {
-    let nv = model.nv();
-    let mut t = vec![nv; nv];
-    for (i, j) in model.joints().iter().enumerate().skip(1) {
-        for k in 0..j.nv() {
-            let dof = j.idx_v + k;
-            t[dof] = if k > 0 {
-                dof - 1
-            } else {
-                // Last DOF of the nearest ancestor with DOFs.
-                let mut p = model.joints()[i].parent;
-                let mut found = nv;
-                while p != 0 {
-                    let jp = &model.joints()[p];
-                    if jp.nv() > 0 {
-                        found = jp.idx_v + jp.nv() - 1;
-                        break;
-                    }
-                    p = jp.parent;
-                }
-                found
-            };
-        }
-    }
-    t
 }

@@ -443,3 +443,150 @@ fn standard_dh_chain_round_trips_through_urdf_with_the_same_frame_names() {
     b.sort_unstable();
     assert_eq!(a, b);
 }
+
+/// A serial chain of `n` revolute joints (modified D-H), `n` DOF.
+fn chain(n: usize) -> Model {
+    let rows: Vec<DhRow> = (0..n)
+        .map(|k| DhRow::revolute(&format!("j{k}"), 0.3, 0.1, 0.0, 0.0))
+        .collect();
+    let mut b = ModelBuilder::new(&format!("chain{n}"), "base", Inertia::zero());
+    b.add_dh_chain(DhConvention::Modified, 0, SE3::identity(), &rows)
+        .unwrap();
+    b.build().unwrap()
+}
+
+/// Every checked entry point of core that takes a Data refuses the Data of another model with
+/// `ModelDataMismatch` (issue 19 item 1: `crba(&model_6dof, &mut data_12dof)` returned a 12 × 12 matrix).
+#[test]
+fn every_checked_entry_point_refuses_the_data_of_another_model() {
+    use bipedyn_core::algorithm::jacobian::add_frame_wrench_torques;
+    let six = chain(6);
+    let twelve = chain(12);
+    let (q, v, a) = (vec![0.1; 6], vec![0.2; 6], vec![0.3; 6]);
+    let point = Vector3::new(0.0, 0.0, 0.1);
+    let trajectory = JointTrajectory::new(
+        &six,
+        vec![0.0, 0.1],
+        [q.clone(), q.clone()].concat(),
+        [v.clone(), v.clone()].concat(),
+        [a.clone(), a.clone()].concat(),
+    )
+    .unwrap();
+    let mut ws = IkWorkspace::new(&six);
+    let target = IkTarget::Position(Vector3::new(0.1, 0.0, 0.2));
+    let mut out = vec![0.0; 6];
+    let wrench = Force::zero();
+    let mut d = Data::new(&twelve);
+    let mut results: Vec<(&str, Result<()>)> = Vec::new();
+    let mut check = |name, r: Result<()>| results.push((name, r));
+    check("crba", crba(&six, &mut d, &q).map(drop));
+    check(
+        "mass_matrix_reference",
+        mass_matrix_reference(&six, &mut d, &q).map(drop),
+    );
+    check(
+        "forward_kinematics",
+        forward_kinematics(&six, &mut d, &q).map(drop),
+    );
+    check(
+        "frame_placement",
+        frame_placement(&six, &mut d, &q, 1).map(drop),
+    );
+    check(
+        "relative_placement",
+        relative_placement(&six, &mut d, &q, 0, 1).map(drop),
+    );
+    check(
+        "frame_jacobian",
+        frame_jacobian(&six, &mut d, &q, 1, ReferenceFrame::World).map(drop),
+    );
+    check(
+        "point_jacobian",
+        point_jacobian(&six, &mut d, &q, 1, &point, ReferenceFrame::Local).map(drop),
+    );
+    check(
+        "frame_jacobian_dot_times_v",
+        frame_jacobian_dot_times_v(&six, &mut d, &q, &v, 1, ReferenceFrame::World).map(drop),
+    );
+    check(
+        "add_frame_wrench_torques",
+        add_frame_wrench_torques(&six, &mut d, &q, 1, &wrench, &mut out),
+    );
+    check("center_of_mass", center_of_mass(&six, &mut d, &q).map(drop));
+    check("com_jacobian", com_jacobian(&six, &mut d, &q).map(drop));
+    check("rnea", rnea(&six, &mut d, &q, &v, &a).map(drop));
+    check(
+        "nonlinear_effects",
+        nonlinear_effects(&six, &mut d, &q, &v).map(drop),
+    );
+    check(
+        "gravity_torques",
+        gravity_torques(&six, &mut d, &q).map(drop),
+    );
+    check("aba", aba(&six, &mut d, &q, &v, &a).map(drop));
+    check(
+        "forward_dynamics_cholesky",
+        forward_dynamics_cholesky(&six, &mut d, &q, &v, &a).map(drop),
+    );
+    check(
+        "coriolis_matrix",
+        coriolis_matrix(&six, &mut d, &q, &v).map(drop),
+    );
+    check(
+        "mass_matrix_time_derivative",
+        mass_matrix_time_derivative(&six, &mut d, &q, &v).map(drop),
+    );
+    check(
+        "mass_matrix_derivatives",
+        mass_matrix_derivatives(&six, &mut d, &q).map(drop),
+    );
+    check(
+        "christoffel_symbols",
+        christoffel_symbols(&six, &mut d, &q).map(drop),
+    );
+    check(
+        "coriolis_matrix_from_christoffel",
+        coriolis_matrix_from_christoffel(&six, &mut d, &q, &v).map(drop),
+    );
+    check(
+        "kinetic_energy",
+        kinetic_energy(&six, &mut d, &q, &v).map(drop),
+    );
+    check(
+        "potential_energy",
+        potential_energy(&six, &mut d, &q).map(drop),
+    );
+    check(
+        "mechanical_energy",
+        mechanical_energy(&six, &mut d, &q, &v).map(drop),
+    );
+    check(
+        "simplified_torques_eq26",
+        simplified_torques_eq26(&six, &mut d, &q, &v, &a).map(drop),
+    );
+    check(
+        "eq26_deviation",
+        eq26_deviation(&six, &mut d, &trajectory).map(drop),
+    );
+    check(
+        "torque_profile",
+        torque_profile(&six, &mut d, &trajectory).map(drop),
+    );
+    check(
+        "inverse_kinematics",
+        inverse_kinematics(&six, &mut d, &mut ws, 1, &target, &q, &IkOptions::default()).map(drop),
+    );
+    assert_eq!(results.len(), 28);
+    for (name, r) in results {
+        match r {
+            Err(Error::ModelDataMismatch {
+                what: "nq",
+                model: 6,
+                data: 12,
+            }) => {}
+            other => panic!("{name}: expected ModelDataMismatch nq 6 vs 12, got {other:?}"),
+        }
+    }
+    // The Data itself is untouched by the refusals and still serves its own model.
+    crba(&twelve, &mut d, &[0.1; 12]).unwrap();
+}

@@ -44,29 +44,29 @@ pub(crate) fn aba_unchecked(
 ) -> Result<()> {
     world_pass(model, data, q);
     let n = model.joints.len();
-    // Pass 1: velocities, bias accelerations c = v × (S q̇) (kept in dyn_a), rigid-body inertias and bias
+    // Pass 1: velocities, bias accelerations c = v × (S q̇) (kept in body_acceleration), rigid-body inertias and bias
     // forces pᴬ = v ×* (I v).
-    data.dyn_v[0] = Motion::zero();
+    data.body_velocity[0] = Motion::zero();
     for i in 1..n {
         let p = model.joints[i].parent;
         let vj = joint_motion(model, data, i, v);
-        let vi = data.dyn_v[p] + vj;
-        data.dyn_v[i] = vi;
-        data.dyn_a[i] = vi.cross_motion(&vj);
-        let inertia = data.dyn_inertia[i];
-        data.dyn_mat[i] = inertia.to_matrix();
-        data.dyn_f[i] = vi.cross_force(&inertia.mul_motion(&vi));
+        let vi = data.body_velocity[p] + vj;
+        data.body_velocity[i] = vi;
+        data.body_acceleration[i] = vi.cross_motion(&vj);
+        let inertia = data.body_inertia[i];
+        data.aba_inertia[i] = inertia.to_matrix();
+        data.body_force[i] = vi.cross_force(&inertia.mul_motion(&vi));
     }
     // Pass 2: articulated inertias and bias forces, leaves to root.
     for i in (1..n).rev() {
         let j = &model.joints[i];
         let p = j.parent;
-        let pa = data.dyn_f[i];
-        let c = data.dyn_a[i];
+        let pa = data.body_force[i];
+        let c = data.body_acceleration[i];
         if j.nv() == 1 {
             let k = j.idx_v;
-            let s = mv(&data.dyn_s[k]);
-            let (lo, hi) = data.dyn_mat.split_at_mut(i);
+            let s = mv(&data.dof_subspace[k]);
+            let (lo, hi) = data.aba_inertia.split_at_mut(i);
             let ia = &hi[0];
             let u6: Vector6 = ia * s;
             let d = s.dot(&u6);
@@ -74,10 +74,10 @@ pub(crate) fn aba_unchecked(
                 return Err(singular(model, i));
             }
             let dinv = 1.0 / d;
-            let u = tau[k] - data.dyn_s[k].dot(&pa);
-            data.dyn_u[k] = Force::from_vector(&u6);
-            data.dyn_scalar[k] = u;
-            data.dyn_mat2[i][(0, 0)] = dinv;
+            let u = tau[k] - data.dof_subspace[k].dot(&pa);
+            data.aba_u[k] = Force::from_vector(&u6);
+            data.aba_tau_u[k] = u;
+            data.aba_d_inv[i][(0, 0)] = dinv;
             if p > 0 {
                 // Iᴬ_p += Iᴬ − U Uᵀ/D;  pᴬ_p += pᴬ + (Iᴬ − U Uᵀ/D) c + U u/D, with
                 // (Iᴬ − U Uᵀ/D) c = Iᴬ c − U (Uᵀ c)/D.
@@ -91,15 +91,15 @@ pub(crate) fn aba_unchecked(
                         parent[(row, col)] += ia[(row, col)] - w[row] * u6[col];
                     }
                 }
-                data.dyn_f[p] += pa_new;
+                data.body_force[p] += pa_new;
             }
         } else {
             // Multi-DOF joint (free-flyer, nv = 6): U = Iᴬ S, D = Sᵀ U (6×6 here), u = τ − Sᵀ pᴬ.
             let nvj = j.nv();
-            let ia = data.dyn_mat[i];
+            let ia = data.aba_inertia[i];
             let mut s = Matrix6::zeros();
             for k in 0..nvj {
-                s.set_column(k, &mv(&data.dyn_s[j.idx_v + k]));
+                s.set_column(k, &mv(&data.dof_subspace[j.idx_v + k]));
             }
             let u = ia * s;
             let mut d = s.transpose() * u;
@@ -112,49 +112,50 @@ pub(crate) fn aba_unchecked(
             };
             for k in 0..nvj {
                 let col: Vector6 = u.column(k).into_owned();
-                data.dyn_u[j.idx_v + k] = Force::from_vector(&col);
-                data.dyn_scalar[j.idx_v + k] = tau[j.idx_v + k] - data.dyn_s[j.idx_v + k].dot(&pa);
+                data.aba_u[j.idx_v + k] = Force::from_vector(&col);
+                data.aba_tau_u[j.idx_v + k] =
+                    tau[j.idx_v + k] - data.dof_subspace[j.idx_v + k].dot(&pa);
             }
-            data.dyn_mat2[i] = dinv;
+            data.aba_d_inv[i] = dinv;
             if p > 0 {
                 let mut uu = Vector6::zeros();
                 for k in 0..nvj {
-                    uu[k] = data.dyn_scalar[j.idx_v + k];
+                    uu[k] = data.aba_tau_u[j.idx_v + k];
                 }
                 let ia_new = ia - u * dinv * u.transpose();
                 let pa_new =
                     pa + mat_mul_motion(&ia_new, &c) + Force::from_vector(&(u * (dinv * uu)));
-                data.dyn_mat[p] += ia_new;
-                data.dyn_f[p] += pa_new;
+                data.aba_inertia[p] += ia_new;
+                data.body_force[p] += pa_new;
             }
         }
     }
     // Pass 3: accelerations, root to leaves.
-    data.dyn_a[0] = root_acceleration(model);
+    data.body_acceleration[0] = root_acceleration(model);
     for i in 1..n {
         let j = &model.joints[i];
         let p = j.parent;
-        let a_in = data.dyn_a[p] + data.dyn_a[i];
+        let a_in = data.body_acceleration[p] + data.body_acceleration[i];
         let mut ai = a_in;
         if j.nv() == 1 {
             let k = j.idx_v;
             let qdd =
-                data.dyn_mat2[i][(0, 0)] * (data.dyn_scalar[k] - data.dyn_u[k].dot_motion(&a_in));
+                data.aba_d_inv[i][(0, 0)] * (data.aba_tau_u[k] - data.aba_u[k].dot_motion(&a_in));
             data.ddq[k] = qdd;
-            ai += data.dyn_s[k] * qdd;
+            ai += data.dof_subspace[k] * qdd;
         } else {
             let nvj = j.nv();
             let mut rhs = Vector6::zeros();
             for k in 0..nvj {
-                rhs[k] = data.dyn_scalar[j.idx_v + k] - data.dyn_u[j.idx_v + k].dot_motion(&a_in);
+                rhs[k] = data.aba_tau_u[j.idx_v + k] - data.aba_u[j.idx_v + k].dot_motion(&a_in);
             }
-            let qdd = data.dyn_mat2[i] * rhs;
+            let qdd = data.aba_d_inv[i] * rhs;
             for k in 0..nvj {
                 data.ddq[j.idx_v + k] = qdd[k];
-                ai += data.dyn_s[j.idx_v + k] * qdd[k];
+                ai += data.dof_subspace[j.idx_v + k] * qdd[k];
             }
         }
-        data.dyn_a[i] = ai;
+        data.body_acceleration[i] = ai;
     }
     Ok(())
 }

@@ -55,11 +55,11 @@ fn dmass_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
     let nv = model.nv();
     // Ic_e S_i for every joint e and every DOF i of the joints supporting e.
     for e in 1..n {
-        let ic = data.dyn_composite[e];
+        let ic = data.composite_inertia[e];
         for &a in model.supports[e].iter() {
             let ja = &model.joints[a];
             for i in ja.idx_v..ja.idx_v + ja.nv() {
-                data.dyn_ics[e * nv + i] = ic.mul_motion(&data.dyn_s[i]);
+                data.christoffel_ics[e * nv + i] = ic.mul_motion(&data.dof_subspace[i]);
             }
         }
     }
@@ -69,34 +69,34 @@ fn dmass_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
         let jc = &model.joints[c];
         let sup = &model.supports[c];
         for j in jc.idx_v..jc.idx_v + jc.nv() {
-            let sj = data.dyn_s[j];
-            let f_cj = data.dyn_ics[c * nv + j];
+            let sj = data.dof_subspace[j];
+            let f_cj = data.christoffel_ics[c * nv + j];
             for (pos, &a) in sup.iter().enumerate() {
                 let ja = &model.joints[a];
                 for i in ja.idx_v..ja.idx_v + ja.nv() {
                     if a == c && i > j {
                         continue;
                     }
-                    let si = data.dyn_s[i];
+                    let si = data.dof_subspace[i];
                     // e on the path strictly below a, down to c.
                     for &e in sup[pos + 1..].iter() {
                         let je = &model.joints[e];
                         for k in je.idx_v..je.idx_v + je.nv() {
-                            let val = si.cross_motion(&data.dyn_s[k]).dot(&f_cj);
+                            let val = si.cross_motion(&data.dof_subspace[k]).dot(&f_cj);
                             data.dmass_dq[idx(k, i, j)] = val;
                             data.dmass_dq[idx(k, j, i)] = val;
                         }
                     }
                     // e strictly below c.
                     for e in c + 1..n {
-                        if !is_ancestor_or_self(data, c, e) {
+                        if !is_ancestor_or_self(model, c, e) {
                             continue;
                         }
                         let je = &model.joints[e];
-                        let f_ej = data.dyn_ics[e * nv + j];
-                        let f_ei = data.dyn_ics[e * nv + i];
+                        let f_ej = data.christoffel_ics[e * nv + j];
+                        let f_ei = data.christoffel_ics[e * nv + i];
                         for k in je.idx_v..je.idx_v + je.nv() {
-                            let sk = data.dyn_s[k];
+                            let sk = data.dof_subspace[k];
                             let val =
                                 si.cross_motion(&sk).dot(&f_ej) - sk.cross_motion(&sj).dot(&f_ei);
                             data.dmass_dq[idx(k, i, j)] = val;

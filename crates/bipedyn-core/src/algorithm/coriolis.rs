@@ -44,29 +44,30 @@ pub fn coriolis_matrix<'a>(
     cm.fill(0.0);
     for i in 1..model.joints.len() {
         let j = &model.joints[i];
-        let ic = &data.dyn_composite[i];
-        let b = &data.dyn_mat[i];
+        let ic = &data.composite_inertia[i];
+        let b = &data.coriolis_cross[i];
         for k in j.idx_v..j.idx_v + j.nv() {
             // Column k, rows of joint i and of every DOF above it.
-            let f1 =
-                ic.mul_motion(&data.dyn_sdot[k]) + Force::from_vector(&(b * mv(&data.dyn_s[k])));
+            let f1 = ic.mul_motion(&data.dof_subspace_dot[k])
+                + Force::from_vector(&(b * mv(&data.dof_subspace[k])));
             for l in j.idx_v..j.idx_v + j.nv() {
-                cm[k * nv + l] = data.dyn_s[l].dot(&f1);
+                cm[k * nv + l] = data.dof_subspace[l].dot(&f1);
             }
-            let mut l = data.dof_parent[j.idx_v];
+            let mut l = model.dof_parent[j.idx_v];
             while l < nv {
-                cm[k * nv + l] = data.dyn_s[l].dot(&f1);
-                l = data.dof_parent[l];
+                cm[k * nv + l] = data.dof_subspace[l].dot(&f1);
+                l = model.dof_parent[l];
             }
         }
         // Rows of joint i, columns of the DOFs strictly above the joint.
         for l in j.idx_v..j.idx_v + j.nv() {
-            let p_l = ic.mul_motion(&data.dyn_s[l]);
-            let q_l = Force::from_vector(&b.tr_mul(&mv(&data.dyn_s[l])));
-            let mut k = data.dof_parent[j.idx_v];
+            let p_l = ic.mul_motion(&data.dof_subspace[l]);
+            let q_l = Force::from_vector(&b.tr_mul(&mv(&data.dof_subspace[l])));
+            let mut k = model.dof_parent[j.idx_v];
             while k < nv {
-                cm[k * nv + l] = data.dyn_sdot[k].dot(&p_l) + data.dyn_s[k].dot(&q_l);
-                k = data.dof_parent[k];
+                cm[k * nv + l] =
+                    data.dof_subspace_dot[k].dot(&p_l) + data.dof_subspace[k].dot(&q_l);
+                k = model.dof_parent[k];
             }
         }
     }
@@ -92,19 +93,19 @@ pub fn mass_matrix_time_derivative<'a>(
     dm.fill(0.0);
     for i in 1..model.joints.len() {
         let j = &model.joints[i];
-        let ic = &data.dyn_composite[i];
-        let b = &data.dyn_mat[i];
+        let ic = &data.composite_inertia[i];
+        let b = &data.coriolis_cross[i];
         for k in j.idx_v..j.idx_v + j.nv() {
-            let s6 = mv(&data.dyn_s[k]);
-            let f = ic.mul_motion(&data.dyn_s[k]);
-            let g =
-                ic.mul_motion(&data.dyn_sdot[k]) + Force::from_vector(&(b * s6 + b.tr_mul(&s6)));
+            let s6 = mv(&data.dof_subspace[k]);
+            let f = ic.mul_motion(&data.dof_subspace[k]);
+            let g = ic.mul_motion(&data.dof_subspace_dot[k])
+                + Force::from_vector(&(b * s6 + b.tr_mul(&s6)));
             let mut l = k;
             while l < nv {
-                let d = data.dyn_sdot[l].dot(&f) + data.dyn_s[l].dot(&g);
+                let d = data.dof_subspace_dot[l].dot(&f) + data.dof_subspace[l].dot(&g);
                 dm[k * nv + l] = d;
                 dm[l * nv + k] = d;
-                l = data.dof_parent[l];
+                l = model.dof_parent[l];
             }
         }
     }
@@ -113,25 +114,25 @@ pub fn mass_matrix_time_derivative<'a>(
 }
 
 /// Placements, subspaces, inertias, velocities, `Ṡ`, composite inertias and composite `B = Σ v×* I`
-/// (in `data.dyn_mat`).
+/// (in `data.coriolis_cross`).
 fn velocity_pass(model: &Model, data: &mut Data, q: &[Real], v: &[Real]) {
     world_pass(model, data, q);
     fill_velocities(model, data, v);
     let n = model.joints.len();
     for i in 1..n {
         let j = &model.joints[i];
-        let vi = data.dyn_v[i];
+        let vi = data.body_velocity[i];
         for k in j.idx_v..j.idx_v + j.nv() {
-            data.dyn_sdot[k] = vi.cross_motion(&data.dyn_s[k]);
+            data.dof_subspace_dot[k] = vi.cross_motion(&data.dof_subspace[k]);
         }
-        data.dyn_mat[i] = data.dyn_inertia[i].cross_times(&vi);
+        data.coriolis_cross[i] = data.body_inertia[i].cross_times(&vi);
     }
     composite_inertias(model, data);
     for i in (1..n).rev() {
         let p = model.joints[i].parent;
         if p > 0 {
-            let b = data.dyn_mat[i];
-            data.dyn_mat[p] += b;
+            let b = data.coriolis_cross[i];
+            data.coriolis_cross[p] += b;
         }
     }
 }

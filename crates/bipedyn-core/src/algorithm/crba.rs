@@ -38,12 +38,12 @@ pub(crate) fn crba_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
     let dm = data.mass_matrix.as_mut_slice();
     dm.fill(0.0);
     // Slices of length nv: indexing them with `l < nv` needs no bounds check.
-    let (s, dof_parent) = (&data.dyn_s[..nv], &data.dof_parent[..nv]);
+    let (s, dof_parent) = (&data.dof_subspace[..nv], &model.dof_parent[..nv]);
     // Leaves to root: when joint i is reached, every child has already added its subtree into
-    // `dyn_inertia[i]`, which is then the composite inertia of i (the body inertias are overwritten).
+    // `body_inertia[i]`, which is then the composite inertia of i (the body inertias are overwritten).
     for &i in model.level_order.iter().rev() {
         let j = &model.joints[i];
-        let ic = data.dyn_inertia[i];
+        let ic = data.body_inertia[i];
         for k in j.idx_v..j.idx_v + j.nv() {
             let f = ic.mul_motion(&s[k]);
             // Column k, rows of k and of every DOF above it (column-major storage).
@@ -57,20 +57,20 @@ pub(crate) fn crba_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
         }
         let p = j.parent;
         if p > 0 {
-            data.dyn_inertia[p].add(&ic);
+            data.body_inertia[p].add(&ic);
         }
     }
 }
 
-/// Composite inertias `data.dyn_composite[i]` = sum of the root-frame inertias of the subtree of `i`.
+/// Composite inertias `data.composite_inertia[i]` = sum of the root-frame inertias of the subtree of `i`.
 pub(crate) fn composite_inertias(model: &Model, data: &mut Data) {
     let n = model.joints.len();
-    data.dyn_composite[..n].copy_from_slice(&data.dyn_inertia[..n]);
+    data.composite_inertia[..n].copy_from_slice(&data.body_inertia[..n]);
     for i in (1..n).rev() {
         let p = model.joints[i].parent;
         if p > 0 {
-            let c = data.dyn_composite[i];
-            data.dyn_composite[p].add(&c);
+            let c = data.composite_inertia[i];
+            data.composite_inertia[p].add(&c);
         }
     }
 }

@@ -29,8 +29,8 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[Real], v: &[Real]) ->
     fill_velocities(model, data, v);
     let mut k = 0.0;
     for i in 1..model.joints.len() {
-        let vi = &data.dyn_v[i];
-        k += 0.5 * vi.dot(&data.dyn_inertia[i].mul_motion(vi));
+        let vi = &data.body_velocity[i];
+        k += 0.5 * vi.dot(&data.body_inertia[i].mul_motion(vi));
     }
     data.kinetic_energy = k;
     crate::error::check_result("kinetic_energy", &[k])?;

@@ -140,8 +140,8 @@ pub fn frame_jacobian_dot_times_v(
     // Forward pass along the support: velocity and classical acceleration (v̇ = 0) of each joint origin,
     // world-aligned.
     let mut prev = 0usize;
-    data.vel[0] = Motion::zero();
-    data.acc[0] = Motion::zero();
+    data.jdot_velocity[0] = Motion::zero();
+    data.jdot_acceleration[0] = Motion::zero();
     for &i in &model.supports[joint] {
         let j = &model.joints[i];
         let p = j.parent;
@@ -149,7 +149,7 @@ pub fn frame_jacobian_dot_times_v(
         let o_p = data.joint_placements[p].translation;
         let m = data.joint_placements[i];
         let r = m.translation - o_p;
-        let (vp, ap) = (data.vel[p], data.acc[p]);
+        let (vp, ap) = (data.jdot_velocity[p], data.jdot_acceleration[p]);
         // Motion of the joint origin carried by the parent body.
         let mut w = vp.angular;
         let mut v_o = vp.linear + vp.angular.cross(&r);
@@ -179,14 +179,14 @@ pub fn frame_jacobian_dot_times_v(
             }
             JointKind::Root => {}
         }
-        data.vel[i] = Motion::new(v_o, w);
-        data.acc[i] = Motion::new(a_o, alpha);
+        data.jdot_velocity[i] = Motion::new(v_o, w);
+        data.jdot_acceleration[i] = Motion::new(a_o, alpha);
         prev = i;
     }
     let m = data.joint_placements[joint];
     let o_m_f = m * f.placement;
     let r = o_m_f.translation - m.translation;
-    let (vj, aj) = (data.vel[joint], data.acc[joint]);
+    let (vj, aj) = (data.jdot_velocity[joint], data.jdot_acceleration[joint]);
     let a = aj.linear + aj.angular.cross(&r) + vj.angular.cross(&vj.angular.cross(&r));
     let mut lin = a;
     let mut ang = aj.angular;

@@ -81,9 +81,9 @@ pub(crate) fn gravity_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
         data.joint_placements[i] = m;
         if j.about_z {
             let w: Vector3 = m.rotation.column(2).into_owned();
-            data.dyn_s[j.idx_v] = Motion::new(m.translation.cross(&w), w);
+            data.dof_subspace[j.idx_v] = Motion::new(m.translation.cross(&w), w);
         } else {
-            super::world::subspace_of(j, &m, &mut data.dyn_s);
+            super::world::subspace_of(j, &m, &mut data.dof_subspace);
         }
         let b = &model.inertias[i];
         data.subtree_mass[i] = b.mass;
@@ -102,7 +102,7 @@ pub(crate) fn gravity_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
         let j = &model.joints[i];
         let f = Force::new(g * -data.subtree_mass[i], g.cross(&data.subtree_mc[i]));
         for k in j.idx_v..j.idx_v + j.nv() {
-            data.gravity_torque[k] = data.dyn_s[k].dot(&f);
+            data.gravity_torque[k] = data.dof_subspace[k].dot(&f);
         }
     }
 }
@@ -129,7 +129,7 @@ fn local_joint_motion(j: &crate::model::Joint, x: &[Real]) -> Motion {
 /// Unlike the other dynamics algorithms this one runs in joint-local frames (Featherstone's and
 /// Pinocchio's form): body inertias are then constants of the model, and each joint costs one motion
 /// transform per pass and one force transform back, with no root-frame placement or inertia to compute.
-/// `data.dyn_v`, `data.dyn_a`, `data.dyn_f` hold joint-frame quantities afterwards.
+/// `data.body_velocity`, `data.body_acceleration`, `data.body_force` hold joint-frame quantities afterwards.
 pub(crate) fn rnea_unchecked(
     model: &Model,
     data: &mut Data,
@@ -137,8 +137,8 @@ pub(crate) fn rnea_unchecked(
     v: &[Real],
     a: Option<&[Real]>,
 ) {
-    data.dyn_v[0] = Motion::zero();
-    data.dyn_a[0] = root_acceleration(model);
+    data.body_velocity[0] = Motion::zero();
+    data.body_acceleration[0] = root_acceleration(model);
     crate::math::sin_cos_slice(q, &mut data.q_sin, &mut data.q_cos);
     for &i in &model.level_order {
         let j = &model.joints[i];
@@ -152,9 +152,9 @@ pub(crate) fn rnea_unchecked(
         let (vi, ai) = if j.about_z {
             // D-H joints: S = e_z (angular), so S q̇ and v × S q̇ have two non-zero entries each.
             let qd = v[j.idx_v];
-            let mut vi = local.inv_act_motion(&data.dyn_v[p]);
+            let mut vi = local.inv_act_motion(&data.body_velocity[p]);
             vi.angular.z += qd;
-            let mut ai = local.inv_act_motion(&data.dyn_a[p]);
+            let mut ai = local.inv_act_motion(&data.body_acceleration[p]);
             ai.linear.x += vi.linear.y * qd;
             ai.linear.y -= vi.linear.x * qd;
             ai.angular.x += vi.angular.y * qd;
@@ -165,17 +165,17 @@ pub(crate) fn rnea_unchecked(
             (vi, ai)
         } else {
             let vj = local_joint_motion(j, v);
-            let vi = local.inv_act_motion(&data.dyn_v[p]) + vj;
-            let mut ai = local.inv_act_motion(&data.dyn_a[p]) + vi.cross_motion(&vj);
+            let vi = local.inv_act_motion(&data.body_velocity[p]) + vj;
+            let mut ai = local.inv_act_motion(&data.body_acceleration[p]) + vi.cross_motion(&vj);
             if let Some(a) = a {
                 ai += local_joint_motion(j, a);
             }
             (vi, ai)
         };
-        data.dyn_v[i] = vi;
-        data.dyn_a[i] = ai;
+        data.body_velocity[i] = vi;
+        data.body_acceleration[i] = ai;
         let inertia = &model.inertias[i];
-        data.dyn_f[i] = match model.body_shape[i] {
+        data.body_force[i] = match model.body_shape[i] {
             BodyShape::Massless => Force::zero(),
             BodyShape::Diagonal => {
                 let d = inertia.inertia.diagonal();
@@ -189,7 +189,7 @@ pub(crate) fn rnea_unchecked(
     }
     for &i in model.level_order.iter().rev() {
         let j = &model.joints[i];
-        let f = data.dyn_f[i];
+        let f = data.body_force[i];
         match j.kind {
             JointKind::Revolute { axis } => data.tau[j.idx_v] = axis.dot(&f.angular),
             JointKind::Prismatic { axis } => data.tau[j.idx_v] = axis.dot(&f.linear),
@@ -204,7 +204,7 @@ pub(crate) fn rnea_unchecked(
         let p = j.parent;
         if p > 0 {
             let fp = data.local_placements[i].act_force(&f);
-            data.dyn_f[p] += fp;
+            data.body_force[p] += fp;
         }
     }
 }

@@ -181,20 +181,20 @@ pub(crate) fn root_acceleration(model: &Model) -> Motion {
 }
 
 /// Root-frame motion-subspace columns of every degree of freedom, from `data.joint_placements`:
-/// `data.dyn_s[k]`, `k < nv`.
+/// `data.dof_subspace[k]`, `k < nv`.
 #[inline]
 pub(crate) fn fill_subspace(model: &Model, data: &mut Data) {
     for i in 1..model.joints.len() {
         let m = data.joint_placements[i];
-        subspace_of(&model.joints[i], &m, &mut data.dyn_s);
+        subspace_of(&model.joints[i], &m, &mut data.dof_subspace);
     }
 }
 
-/// Body inertias in the root frame: `data.dyn_inertia[i]`, from `data.joint_placements`.
+/// Body inertias in the root frame: `data.body_inertia[i]`, from `data.joint_placements`.
 #[inline]
 pub(crate) fn fill_inertias(model: &Model, data: &mut Data) {
     for i in 1..model.joints.len() {
-        data.dyn_inertia[i] = WorldInertia::from_body_shaped(
+        data.body_inertia[i] = WorldInertia::from_body_shaped(
             &model.inertias[i],
             model.body_shape[i],
             &data.joint_placements[i],
@@ -203,7 +203,7 @@ pub(crate) fn fill_inertias(model: &Model, data: &mut Data) {
 }
 
 /// Placements, motion subspaces and body inertias at `q` (unchecked: `q` has length `nq`), in one pass
-/// over the joints. Writes `data.joint_placements`, `data.dyn_s`, `data.dyn_inertia` (not
+/// over the joints. Writes `data.joint_placements`, `data.dof_subspace`, `data.body_inertia` (not
 /// `data.local_placements`, which forward kinematics and RNEA write).
 #[inline]
 pub(crate) fn world_pass(model: &Model, data: &mut Data, q: &[Real]) {
@@ -215,11 +215,11 @@ pub(crate) fn world_pass(model: &Model, data: &mut Data, q: &[Real]) {
         if j.about_z {
             // D-H joints: the axis is the third column of the placement.
             let w: Vector3 = m.rotation.column(2).into_owned();
-            data.dyn_s[j.idx_v] = Motion::new(m.translation.cross(&w), w);
+            data.dof_subspace[j.idx_v] = Motion::new(m.translation.cross(&w), w);
         } else {
-            subspace_of(j, &m, &mut data.dyn_s);
+            subspace_of(j, &m, &mut data.dof_subspace);
         }
-        data.dyn_inertia[i] =
+        data.body_inertia[i] =
             WorldInertia::from_body_shaped(&model.inertias[i], model.body_shape[i], &m);
     }
 }
@@ -251,26 +251,26 @@ pub(crate) fn joint_motion(model: &Model, data: &Data, i: usize, v: &[Real]) -> 
     let j = &model.joints[i];
     let mut out = Motion::zero();
     for k in 0..j.nv() {
-        out += data.dyn_s[j.idx_v + k] * v[j.idx_v + k];
+        out += data.dof_subspace[j.idx_v + k] * v[j.idx_v + k];
     }
     out
 }
 
-/// Body velocities `data.dyn_v[i]` (root frame, at the root origin) from the subspaces and `v`.
+/// Body velocities `data.body_velocity[i]` (root frame, at the root origin) from the subspaces and `v`.
 #[inline]
 pub(crate) fn fill_velocities(model: &Model, data: &mut Data, v: &[Real]) {
-    data.dyn_v[0] = Motion::zero();
+    data.body_velocity[0] = Motion::zero();
     for i in 1..model.joints.len() {
         let p = model.joints[i].parent;
         let vj = joint_motion(model, data, i, v);
-        data.dyn_v[i] = data.dyn_v[p] + vj;
+        data.body_velocity[i] = data.body_velocity[p] + vj;
     }
 }
 
-/// True if joint `a` is `b` or one of its ancestors (from the table in `data`).
+/// True if joint `a` is `b` or one of its ancestors (from the model's topology table).
 #[inline]
-pub(crate) fn is_ancestor_or_self(data: &Data, a: usize, b: usize) -> bool {
-    data.dyn_ancestor[a * data.dyn_njoints + b]
+pub(crate) fn is_ancestor_or_self(model: &Model, a: usize, b: usize) -> bool {
+    model.ancestor[a * model.joints.len() + b]
 }
 
 #[cfg(test)]

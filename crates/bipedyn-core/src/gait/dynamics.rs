@@ -280,7 +280,7 @@ pub(crate) fn root_wrench(
 ) -> Force {
     let mut base = model.inertias()[0].mul_motion(&Motion::new(-gravity, Vector3::zeros()));
     for &c in root_children {
-        base += data.local_placements[c].act_force(&data.dyn_f[c]);
+        base += data.local_placements[c].act_force(&data.body_force[c]);
     }
     base
 }

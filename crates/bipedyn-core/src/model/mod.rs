@@ -168,6 +168,12 @@ pub struct Model {
     /// alternate), so a pass in this order has two independent dependency chains for the processor to
     /// overlap instead of one long one.
     pub(crate) level_order: Vec<JointIndex>,
+    /// Topology: `ancestor[a · njoints + b]` is true if joint `a` is `b` or an ancestor of `b` (the root is
+    /// everyone's ancestor). Length njoints².
+    pub(crate) ancestor: Vec<bool>,
+    /// Topology: for each DOF, the previous DOF on its path to the root (the DOF before it in the same
+    /// joint, else the last DOF of the nearest ancestor joint that has DOFs); `nv` for none. Length nv.
+    pub(crate) dof_parent: Vec<usize>,
     /// Fingerprint of the structure (joint tree, joint kinds and sizes, frame attachments) that a
     /// [`Data`](crate::Data) depends on; see [`Data::check_model`](crate::Data::check_model).
     pub(crate) structure: u64,
@@ -200,6 +206,53 @@ fn structure_fingerprint(joints: &[Joint], frames: &[Frame]) -> u64 {
         eat(f.parent as u64);
     }
     h
+}
+
+/// `t[a · n + b]` is true if joint `a` is `b` or an ancestor of `b`, from the support paths; or
+/// [`Error::Allocation`] if the n² table cannot be had.
+fn ancestor_table(supports: &[Vec<JointIndex>]) -> Result<Vec<bool>> {
+    let what = "joint ancestor table (njoints²)";
+    let n = supports.len();
+    let nn = n.checked_mul(n).ok_or(Error::Allocation {
+        what,
+        bytes: usize::MAX,
+    })?;
+    let mut t = crate::error::try_vec(what, nn, false)?;
+    for (b, support) in supports.iter().enumerate() {
+        t[b] = true; // the root is everyone's ancestor
+        t[b * n + b] = true;
+        for &a in support {
+            t[a * n + b] = true;
+        }
+    }
+    Ok(t)
+}
+
+/// For each DOF, the previous DOF on its path to the root, `nv` for none.
+fn dof_parent_table(joints: &[Joint], nv: usize) -> Vec<usize> {
+    let mut t = vec![nv; nv];
+    for j in joints.iter().skip(1) {
+        for k in 0..j.nv() {
+            let dof = j.idx_v + k;
+            t[dof] = if k > 0 {
+                dof - 1
+            } else {
+                // Last DOF of the nearest ancestor with DOFs.
+                let mut p = j.parent;
+                let mut found = nv;
+                while p != 0 {
+                    let jp = &joints[p];
+                    if jp.nv() > 0 {
+                        found = jp.idx_v + jp.nv() - 1;
+                        break;
+                    }
+                    p = jp.parent;
+                }
+                found
+            };
+        }
+    }
+    t
 }
 
 /// What a body's inertial parameters allow the dynamics algorithms to skip.
@@ -853,8 +906,12 @@ impl ModelBuilder {
         let mut level_order: Vec<JointIndex> = (1..joints.len()).collect();
         level_order.sort_by_key(|&i| supports[i].len());
         let structure = structure_fingerprint(&joints, &frames);
+        let ancestor = ancestor_table(&supports)?;
+        let dof_parent = dof_parent_table(&joints, nv);
         Ok(Model {
             structure,
+            ancestor,
+            dof_parent,
             first_user_frame,
             level_order,
             body_shape,

@@ -192,41 +192,10 @@ pub enum Error {
 /// Result alias of the crate.
 pub type Result<T> = core::result::Result<T, Error>;
 
-/// Checks that `x` has length `expected` and only finite entries.
-pub fn check_vector(what: &'static str, x: &[f64], expected: usize) -> Result<()> {
-    if x.len() != expected {
-        return Err(Error::SizeMismatch {
-            what,
-            expected,
-            got: x.len(),
-        });
-    }
-    check_finite(what, x)
-}
-
-/// Checks that every entry of `x` is finite.
-pub fn check_finite(what: &'static str, x: &[f64]) -> Result<()> {
-    for (index, &value) in x.iter().enumerate() {
-        if !value.is_finite() {
-            return Err(Error::NonFinite { what, index, value });
-        }
-    }
-    Ok(())
-}
-
-/// Checks that every entry of a result is finite ([`Error::NonFiniteResult`] otherwise).
-pub fn check_result(what: &'static str, x: &[f64]) -> Result<()> {
-    // One branch-free pass (the compiler vectorises it); the position is looked up only on failure.
-    if !x.iter().fold(false, |bad, v| bad | !v.is_finite()) {
-        return Ok(());
-    }
-    let (index, &value) = x
-        .iter()
-        .enumerate()
-        .find(|(_, v)| !v.is_finite())
-        .unwrap_or((0, &f64::NAN));
-    Err(Error::NonFiniteResult { what, index, value })
-}
+// The checks live in [`crate::check`]; re-exported here under their old paths.
+pub use crate::check::{
+    check_placements, check_result, check_vector, finite_slice as check_finite,
+};
 
 /// A vector of `len` copies of `value`, or [`Error::Allocation`] if the memory cannot be had.
 pub fn try_vec<T: Clone>(what: &'static str, len: usize, value: T) -> Result<alloc::vec::Vec<T>> {
@@ -236,25 +205,4 @@ pub fn try_vec<T: Clone>(what: &'static str, len: usize, value: T) -> Result<all
         .map_err(|_| Error::Allocation { what, bytes })?;
     v.resize(len, value);
     Ok(v)
-}
-
-/// Checks that every placement's translation is finite (rotations of rigid transforms are bounded).
-pub fn check_placements(what: &'static str, x: &[crate::spatial::SE3]) -> Result<()> {
-    if x.iter()
-        .all(|m| m.translation.iter().all(|v| v.is_finite()))
-    {
-        return Ok(());
-    }
-    for (k, m) in x.iter().enumerate() {
-        for (c, &value) in m.translation.iter().enumerate() {
-            if !value.is_finite() {
-                return Err(Error::NonFiniteResult {
-                    what,
-                    index: 3 * k + c,
-                    value,
-                });
-            }
-        }
-    }
-    Ok(())
 }

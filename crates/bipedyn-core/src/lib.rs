@@ -38,6 +38,7 @@ extern crate alloc;
 compile_error!("bipedyn-core needs either the `std` or the `libm` feature for its math functions");
 
 pub mod algorithm;
+pub mod check;
 pub mod data;
 pub mod error;
 pub mod gait;

@@ -10,17 +10,19 @@ use alloc::string::String;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// A model, controller or solver parameter is out of its domain.
+    /// A model, controller or solver parameter is out of its domain (the checks of
+    /// [`bipedyn_core::check`] report here).
     #[error("invalid parameter {name} = {}: {reason}", bipedyn_core::error::Shown(*.value))]
     InvalidParameter {
-        /// Parameter name (e.g. `"BipedParams::m"`, `"OdeOptions::rtol"`).
+        /// Parameter name, `Type.field` (e.g. `"BipedParams.m"`, `"OdeOptions.rtol"`; see
+        /// [`bipedyn_core::check`]).
         name: String,
         /// The value given.
         value: f64,
         /// What is required of it.
         reason: &'static str,
     },
-    /// An input or an intermediate state is NaN or infinite.
+    /// An input or an intermediate state is NaN or infinite ([`check_state`]).
     #[error("{what}[{index}] = {value} is not finite")]
     NonFinite {
         /// Which quantity (`"x0"`, `"state"`).
@@ -103,53 +105,46 @@ pub enum Error {
 /// Result alias of the crate.
 pub type Result<T> = core::result::Result<T, Error>;
 
-/// Checks that `value` is finite and strictly positive.
-pub fn positive(name: &str, value: f64) -> Result<()> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::InvalidParameter {
-            name: name.into(),
+/// A failed check of [`bipedyn_core::check`] as the simulator's error: a bad parameter stays
+/// [`Error::InvalidParameter`] and a non-finite entry [`Error::NonFinite`] (with its index), anything else
+/// is [`Error::Core`].
+fn from_check(e: bipedyn_core::Error) -> Error {
+    match e {
+        bipedyn_core::Error::InvalidParameter {
+            name,
             value,
-            reason: "must be finite and > 0",
-        })
-    }
-}
-
-/// Checks that `value` is finite and ≥ 0.
-pub fn non_negative(name: &str, value: f64) -> Result<()> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(Error::InvalidParameter {
-            name: name.into(),
+            reason,
+        } => Error::InvalidParameter {
+            name,
             value,
-            reason: "must be finite and >= 0",
-        })
-    }
-}
-
-/// Checks that `value` is finite.
-pub fn finite(name: &str, value: f64) -> Result<()> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(Error::InvalidParameter {
-            name: name.into(),
-            value,
-            reason: "must be finite",
-        })
-    }
-}
-
-/// Checks every entry of a state for finiteness.
-pub fn check_state(what: &'static str, x: &[f64]) -> Result<()> {
-    for (index, &value) in x.iter().enumerate() {
-        if !value.is_finite() {
-            return Err(Error::NonFinite { what, index, value });
+            reason,
+        },
+        bipedyn_core::Error::NonFinite { what, index, value } => {
+            Error::NonFinite { what, index, value }
         }
+        other => Error::Core(other),
     }
-    Ok(())
+}
+
+/// [`bipedyn_core::check::positive`]: `value` finite and strictly positive.
+pub fn positive(name: &str, value: f64) -> Result<()> {
+    bipedyn_core::check::positive(name, value).map_err(from_check)
+}
+
+/// [`bipedyn_core::check::non_negative`]: `value` finite and ≥ 0.
+pub fn non_negative(name: &str, value: f64) -> Result<()> {
+    bipedyn_core::check::non_negative(name, value).map_err(from_check)
+}
+
+/// [`bipedyn_core::check::finite`]: `value` finite.
+pub fn finite(name: &str, value: f64) -> Result<()> {
+    bipedyn_core::check::finite(name, value).map_err(from_check)
+}
+
+/// [`bipedyn_core::check::check_state`]: every entry of a state finite ([`Error::NonFinite`] with the index
+/// of the first that is not).
+pub fn check_state(what: &'static str, x: &[f64]) -> Result<()> {
+    bipedyn_core::check::check_state(what, x).map_err(from_check)
 }
 
 /// Reserves room for `additional` more elements in `v`, or [`Error::TooLarge`] naming `what`.
@@ -169,5 +164,50 @@ fn limit_text(limit: &Option<usize>) -> String {
     match limit {
         Some(l) => alloc::format!("the limit of {l}"),
         None => String::from("the memory available"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn checks_keep_the_simulator_variants() {
+        positive("SimplestParams.gamma", 0.01).unwrap();
+        assert_eq!(
+            positive("SimplestParams.gamma", -1.0).unwrap_err(),
+            Error::InvalidParameter {
+                name: "SimplestParams.gamma".into(),
+                value: -1.0,
+                reason: "must be finite and > 0",
+            }
+        );
+        non_negative("P.x", 0.0).unwrap();
+        assert!(matches!(
+            non_negative("P.x", -1.0),
+            Err(Error::InvalidParameter { .. })
+        ));
+        assert!(matches!(
+            finite("P.x", f64::INFINITY),
+            Err(Error::InvalidParameter { .. })
+        ));
+        assert_eq!(
+            check_state("x0", &[0.1, f64::NAN, 0.2, 0.0])
+                .unwrap_err()
+                .to_string(),
+            "x0[1] = NaN is not finite"
+        );
+        assert!(matches!(
+            check_state("x0", &[0.1, f64::NAN]),
+            Err(Error::NonFinite {
+                what: "x0",
+                index: 1,
+                ..
+            })
+        ));
+        assert!(matches!(
+            from_check(bipedyn_core::Error::Singular { what: "x".into() }),
+            Error::Core(_)
+        ));
     }
 }

@@ -31,7 +31,7 @@ pub fn aba<'a>(
     model.check_v("v", v)?;
     model.check_v("tau", tau)?;
     aba_unchecked(model, data, q, v, tau)?;
-    crate::error::check_result("ddq", data.ddq.as_slice())?;
+    crate::check::check_result("ddq", data.ddq.as_slice())?;
     Ok(&data.ddq)
 }
 

@@ -35,7 +35,7 @@ pub fn forward_dynamics_cholesky<'a>(
         data.ddq[k] = tau[k] - data.nle[k];
     }
     cholesky_solve_in_place(&data.mass_matrix_cholesky, &mut data.ddq)?;
-    crate::error::check_result("ddq", data.ddq.as_slice())?;
+    crate::check::check_result("ddq", data.ddq.as_slice())?;
     Ok(&data.ddq)
 }
 

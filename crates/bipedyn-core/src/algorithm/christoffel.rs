@@ -25,7 +25,8 @@
 //! [`christoffel_symbols`] refuses such models; use [`coriolis_matrix`](super::coriolis::coriolis_matrix).
 
 use crate::data::Data;
-use crate::error::{check_result, Error, Result};
+use crate::check::check_result;
+use crate::error::{Error, Result};
 use crate::math::{DMatrix, Real};
 use crate::model::Model;
 

@@ -24,7 +24,7 @@ pub fn center_of_mass(model: &Model, data: &mut Data, q: &[Real]) -> Result<Vect
         });
     }
     data.com = data.subtree_mc[0] / m;
-    crate::error::check_result("com", data.com.as_slice())?;
+    crate::check::check_result("com", data.com.as_slice())?;
     Ok(data.com)
 }
 
@@ -61,6 +61,6 @@ pub fn com_jacobian<'a>(model: &Model, data: &'a mut Data, q: &[Real]) -> Result
             data.com_jacobian.set_column(j.idx_v + k, &col);
         }
     }
-    crate::error::check_result("com_jacobian", data.com_jacobian.as_slice())?;
+    crate::check::check_result("com_jacobian", data.com_jacobian.as_slice())?;
     Ok(&data.com_jacobian)
 }

@@ -43,7 +43,7 @@ pub fn integrate(model: &Model, q: &[Real], v: &[Real], dt: Real, out: &mut [Rea
         }
     }
     // Finite inputs can still overflow (q = 1e308, v·dt = 1e308): a result that is not finite is an error.
-    crate::error::check_finite("integrate result (q + v·dt overflows)", out)
+    crate::check::finite_slice("integrate result (q + v·dt overflows)", out)
 }
 
 /// `out = q1 ⊖ q0`, the velocity (length `nv`) that [`integrate`] turns `q0` into `q1` in unit time.

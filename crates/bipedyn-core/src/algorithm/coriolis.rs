@@ -71,7 +71,7 @@ pub fn coriolis_matrix<'a>(
             }
         }
     }
-    crate::error::check_result("coriolis_matrix", data.coriolis_matrix.as_slice())?;
+    crate::check::check_result("coriolis_matrix", data.coriolis_matrix.as_slice())?;
     Ok(&data.coriolis_matrix)
 }
 
@@ -109,7 +109,7 @@ pub fn mass_matrix_time_derivative<'a>(
             }
         }
     }
-    crate::error::check_result("mass_matrix_dot", data.mass_matrix_dot.as_slice())?;
+    crate::check::check_result("mass_matrix_dot", data.mass_matrix_dot.as_slice())?;
     Ok(&data.mass_matrix_dot)
 }
 

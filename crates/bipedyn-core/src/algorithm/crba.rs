@@ -28,7 +28,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[Real]) -> Result<&'a DMa
     data.check_model(model)?;
     model.check_q(q)?;
     crba_unchecked(model, data, q);
-    crate::error::check_result("mass_matrix", data.mass_matrix.as_slice())?;
+    crate::check::check_result("mass_matrix", data.mass_matrix.as_slice())?;
     Ok(&data.mass_matrix)
 }
 

@@ -33,7 +33,7 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[Real], v: &[Real]) ->
         k += 0.5 * vi.dot(&data.body_inertia[i].mul_motion(vi));
     }
     data.kinetic_energy = k;
-    crate::error::check_result("kinetic_energy", &[k])?;
+    crate::check::check_result("kinetic_energy", &[k])?;
     Ok(k)
 }
 
@@ -51,7 +51,7 @@ pub fn potential_energy(model: &Model, data: &mut Data, q: &[Real]) -> Result<Re
         p -= b.mass * g.dot(&c);
     }
     data.potential_energy = p;
-    crate::error::check_result("potential_energy", &[p])?;
+    crate::check::check_result("potential_energy", &[p])?;
     Ok(p)
 }
 
@@ -59,6 +59,6 @@ pub fn potential_energy(model: &Model, data: &mut Data, q: &[Real]) -> Result<Re
 pub fn mechanical_energy(model: &Model, data: &mut Data, q: &[Real], v: &[Real]) -> Result<Real> {
     let k = kinetic_energy(model, data, q, v)?;
     let p = potential_energy(model, data, q)?;
-    crate::error::check_result("mechanical_energy", &[k + p])?;
+    crate::check::check_result("mechanical_energy", &[k + p])?;
     Ok(k + p)
 }

@@ -40,7 +40,7 @@ pub fn frame_jacobian<'a>(
     if reference == ReferenceFrame::Local {
         rotate_jacobian_to_local(&mut data.jacobian, &o_m_f.rotation);
     }
-    crate::error::check_result("jacobian", data.jacobian.as_slice())?;
+    crate::check::check_result("jacobian", data.jacobian.as_slice())?;
     Ok(&data.jacobian)
 }
 
@@ -59,7 +59,7 @@ pub fn point_jacobian<'a>(
     data.check_model(model)?;
     model.check_q(q)?;
     model.joint(joint)?;
-    crate::error::check_finite("point", point.as_slice())?;
+    crate::check::finite_slice("point", point.as_slice())?;
     support_placements_unchecked(model, data, q, joint);
     let m = data.joint_placements[joint];
     let p = m.act_point(point);
@@ -67,7 +67,7 @@ pub fn point_jacobian<'a>(
     if reference == ReferenceFrame::Local {
         rotate_jacobian_to_local(&mut data.jacobian, &m.rotation);
     }
-    crate::error::check_result("jacobian", data.jacobian.as_slice())?;
+    crate::check::check_result("jacobian", data.jacobian.as_slice())?;
     Ok(&data.jacobian)
 }
 
@@ -213,8 +213,8 @@ pub fn add_frame_wrench_torques(
 ) -> Result<()> {
     data.check_model(model)?;
     model.check_q(q)?;
-    crate::error::check_finite("wrench.linear", wrench.linear.as_slice())?;
-    crate::error::check_finite("wrench.angular", wrench.angular.as_slice())?;
+    crate::check::finite_slice("wrench.linear", wrench.linear.as_slice())?;
+    crate::check::finite_slice("wrench.angular", wrench.angular.as_slice())?;
     if out.len() != model.nv() {
         return Err(crate::Error::SizeMismatch {
             what: "out",

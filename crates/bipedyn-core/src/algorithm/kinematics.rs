@@ -14,7 +14,7 @@ pub fn forward_kinematics<'a>(model: &Model, data: &'a mut Data, q: &[Real]) -> 
     data.check_model(model)?;
     model.check_q(q)?;
     forward_kinematics_unchecked(model, data, q);
-    crate::error::check_placements("frame_placements", &data.frame_placements)?;
+    crate::check::check_placements("frame_placements", &data.frame_placements)?;
     Ok(&data.frame_placements)
 }
 
@@ -112,7 +112,7 @@ pub fn frame_placement(
     let f = model.frame(frame)?;
     support_placements_unchecked(model, data, q, f.parent);
     let m = data.joint_placements[f.parent] * f.placement;
-    crate::error::check_placements("frame_placement", core::slice::from_ref(&m))?;
+    crate::check::check_placements("frame_placement", core::slice::from_ref(&m))?;
     data.frame_placements[frame] = m;
     Ok(m)
 }

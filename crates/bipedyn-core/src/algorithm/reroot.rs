@@ -57,7 +57,7 @@ impl RerootMap {
     /// Maps an old configuration (length old nq) to the new one (`out`, length new nq = old nq).
     pub fn map_q(&self, q_old: &[Real], out: &mut [Real]) -> Result<()> {
         let n = self.q_index.len();
-        crate::error::check_vector("q_old", q_old, n)?;
+        crate::check::check_vector("q_old", q_old, n)?;
         if out.len() != n {
             return Err(Error::SizeMismatch {
                 what: "out",
@@ -73,7 +73,7 @@ impl RerootMap {
     /// Maps a new configuration, velocity or torque vector back to the old ordering.
     pub fn unmap_q(&self, q_new: &[Real], out: &mut [Real]) -> Result<()> {
         let n = self.q_index.len();
-        crate::error::check_vector("q_new", q_new, n)?;
+        crate::check::check_vector("q_new", q_new, n)?;
         if out.len() != n {
             return Err(Error::SizeMismatch {
                 what: "out",
@@ -98,7 +98,7 @@ pub fn reroot(model: &Model, frame: FrameIndex, gravity: Vector3) -> Result<(Mod
             reason: String::from("re-rooting needs a fixed-base model (no free-flyer)"),
         });
     }
-    crate::error::check_finite("gravity", gravity.as_slice())?;
+    crate::check::finite_slice("gravity", gravity.as_slice())?;
     let f = model.frame(frame)?;
     let s = f.parent;
     let x = f.placement;

@@ -38,7 +38,7 @@ pub fn rnea<'a>(
     model.check_v("v", v)?;
     model.check_v("a", a)?;
     rnea_unchecked(model, data, q, v, Some(a));
-    crate::error::check_result("tau", data.tau.as_slice())?;
+    crate::check::check_result("tau", data.tau.as_slice())?;
     Ok(&data.tau)
 }
 
@@ -55,7 +55,7 @@ pub fn nonlinear_effects<'a>(
     model.check_v("v", v)?;
     rnea_unchecked(model, data, q, v, None);
     data.nle.copy_from(&data.tau);
-    crate::error::check_result("nle", data.nle.as_slice())?;
+    crate::check::check_result("nle", data.nle.as_slice())?;
     Ok(&data.nle)
 }
 
@@ -66,7 +66,7 @@ pub fn gravity_torques<'a>(model: &Model, data: &'a mut Data, q: &[Real]) -> Res
     data.check_model(model)?;
     model.check_q(q)?;
     gravity_unchecked(model, data, q);
-    crate::error::check_result("gravity_torque", data.gravity_torque.as_slice())?;
+    crate::check::check_result("gravity_torque", data.gravity_torque.as_slice())?;
     Ok(&data.gravity_torque)
 }
 

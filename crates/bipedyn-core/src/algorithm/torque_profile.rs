@@ -34,7 +34,7 @@ pub struct JointTrajectory {
 }
 
 fn check_times(time: &[Real]) -> Result<()> {
-    crate::error::check_finite("time", time)?; // finite, so `<=` below also catches equal times
+    crate::check::finite_slice("time", time)?; // finite, so `<=` below also catches equal times
     for k in 1..time.len() {
         if time[k] <= time[k - 1] {
             return Err(Error::InvalidParameter {
@@ -59,9 +59,9 @@ impl JointTrajectory {
     ) -> Result<Self> {
         let n = time.len();
         let (nq, nv) = (model.nq(), model.nv());
-        crate::error::check_vector("q samples", &q, n * nq)?;
-        crate::error::check_vector("v samples", &v, n * nv)?;
-        crate::error::check_vector("a samples", &a, n * nv)?;
+        crate::check::check_vector("q samples", &q, n * nq)?;
+        crate::check::check_vector("v samples", &v, n * nv)?;
+        crate::check::check_vector("a samples", &a, n * nv)?;
         check_times(&time)?;
         Ok(Self {
             time,
@@ -94,7 +94,7 @@ impl JointTrajectory {
                 reason: "a not-a-knot spline needs at least 4 samples",
             });
         }
-        crate::error::check_vector("q samples", &q, n * nq)?;
+        crate::check::check_vector("q samples", &q, n * nq)?;
         check_times(&time)?;
         let mut v = vec![0.0; n * nq];
         let mut a = vec![0.0; n * nq];
@@ -500,9 +500,9 @@ pub(crate) fn summarize_profile_with(
             });
         }
     }
-    crate::error::check_finite("time", time)?;
-    crate::error::check_finite("torque", torque)?;
-    crate::error::check_finite("speed", speed)?;
+    crate::check::finite_slice("time", time)?;
+    crate::check::finite_slice("torque", torque)?;
+    crate::check::finite_slice("speed", speed)?;
     power.clear();
     power.extend(torque.iter().zip(speed).map(|(t, v)| t * v));
     let power = &power[..];

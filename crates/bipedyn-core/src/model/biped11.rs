@@ -243,13 +243,7 @@ impl Biped11Params {
     /// or non-finite height or mass.
     pub fn try_human(height: Real, mass: Real) -> Result<Self> {
         for (name, x) in [("height", height), ("mass", mass)] {
-            if !x.is_finite() || x <= 0.0 {
-                return Err(Error::InvalidParameter {
-                    name: format!("Biped11Params::human.{name}"),
-                    value: x,
-                    reason: "must be finite and > 0",
-                });
-            }
+            crate::check::positive(&format!("Biped11Params::human.{name}"), x)?;
         }
         Ok(Self::human(height, mass))
     }
@@ -447,13 +441,7 @@ impl Biped11Params {
             ("foot_width", self.foot_width),
         ];
         for (name, x) in positive {
-            if !x.is_finite() || x <= 0.0 {
-                return Err(Error::InvalidParameter {
-                    name: format!("Biped11Params.{name}"),
-                    value: x,
-                    reason: "must be finite and > 0",
-                });
-            }
+            crate::check::positive(&format!("Biped11Params.{name}"), x)?;
             if x > crate::model::MAX_LENGTH {
                 return Err(Error::InvalidParameter {
                     name: format!("Biped11Params.{name}"),
@@ -466,13 +454,7 @@ impl Biped11Params {
             ("ankle_height", self.ankle_height),
             ("heel_to_ankle", self.heel_to_ankle),
         ] {
-            if !x.is_finite() || x < 0.0 {
-                return Err(Error::InvalidParameter {
-                    name: format!("Biped11Params.{name}"),
-                    value: x,
-                    reason: "must be finite and ≥ 0",
-                });
-            }
+            crate::check::non_negative(&format!("Biped11Params.{name}"), x)?;
         }
         if self.heel_to_ankle > self.foot_length {
             return Err(Error::InvalidParameter {
@@ -482,21 +464,9 @@ impl Biped11Params {
             });
         }
         for (name, s) in self.segments() {
-            if !s.mass.is_finite() || s.mass < 0.0 {
-                return Err(Error::InvalidParameter {
-                    name: format!("Biped11Params.{name}.mass"),
-                    value: s.mass,
-                    reason: "must be finite and ≥ 0",
-                });
-            }
+            crate::check::non_negative(&format!("Biped11Params.{name}.mass"), s.mass)?;
             for k in 0..3 {
-                if !s.com[k].is_finite() {
-                    return Err(Error::InvalidParameter {
-                        name: format!("Biped11Params.{name}.com[{k}]"),
-                        value: s.com[k],
-                        reason: "must be finite",
-                    });
-                }
+                crate::check::finite(&format!("Biped11Params.{name}.com[{k}]"), s.com[k])?;
             }
             segment_inertia(s).validate(name)?;
         }

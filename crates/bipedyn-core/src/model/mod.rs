@@ -120,7 +120,7 @@ pub fn check_name(what: &str, name: &str) -> Result<()> {
 
 /// [`MAX_GRAVITY`] on each component.
 fn check_gravity(g: &Vector3) -> Result<()> {
-    crate::error::check_finite("gravity", g.as_slice())?;
+    crate::check::finite_slice("gravity", g.as_slice())?;
     for (k, &c) in g.iter().enumerate() {
         check_bound(
             || format!("gravity[{k}]"),
@@ -449,7 +449,7 @@ impl Model {
     /// quaternion is refused with [`Error::InvalidParameter`] naming `q[i..i+4]` and its norm, rather than
     /// being read as some rotation.
     pub fn check_q(&self, q: &[Real]) -> Result<()> {
-        crate::error::check_vector("q", q, self.nq)?;
+        crate::check::check_vector("q", q, self.nq)?;
         if self.has_free_flyer() {
             let i = self.joints[1].idx_q + 3;
             let n = crate::math::sqrt(q[i..i + 4].iter().map(|x| x * x).sum::<Real>());
@@ -469,7 +469,7 @@ impl Model {
     }
     /// Checks a velocity-sized vector (length `nv`, finite).
     pub fn check_v(&self, what: &'static str, v: &[Real]) -> Result<()> {
-        crate::error::check_vector(what, v, self.nv)
+        crate::check::check_vector(what, v, self.nv)
     }
     /// The first joint whose position in `q` is outside its limits, as an error naming it.
     pub fn check_limits(&self, q: &[Real]) -> Result<()> {

@@ -1,11 +1,17 @@
-//! Seeded sample models and inputs for tests and benchmarks: random kinematic trees (fixed or floating
-//! base), a humanoid-shaped 31-DOF random tree, random configurations. Deterministic for a given seed and
-//! free of external dependencies (a SplitMix64 generator).
+//! Support of the tests and benchmarks of the workspace, one of each:
+//!
+//! * **Random source**: [`SplitMix64`], seeded and free of external dependencies, with seeded sample models
+//!   (random kinematic trees, fixed or floating base; a humanoid-shaped 31-DOF tree) and inputs
+//!   ([`random_configuration`], [`random_vector`]).
+//! * **Comparisons**: [`assert_close!`](crate::assert_close) with the named tolerances of [`tol`]
+//!   (`tol::MACHINE`, `tol::ALGORITHM`, `tol::FD`).
+//! * **Allocation counting** (feature `std`): [`CountingAllocator`], to install as the global allocator of a
+//!   test binary, and [`count_allocations`].
 
 use alloc::format;
 use alloc::vec::Vec;
 
-use crate::math::{Matrix3, Real, Vector3};
+use crate::math::{na as nalgebra, Matrix3, Real, Vector3};
 use crate::model::{JointKind, JointLimits, JointSpec, Model, ModelBuilder};
 use crate::spatial::{Inertia, SE3};
 
@@ -213,4 +219,251 @@ pub fn random_configuration(model: &Model, rng: &mut SplitMix64) -> Vec<Real> {
 /// A random vector of length `n` with entries in [-s, s].
 pub fn random_vector(n: usize, s: Real, rng: &mut SplitMix64) -> Vec<Real> {
     (0..n).map(|_| rng.uniform(-s, s)).collect()
+}
+
+/// Named tolerances of the tests, and the [`Tol`] that [`assert_close!`](crate::assert_close) takes.
+pub mod tol {
+    /// A tolerance: `|actual − expected| ≤ max(abs, rel · |expected|)` entry by entry (with `rel = abs = t`
+    /// that is `t · max(|expected|, 1)`).
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Tol {
+        /// Relative part, times `|expected|`.
+        pub rel: f64,
+        /// Absolute floor.
+        pub abs: f64,
+    }
+
+    impl Tol {
+        /// `rel = abs = t`.
+        pub const fn new(t: f64) -> Self {
+            Self { rel: t, abs: t }
+        }
+        /// The same relative part with the absolute floor multiplied by `max(scale, 1)`: for comparisons
+        /// whose error grows with the size of the whole result (e.g. `scale` = its largest entry).
+        pub fn scaled(self, scale: f64) -> Self {
+            Self {
+                rel: self.rel,
+                abs: self.abs * scale.max(1.0),
+            }
+        }
+        /// The allowed difference for `expected`.
+        pub fn allowed(&self, expected: f64) -> f64 {
+            self.abs.max(self.rel * expected.abs())
+        }
+    }
+
+    /// Round-off of one computation done two ways with the same operations in another order (a result and
+    /// its reference implementation, a round trip through a file): `1e-12`.
+    pub const MACHINE: Tol = Tol::new(1e-12);
+    /// Two algorithms of different structure (RNEA against the Lagrangian form, ABA against Cholesky),
+    /// whose round-off grows with the tree depth: `1e-10`.
+    pub const ALGORITHM: Tol = Tol::new(1e-10);
+    /// A central finite difference with a step of about `1e-5`/`1e-6` (truncation and cancellation error):
+    /// `1e-6`.
+    pub const FD: Tol = Tol::new(1e-6);
+}
+
+/// What [`assert_close!`](crate::assert_close) compares: a scalar, an array, a slice, a `Vec` or a
+/// (contiguous) nalgebra matrix or vector, as a slice of its entries (column-major for matrices).
+pub trait Values {
+    /// The entries.
+    fn values(&self) -> &[f64];
+}
+
+impl Values for f64 {
+    fn values(&self) -> &[f64] {
+        core::slice::from_ref(self)
+    }
+}
+impl Values for [f64] {
+    fn values(&self) -> &[f64] {
+        self
+    }
+}
+impl<const N: usize> Values for [f64; N] {
+    fn values(&self) -> &[f64] {
+        self
+    }
+}
+impl Values for Vec<f64> {
+    fn values(&self) -> &[f64] {
+        self
+    }
+}
+impl<T: Values + ?Sized> Values for &T {
+    fn values(&self) -> &[f64] {
+        (**self).values()
+    }
+}
+impl<R, C, S> Values for nalgebra::Matrix<f64, R, C, S>
+where
+    R: nalgebra::Dim,
+    C: nalgebra::Dim,
+    S: nalgebra::RawStorage<f64, R, C> + nalgebra::IsContiguous,
+{
+    fn values(&self) -> &[f64] {
+        self.as_slice()
+    }
+}
+
+/// `Ok` if `actual` and `expected` have the same length and every entry is within `tol`
+/// (`|a − e| ≤ max(tol.abs, tol.rel · |e|)`; NaN is never close), else a message with the first index at
+/// fault and both values. Used by [`assert_close!`](crate::assert_close).
+pub fn close(
+    actual: &(impl Values + ?Sized),
+    expected: &(impl Values + ?Sized),
+    tol: tol::Tol,
+) -> Result<(), alloc::string::String> {
+    let (a, e) = (actual.values(), expected.values());
+    if a.len() != e.len() {
+        return Err(format!("lengths differ: {} vs {}", a.len(), e.len()));
+    }
+    for (index, (&x, &y)) in a.iter().zip(e).enumerate() {
+        let allowed = tol.allowed(y);
+        let diff = (x - y).abs();
+        // `!(diff <= allowed)` so that a NaN fails.
+        if !(diff <= allowed) && x != y {
+            return Err(format!(
+                "index {index}: actual {x:e}, expected {y:e}, |difference| {diff:e} > {allowed:e} \
+                 (tolerance rel {:e}, abs {:e})",
+                tol.rel, tol.abs
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Asserts that two scalars, arrays, slices, vectors or matrices are equal to a [`tol::Tol`]
+/// (`|a − e| ≤ max(abs, rel · |e|)` entry by entry); on failure prints both values, the index and the
+/// tolerance, then the optional message.
+///
+/// ```
+/// use bipedyn_core::assert_close;
+/// use bipedyn_core::testing::tol;
+/// assert_close!([1.0, 2.0], [1.0, 2.0 + 1e-13], tol::MACHINE);
+/// assert_close!(100.0, 100.0 + 1e-9, tol::MACHINE, "scaled by {}", 100);
+/// ```
+#[macro_export]
+macro_rules! assert_close {
+    ($actual:expr, $expected:expr, $tol:expr $(,)?) => {
+        if let Err(msg) = $crate::testing::close(&$actual, &$expected, $tol) {
+            panic!(
+                "assert_close!({}, {}) failed: {}",
+                stringify!($actual),
+                stringify!($expected),
+                msg
+            );
+        }
+    };
+    ($actual:expr, $expected:expr, $tol:expr, $($arg:tt)+) => {
+        if let Err(msg) = $crate::testing::close(&$actual, &$expected, $tol) {
+            panic!(
+                "assert_close!({}, {}) failed: {}: {}",
+                stringify!($actual),
+                stringify!($expected),
+                msg,
+                format_args!($($arg)+)
+            );
+        }
+    };
+}
+
+/// The counting allocator of the tests: forwards to the system allocator and counts, per thread, the
+/// allocations (and reallocations) and bytes asked for, so that a test can show that a call allocates
+/// nothing. A test binary installs it with
+///
+/// ```ignore
+/// #[global_allocator]
+/// static ALLOC: bipedyn_core::testing::CountingAllocator = bipedyn_core::testing::CountingAllocator;
+/// ```
+///
+/// and measures with [`count_allocations`] (or reads [`allocations`] before and after). Counters are per
+/// thread: the test harness's own threads do not disturb a measurement.
+#[cfg(feature = "std")]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CountingAllocator;
+
+#[cfg(feature = "std")]
+std::thread_local! {
+    static ALLOCATIONS: core::cell::Cell<usize> = const { core::cell::Cell::new(0) };
+    static ALLOCATED_BYTES: core::cell::Cell<usize> = const { core::cell::Cell::new(0) };
+}
+
+#[cfg(feature = "std")]
+fn record(bytes: usize) {
+    // `try_with`: the thread-local may already be gone while a thread shuts down.
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+    let _ = ALLOCATED_BYTES.try_with(|c| c.set(c.get() + bytes));
+}
+
+// The only unsafe code of the crate, test support only: a `GlobalAlloc` forwarding to the system allocator.
+#[cfg(feature = "std")]
+#[allow(unsafe_code)]
+// SAFETY: every method forwards its arguments unchanged to `std::alloc::System`, which upholds the
+// `GlobalAlloc` contract; counting touches only thread-local `Cell`s and never allocates.
+unsafe impl std::alloc::GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        record(layout.size());
+        // SAFETY: the caller's contract for `alloc` is passed on unchanged.
+        unsafe { std::alloc::System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        // SAFETY: `ptr` was allocated by `System` with `layout` (through this forwarder).
+        unsafe { std::alloc::System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new_size: usize) -> *mut u8 {
+        record(new_size);
+        // SAFETY: the caller's contract for `realloc` is passed on unchanged.
+        unsafe { std::alloc::System.realloc(ptr, layout, new_size) }
+    }
+}
+
+/// Allocations (and reallocations) counted by [`CountingAllocator`] on this thread so far (0 if it is not
+/// the global allocator).
+#[cfg(feature = "std")]
+pub fn allocations() -> usize {
+    ALLOCATIONS.with(|c| c.get())
+}
+
+/// Bytes asked for by the allocations counted by [`CountingAllocator`] on this thread so far.
+#[cfg(feature = "std")]
+pub fn allocated_bytes() -> usize {
+    ALLOCATED_BYTES.with(|c| c.get())
+}
+
+/// Runs `f` and returns the number of allocations it made on this thread (counted by
+/// [`CountingAllocator`], which must be the global allocator) with its result.
+#[cfg(feature = "std")]
+pub fn count_allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
+    let before = allocations();
+    let r = f();
+    (allocations() - before, r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tol;
+
+    #[test]
+    fn close_passes_within_and_fails_beyond_the_tolerance() {
+        super::close(&[1.0, 1e6], &[1.0 + 1e-13, 1e6 + 1e-7], tol::MACHINE).unwrap();
+        let msg = super::close(&[1.0, 2.0, 3.0], &[1.0, 2.0, 3.1], tol::MACHINE).unwrap_err();
+        assert!(
+            msg.starts_with("index 2: actual 3e0, expected 3.1e0"),
+            "{msg}"
+        );
+        assert!(super::close(&f64::NAN, &f64::NAN, tol::FD).is_err());
+        super::close(&f64::INFINITY, &f64::INFINITY, tol::FD).unwrap();
+        assert!(super::close(&[1.0], &[1.0, 2.0], tol::FD).is_err());
+        // The scaled floor: 1e-12 · 1000.
+        super::close(&0.0, &5e-10, tol::MACHINE.scaled(1000.0)).unwrap();
+        assert!(super::close(&0.0, &5e-10, tol::MACHINE).is_err());
+    }
+
+    #[test]
+    #[should_panic(expected = "index 1: actual 2e0, expected 2.5e0")]
+    fn assert_close_prints_index_and_values() {
+        let v = crate::math::DVector::from_vec(alloc::vec![1.0, 2.0]);
+        crate::assert_close!(v, [1.0, 2.5], tol::ALGORITHM, "case {}", 7);
+    }
 }

@@ -1,47 +1,19 @@
 //! No dynamics algorithm allocates after `Data::new` (and `Data::reserve_christoffel` for the nv³ workspace),
 //! and `Data::new` itself allocates no nv³ buffer (counting global allocator, per thread).
-#![allow(unsafe_code)] // a counting global allocator needs `unsafe impl GlobalAlloc`; test only
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
 use bipedyn_core::math::Vector3;
 use bipedyn_core::model::biped11::biped11;
 use bipedyn_core::testing::{
-    random_configuration, random_tree, random_vector, RandomTreeOptions, SplitMix64,
+    self, count_allocations, random_configuration, random_tree, random_vector, CountingAllocator,
+    RandomTreeOptions, SplitMix64,
 };
 use bipedyn_core::*;
 
-struct Counting;
-
-thread_local! {
-    static COUNT: Cell<usize> = const { Cell::new(0) };
-    static BYTES: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        COUNT.with(|c| c.set(c.get() + 1));
-        BYTES.with(|c| c.set(c.get() + layout.size()));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        COUNT.with(|c| c.set(c.get() + 1));
-        BYTES.with(|c| c.set(c.get() + new_size));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static ALLOC: CountingAllocator = CountingAllocator;
 
-fn allocations<F: FnMut()>(mut f: F) -> usize {
-    let before = COUNT.with(|c| c.get());
-    f();
-    COUNT.with(|c| c.get()) - before
+fn allocations<F: FnMut()>(f: F) -> usize {
+    count_allocations(f).0
 }
 
 #[test]
@@ -98,9 +70,9 @@ fn dynamics_algorithms_do_not_allocate() {
 }
 
 fn allocated_bytes<F: FnMut()>(mut f: F) -> usize {
-    let before = BYTES.with(|c| c.get());
+    let before = testing::allocated_bytes();
     f();
-    BYTES.with(|c| c.get()) - before
+    testing::allocated_bytes() - before
 }
 
 /// A 1,500-joint chain: `Data::new` asked for two nv³ arrays (2 × 27 GB) and aborted. Now it takes the nv²

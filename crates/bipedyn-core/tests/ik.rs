@@ -1,10 +1,6 @@
 //! Inverse kinematics: the closed-form biped11 leg IK and the Levenberg–Marquardt solver.
-// The counting global allocator below is the only unsafe code: forwarding to the system allocator.
-#![allow(unsafe_code)]
 
 mod common;
-
-use std::cell::Cell;
 
 use bipedyn_core::math::{axis_angle, deg, Matrix3, Vector3};
 use bipedyn_core::model::biped11::{self, Biped11Params, LEFT_SOLE, RIGHT_SOLE};
@@ -14,31 +10,12 @@ use bipedyn_core::{
     SE3,
 };
 
-// ---- a per-thread counting allocator, to check that the solvers allocate nothing ----
+// ---- the per-thread counting allocator of bipedyn_core::testing, to check that the solvers allocate nothing ----
 
-struct Counting;
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-unsafe impl std::alloc::GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        unsafe { std::alloc::System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
-        unsafe { std::alloc::System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, size: usize) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        unsafe { std::alloc::System.realloc(ptr, layout, size) }
-    }
-}
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static ALLOC: bipedyn_core::testing::CountingAllocator = bipedyn_core::testing::CountingAllocator;
 
-fn allocations() -> usize {
-    ALLOCATIONS.with(|c| c.get())
-}
+use bipedyn_core::testing::allocations;
 
 // ---- helpers ----
 

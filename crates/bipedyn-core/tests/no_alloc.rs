@@ -1,10 +1,6 @@
 //! After `Data::new`, the algorithms allocate nothing: a counting global allocator proves it.
-#![allow(unsafe_code)]
 
 mod common;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
 use bipedyn_core::math::Vector3;
 use bipedyn_core::model::biped11::{self, LEFT_SOLE};
@@ -13,42 +9,10 @@ use bipedyn_core::{
     frame_placement, point_jacobian, Data, ReferenceFrame,
 };
 
-struct Counting;
-
-thread_local! {
-    static ON: Cell<bool> = const { Cell::new(false) };
-    static COUNT: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if ON.with(|c| c.get()) {
-            COUNT.with(|c| c.set(c.get() + 1));
-        }
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if ON.with(|c| c.get()) {
-            COUNT.with(|c| c.set(c.get() + 1));
-        }
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static ALLOC: bipedyn_core::testing::CountingAllocator = bipedyn_core::testing::CountingAllocator;
 
-/// Number of allocations made by `f` on this thread.
-pub fn allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
-    COUNT.with(|c| c.set(0));
-    ON.with(|c| c.set(true));
-    let r = f();
-    ON.with(|c| c.set(false));
-    (COUNT.with(|c| c.get()), r)
-}
+use bipedyn_core::testing::count_allocations as allocations;
 
 #[test]
 fn the_counter_counts() {

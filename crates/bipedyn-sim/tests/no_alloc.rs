@@ -1,39 +1,11 @@
 //! The stride map (plain and variational) allocates nothing: checked with a counting global allocator.
-// A counting global allocator needs `unsafe impl GlobalAlloc`; this test binary is the only place allowed.
-#![allow(unsafe_code)]
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-struct Counting;
-
-// Allocations of this thread only: the test harness's own threads (its output, on a loaded machine
-// late enough to fall inside the measured window) must not count.
-thread_local! {
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn allocs() -> usize {
-    ALLOCS.with(|c| c.get())
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, new_size: usize) -> *mut u8 {
-        ALLOCS.with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(p, l, new_size) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-}
-
+// The per-thread counting allocator of bipedyn_core::testing: the test harness's own threads (its output, on
+// a loaded machine late enough to fall inside the measured window) do not count.
 #[global_allocator]
-static A: Counting = Counting;
+static ALLOC: bipedyn_core::testing::CountingAllocator = bipedyn_core::testing::CountingAllocator;
 
+use bipedyn_core::testing::allocations as allocs;
 use bipedyn_sim::math::SVec;
 use bipedyn_sim::stride::{stride, stride_n_variational, StrideOptions};
 use bipedyn_sim::walkers::*;

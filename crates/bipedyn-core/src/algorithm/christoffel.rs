@@ -24,8 +24,8 @@
 //! DOF motions (zero for the base DOFs: `D` does not depend on the base pose), but
 //! [`christoffel_symbols`] refuses such models; use [`coriolis_matrix`](super::coriolis::coriolis_matrix).
 
-use crate::data::Data;
 use crate::check::check_result;
+use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::math::{DMatrix, Real};
 use crate::model::Model;

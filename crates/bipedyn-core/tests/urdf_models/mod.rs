@@ -212,20 +212,16 @@ pub fn free_flyer_model() -> Model {
     b.build().unwrap()
 }
 
-/// A small deterministic generator for test configurations (xorshift64*).
-pub struct Rng(u64);
+/// Test configurations from the one random source of the tests (`testing::SplitMix64`).
+pub struct Rng(bipedyn_core::testing::SplitMix64);
 
 impl Rng {
     pub fn new(seed: u64) -> Self {
-        Self(seed.max(1))
+        Self(bipedyn_core::testing::SplitMix64::new(seed))
     }
     /// Uniform in [lo, hi).
     pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let x = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
-        lo + (hi - lo) * (x as f64 / (1u64 << 53) as f64)
+        self.0.uniform(lo, hi)
     }
     /// A random configuration of `model`: joints within ±2 (or their limits), unit quaternions for
     /// free-flyers.

@@ -238,11 +238,12 @@ pub mod tol {
         pub const fn new(t: f64) -> Self {
             Self { rel: t, abs: t }
         }
-        /// The same relative part with the absolute floor multiplied by `max(scale, 1)`: for comparisons
-        /// whose error grows with the size of the whole result (e.g. `scale` = its largest entry).
+        /// The absolute tolerance `abs · max(scale, 1)` (no relative part): for comparisons whose error grows
+        /// with the size of the whole result (`scale` = its largest entry), as `‖a − e‖∞ ≤ t · max(s, 1)`.
+        /// `scaled(1.0)` is the plain absolute tolerance `abs`.
         pub fn scaled(self, scale: f64) -> Self {
             Self {
-                rel: self.rel,
+                rel: 0.0,
                 abs: self.abs * scale.max(1.0),
             }
         }
@@ -457,6 +458,7 @@ mod tests {
         assert!(super::close(&[1.0], &[1.0, 2.0], tol::FD).is_err());
         // The scaled floor: 1e-12 · 1000.
         super::close(&0.0, &5e-10, tol::MACHINE.scaled(1000.0)).unwrap();
+        assert!(super::close(&2e4, &(2e4 + 1e-8), tol::MACHINE.scaled(1.0)).is_err());
         assert!(super::close(&0.0, &5e-10, tol::MACHINE).is_err());
     }
 

@@ -3,7 +3,8 @@
 use bipedyn_core::algorithm::cholesky::cholesky_in_place;
 use bipedyn_core::math::{DMatrix, DVector};
 use bipedyn_core::testing::{
-    humanoid_tree, random_configuration, random_tree, random_vector, RandomTreeOptions, SplitMix64,
+    humanoid_tree, random_configuration, random_tree, random_vector, tol, RandomTreeOptions,
+    SplitMix64,
 };
 use bipedyn_core::*;
 
@@ -43,10 +44,11 @@ fn crba_equals_eq14_reference() {
             let q = random_configuration(&model, &mut rng);
             let reference = mass_matrix_reference(&model, &mut data, &q).unwrap();
             let d = crba(&model, &mut data, &q).unwrap().clone();
-            let err = max_abs(&(&d - &reference));
-            assert!(
-                err <= 1e-12 * max_abs(&reference).max(1.0),
-                "{}: {err:e}",
+            assert_close!(
+                d,
+                reference,
+                tol::MACHINE.scaled(max_abs(&reference)),
+                "{}",
                 model.name()
             );
         }
@@ -92,29 +94,21 @@ fn rnea_equals_d_qdd_plus_c_qd_plus_g() {
                 DVector::from_column_slice(&a),
             );
             let lagrange = &d * &av + &c * &vv + &g;
-            let scale = tau.amax().max(1.0);
-            assert!(
-                (&tau - &lagrange).amax() <= 1e-10 * scale,
-                "{}",
-                model.name()
-            );
+            let scaled = tol::ALGORITHM.scaled(tau.amax());
+            assert_close!(tau, lagrange, scaled, "{}", model.name());
             // Nonlinear effects and gravity shortcuts.
             let nle = nonlinear_effects(&model, &mut data, &q, &v)
                 .unwrap()
                 .clone();
-            assert!((&nle - (&c * &vv + &g)).amax() <= 1e-10 * scale);
+            assert_close!(nle, &c * &vv + &g, scaled);
             let zero = vec![0.0; nv];
             let g2 = rnea(&model, &mut data, &q, &zero, &zero).unwrap().clone();
-            assert!((&g2 - &g).amax() <= 1e-10 * g.amax().max(1.0));
+            assert_close!(g2, g, tol::ALGORITHM.scaled(g.amax()));
             if !model.has_free_flyer() {
                 let cc = coriolis_matrix_from_christoffel(&model, &mut data, &q, &v)
                     .unwrap()
                     .clone();
-                assert!(
-                    (&cc * &vv - &c * &vv).amax() <= 1e-10 * scale,
-                    "{}",
-                    model.name()
-                );
+                assert_close!(&cc * &vv, &c * &vv, scaled, "{}", model.name());
             }
         }
     }
@@ -137,16 +131,12 @@ fn aba_inverts_rnea_and_equals_cholesky() {
                 .collect();
             let ddq = aba(&model, &mut data, &q, &v, &tau).unwrap().clone();
             let av = DVector::from_column_slice(&a);
-            assert!(
-                (&ddq - &av).amax() <= 1e-10 * av.amax().max(1.0),
-                "{}: {:e}",
-                model.name(),
-                (&ddq - &av).amax()
-            );
+            let scaled = tol::ALGORITHM.scaled(av.amax());
+            assert_close!(ddq, av, scaled, "{}", model.name());
             let ddq2 = forward_dynamics_cholesky(&model, &mut data, &q, &v, &tau)
                 .unwrap()
                 .clone();
-            assert!((&ddq2 - &ddq).amax() <= 1e-10 * av.amax().max(1.0));
+            assert_close!(ddq2, ddq, scaled);
         }
     }
 }
@@ -180,11 +170,12 @@ fn analytic_dmass_and_christoffel_match_finite_differences() {
                 for i in 0..nv {
                     for j in 0..nv {
                         let a = dd[(k * nv + i) * nv + j];
-                        assert!(
-                            (a - f[(i, j)]).abs() <= 1e-6,
-                            "{} dD[{k}][{i}][{j}] {a} vs {}",
-                            model.name(),
-                            f[(i, j)]
+                        assert_close!(
+                            a,
+                            f[(i, j)],
+                            tol::FD.scaled(1.0),
+                            "{} dD[{k}][{i}][{j}]",
+                            model.name()
                         );
                     }
                 }
@@ -195,7 +186,7 @@ fn analytic_dmass_and_christoffel_match_finite_differences() {
                     for k in 0..nv {
                         let c = 0.5 * (fd[i][(k, j)] + fd[j][(k, i)] - fd[k][(i, j)]);
                         let a = chr[(i * nv + j) * nv + k];
-                        assert!((a - c).abs() <= 1e-6, "C_{i}{j}{k}: {a} vs {c}");
+                        assert_close!(a, c, tol::FD.scaled(1.0), "C_{i}{j}{k}");
                     }
                 }
             }
@@ -217,18 +208,15 @@ fn ddot_minus_two_c_is_skew() {
                 .clone();
             let c = coriolis_matrix(&model, &mut data, &q, &v).unwrap().clone();
             let n = &ddot - &c * 2.0;
-            let skew = max_abs(&(&n + n.transpose()));
-            assert!(
-                skew <= 1e-10 * max_abs(&ddot).max(1.0),
-                "{}: {skew:e}",
-                model.name()
-            );
+            let zero = DMatrix::zeros(nv, nv);
+            let scaled = tol::ALGORITHM.scaled(max_abs(&ddot));
+            assert_close!(&n + n.transpose(), zero, scaled, "{}", model.name());
             if !model.has_free_flyer() {
                 let cc = coriolis_matrix_from_christoffel(&model, &mut data, &q, &v)
                     .unwrap()
                     .clone();
                 let n = &ddot - &cc * 2.0;
-                assert!(max_abs(&(&n + n.transpose())) <= 1e-10 * max_abs(&ddot).max(1.0));
+                assert_close!(&n + n.transpose(), zero, scaled);
                 // Ḋ against finite differences of D along v.
                 let h = 1e-6;
                 let qp: Vec<f64> = q.iter().zip(&v).map(|(a, b)| a + h * b).collect();
@@ -236,7 +224,7 @@ fn ddot_minus_two_c_is_skew() {
                 let dp = crba(&model, &mut data, &qp).unwrap().clone();
                 let dm = crba(&model, &mut data, &qm).unwrap().clone();
                 let fd = (dp - dm) / (2.0 * h);
-                assert!(max_abs(&(&fd - &ddot)) <= 1e-6 * max_abs(&ddot).max(1.0));
+                assert_close!(fd, ddot, tol::FD.scaled(max_abs(&ddot)));
             }
         }
     }
@@ -255,7 +243,7 @@ fn energies_match_mass_matrix_and_gravity() {
             let d = crba(&model, &mut data, &q).unwrap().clone();
             let vv = DVector::from_column_slice(&v);
             let k2 = 0.5 * vv.dot(&(&d * &vv));
-            assert!((k - k2).abs() <= 1e-12 * k2.abs().max(1.0));
+            assert_close!(k, k2, tol::MACHINE);
             if !model.has_free_flyer() {
                 let g = gravity_torques(&model, &mut data, &q).unwrap().clone();
                 for i in 0..nv {
@@ -267,11 +255,7 @@ fn energies_match_mass_matrix_and_gravity() {
                     let pp = potential_energy(&model, &mut data, &qp).unwrap();
                     let pm = potential_energy(&model, &mut data, &qm).unwrap();
                     let fd = (pp - pm) / (2.0 * h);
-                    assert!(
-                        (fd - g[i]).abs() <= 1e-6 * g.amax().max(1.0),
-                        "g[{i}] {} vs {fd}",
-                        g[i]
-                    );
+                    assert_close!(fd, g[i], tol::FD.scaled(g.amax()), "g[{i}]");
                 }
             }
         }

@@ -322,8 +322,9 @@ pub fn close(
     for (index, (&x, &y)) in a.iter().zip(e).enumerate() {
         let allowed = tol.allowed(y);
         let diff = (x - y).abs();
-        // `!(diff <= allowed)` so that a NaN fails.
-        if !(diff <= allowed) && x != y {
+        // `diff <= allowed` is false for a NaN, so a NaN fails; equal infinities pass.
+        let within = diff <= allowed || x == y;
+        if !within {
             return Err(format!(
                 "index {index}: actual {x:e}, expected {y:e}, |difference| {diff:e} > {allowed:e} \
                  (tolerance rel {:e}, abs {:e})",

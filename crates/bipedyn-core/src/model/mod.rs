@@ -648,191 +648,32 @@ impl ModelBuilder {
     /// or NaN limits, negative velocity/effort limits, a free-flyer below another joint, unphysical inertia or
     /// one beyond [`MAX_MASS`] / [`MAX_INERTIA`], gravity beyond [`MAX_GRAVITY`].
     pub fn build(&self) -> Result<Model> {
-        let invalid = |reason: String| Error::InvalidModel { reason };
+        self.check_root()?;
+        let mut tree = JointTree::root(self);
+        for (k, s) in self.joints.iter().enumerate() {
+            let kind = tree.check_spec(k + 1, s)?;
+            tree.push(s, kind);
+        }
+        let topology = Topology::of(&tree.joints);
+        let (frames, first_user_frame) = self.frames(&tree)?;
+        check_unique_frame_names(&frames)?;
+        tree.into_model(self, topology, frames, first_user_frame)
+    }
+
+    /// The checks of the model as a whole: names, the root link's inertia, gravity.
+    fn check_root(&self) -> Result<()> {
         check_name("root link", &self.root_link)?;
         check_name("model", &self.name)?;
         self.root_inertia.validate(&self.root_link)?;
         check_inertia_bounds(&self.root_link, &self.root_inertia)?;
-        check_gravity(&self.gravity)?;
-        let mut joints = vec![Joint::new(
-            String::from("root"),
-            JointKind::Root,
-            0,
-            SE3::identity(),
-            0.0,
-            0,
-            0,
-        )];
-        let mut link_names = vec![self.root_link.clone()];
-        let mut inertias = vec![self.root_inertia];
-        let (mut lower, mut upper, mut vel, mut eff) =
-            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        let (mut nq, mut nv) = (0usize, 0usize);
-        for (k, s) in self.joints.iter().enumerate() {
-            let index = k + 1;
-            if s.name.is_empty() {
-                return Err(invalid(format!("joint {index} has an empty name")));
-            }
-            check_name("joint", &s.name)?;
-            check_name("link", &s.link)?;
-            if joints.iter().any(|j| j.name == s.name) {
-                return Err(invalid(format!("duplicate joint name '{}'", s.name)));
-            }
-            if s.link.is_empty() {
-                return Err(invalid(format!(
-                    "joint '{}' carries a link with an empty name",
-                    s.name
-                )));
-            }
-            if link_names.contains(&s.link) {
-                return Err(invalid(format!("duplicate link name '{}'", s.link)));
-            }
-            if s.parent >= index {
-                return Err(invalid(format!(
-                    "joint '{}' (index {index}) has parent {} which does not precede it",
-                    s.name, s.parent
-                )));
-            }
-            if !s
-                .placement
-                .rotation
-                .iter()
-                .chain(s.placement.translation.iter())
-                .all(|x| x.is_finite())
-                || !s.placement.is_rigid(1e-9)
-            {
-                return Err(invalid(format!(
-                    "placement of joint '{}' is not a finite rigid transform",
-                    s.name
-                )));
-            }
-            check_placement_bounds(&s.name, &s.placement)?;
-            if !s.offset.is_finite() {
-                return Err(Error::InvalidParameter {
-                    name: format!("{}.offset", s.name),
-                    value: s.offset,
-                    reason: "must be finite",
-                });
-            }
-            if matches!(s.kind, JointKind::Prismatic { .. }) {
-                check_bound(
-                    || format!("{}.offset", s.name),
-                    s.offset,
-                    MAX_LENGTH,
-                    "prismatic offset beyond the bound MAX_LENGTH = 1e4 m",
-                )?;
-            }
-            let kind = match s.kind {
-                JointKind::Root => {
-                    return Err(invalid(format!(
-                        "joint '{}': only joint 0 can be the root",
-                        s.name
-                    )));
-                }
-                JointKind::FreeFlyer => {
-                    if s.parent != 0 {
-                        return Err(invalid(format!(
-                            "free-flyer joint '{}' must be a child of the root",
-                            s.name
-                        )));
-                    }
-                    JointKind::FreeFlyer
-                }
-                JointKind::Revolute { axis } | JointKind::Prismatic { axis } => {
-                    let n = axis.norm();
-                    if !n.is_finite() || n < 1e-12 {
-                        return Err(invalid(format!(
-                            "joint '{}' has a zero or non-finite axis",
-                            s.name
-                        )));
-                    }
-                    // Normalise, but leave an axis that is already unit to rounding untouched, so that
-                    // `to_builder().build()` reproduces a model exactly (x / |x| is not idempotent).
-                    let axis = if (n - 1.0).abs() <= 4.0 * Real::EPSILON {
-                        axis
-                    } else {
-                        axis / n
-                    };
-                    if matches!(s.kind, JointKind::Revolute { .. }) {
-                        JointKind::Revolute { axis }
-                    } else {
-                        JointKind::Prismatic { axis }
-                    }
-                }
-            };
-            let l = &s.limits;
-            // Blame the value at fault: the NaN one, else the lower limit above the upper one.
-            if l.upper.is_nan() && !l.lower.is_nan() {
-                return Err(Error::InvalidParameter {
-                    name: format!("{}.limits.upper", s.name),
-                    value: l.upper,
-                    reason: "upper limit must not be NaN",
-                });
-            }
-            if l.lower.is_nan() || l.lower > l.upper {
-                return Err(Error::InvalidParameter {
-                    name: format!("{}.limits.lower", s.name),
-                    value: l.lower,
-                    reason: "lower limit must be ≤ upper limit and not NaN",
-                });
-            }
-            for (what, x) in [("velocity", l.velocity), ("effort", l.effort)] {
-                if x.is_nan() || x < 0.0 {
-                    return Err(Error::InvalidParameter {
-                        name: format!("{}.limits.{what}", s.name),
-                        value: x,
-                        reason: "must be ≥ 0 (infinity for none)",
-                    });
-                }
-            }
-            s.inertia.validate(&s.link)?;
-            check_inertia_bounds(&s.link, &s.inertia)?;
-            let j = Joint::new(
-                s.name.clone(),
-                kind,
-                s.parent,
-                s.placement,
-                s.offset,
-                nq,
-                nv,
-            );
-            if kind.nv() == 1 {
-                lower.push(l.lower);
-                upper.push(l.upper);
-                vel.push(l.velocity);
-                eff.push(l.effort);
-            } else {
-                for _ in 0..kind.nq() {
-                    lower.push(Real::NEG_INFINITY);
-                    upper.push(Real::INFINITY);
-                }
-                for _ in 0..kind.nv() {
-                    vel.push(Real::INFINITY);
-                    eff.push(Real::INFINITY);
-                }
-            }
-            nq += kind.nq();
-            nv += kind.nv();
-            joints.push(j);
-            link_names.push(s.link.clone());
-            inertias.push(s.inertia);
-        }
-        let n = joints.len();
-        let mut supports: Vec<Vec<JointIndex>> = vec![Vec::new(); n];
-        let mut children: Vec<Vec<JointIndex>> = vec![Vec::new(); n];
-        for i in 1..n {
-            let p = joints[i].parent;
-            let mut s = supports[p].clone();
-            s.push(i);
-            supports[i] = s;
-            children[p].push(i);
-        }
-        let mut v_joint = Vec::with_capacity(nv);
-        for (i, j) in joints.iter().enumerate() {
-            for _ in 0..j.nv() {
-                v_joint.push(i);
-            }
-        }
+        check_gravity(&self.gravity)
+    }
+
+    /// The frames of the model: the root body, then the joint and body frame of each joint, then the user's
+    /// frames (checked: attached to a joint that exists, named, a finite rigid placement). Returns them with
+    /// the index of the first user frame.
+    fn frames(&self, tree: &JointTree) -> Result<(Vec<Frame>, FrameIndex)> {
+        let n = tree.joints.len();
         let mut frames = Vec::with_capacity(2 * n + self.frames.len());
         frames.push(Frame {
             name: self.root_link.clone(),
@@ -840,7 +681,7 @@ impl ModelBuilder {
             placement: SE3::identity(),
             kind: FrameKind::Body,
         });
-        for (i, j) in joints.iter().enumerate().skip(1) {
+        for (i, j) in tree.joints.iter().enumerate().skip(1) {
             frames.push(Frame {
                 name: j.name.clone(),
                 parent: i,
@@ -848,7 +689,7 @@ impl ModelBuilder {
                 kind: FrameKind::Joint,
             });
             frames.push(Frame {
-                name: link_names[i].clone(),
+                name: tree.link_names[i].clone(),
                 parent: i,
                 placement: SE3::identity(),
                 kind: FrameKind::Body,
@@ -858,39 +699,177 @@ impl ModelBuilder {
         debug_assert_eq!(first_user_frame, 2 * n - 1);
         for f in &self.frames {
             if f.parent >= n {
-                return Err(invalid(format!(
+                return Err(invalid_model(format!(
                     "frame '{}' is attached to unknown joint {}",
                     f.name, f.parent
                 )));
             }
             if f.name.is_empty() {
-                return Err(invalid(String::from("a frame has an empty name")));
+                return Err(invalid_model(String::from("a frame has an empty name")));
             }
             check_name("frame", &f.name)?;
             if !f.placement.is_rigid(1e-9) || f.placement.translation.iter().any(|x| !x.is_finite())
             {
-                return Err(invalid(format!(
+                return Err(invalid_model(format!(
                     "placement of frame '{}' is not a finite rigid transform",
                     f.name
                 )));
             }
             frames.push(f.clone());
         }
-        // Frame names are unique across kinds: a joint, a link and a user frame may not share a name, so that
-        // a name means one frame (`frame_id`, `frame_poses` keyed by name, URDF export).
-        let mut seen: alloc::collections::BTreeMap<&str, FrameKind> =
-            alloc::collections::BTreeMap::new();
-        for f in &frames {
-            if let Some(kind) = seen.insert(f.name.as_str(), f.kind) {
-                return Err(invalid(format!(
-                    "duplicate frame name '{}' (a {} frame and a {} frame): frame names must be unique \
-                     across joints, links and frames",
-                    f.name,
-                    kind.label(),
-                    f.kind.label()
-                )));
+        Ok((frames, first_user_frame))
+    }
+}
+
+fn invalid_model(reason: String) -> Error {
+    Error::InvalidModel { reason }
+}
+
+/// Frame names are unique across kinds: a joint, a link and a user frame may not share a name, so that a
+/// name means one frame (`frame_id`, `frame_poses` keyed by name, URDF export).
+fn check_unique_frame_names(frames: &[Frame]) -> Result<()> {
+    let mut seen: alloc::collections::BTreeMap<&str, FrameKind> =
+        alloc::collections::BTreeMap::new();
+    for f in frames {
+        if let Some(kind) = seen.insert(f.name.as_str(), f.kind) {
+            return Err(invalid_model(format!(
+                "duplicate frame name '{}' (a {} frame and a {} frame): frame names must be unique \
+                 across joints, links and frames",
+                f.name,
+                kind.label(),
+                f.kind.label()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The joints of a model being built, with their links, inertias and per-coordinate limits, in the order
+/// of [`ModelBuilder::joints`] after the root.
+struct JointTree {
+    joints: Vec<Joint>,
+    link_names: Vec<String>,
+    inertias: Vec<Inertia>,
+    lower: Vec<Real>,
+    upper: Vec<Real>,
+    velocity_limit: Vec<Real>,
+    effort_limit: Vec<Real>,
+    nq: usize,
+    nv: usize,
+}
+
+impl JointTree {
+    /// Only the root joint and link.
+    fn root(b: &ModelBuilder) -> Self {
+        Self {
+            joints: vec![Joint::new(
+                String::from("root"),
+                JointKind::Root,
+                0,
+                SE3::identity(),
+                0.0,
+                0,
+                0,
+            )],
+            link_names: vec![b.root_link.clone()],
+            inertias: vec![b.root_inertia],
+            lower: Vec::new(),
+            upper: Vec::new(),
+            velocity_limit: Vec::new(),
+            effort_limit: Vec::new(),
+            nq: 0,
+            nv: 0,
+        }
+    }
+
+    /// Checks the spec of joint `index` against the joints before it: names, parent, placement, offset, kind
+    /// and axis, limits, inertia. Returns its kind with the axis normalised.
+    fn check_spec(&self, index: usize, s: &JointSpec) -> Result<JointKind> {
+        self.check_names(index, s)?;
+        if s.parent >= index {
+            return Err(invalid_model(format!(
+                "joint '{}' (index {index}) has parent {} which does not precede it",
+                s.name, s.parent
+            )));
+        }
+        check_joint_placement(s)?;
+        let kind = checked_kind(s)?;
+        check_limits(s)?;
+        s.inertia.validate(&s.link)?;
+        check_inertia_bounds(&s.link, &s.inertia)?;
+        Ok(kind)
+    }
+
+    /// The joint's and its link's names: not empty, valid ([`check_name`]), not taken.
+    fn check_names(&self, index: usize, s: &JointSpec) -> Result<()> {
+        if s.name.is_empty() {
+            return Err(invalid_model(format!("joint {index} has an empty name")));
+        }
+        check_name("joint", &s.name)?;
+        check_name("link", &s.link)?;
+        if self.joints.iter().any(|j| j.name == s.name) {
+            return Err(invalid_model(format!("duplicate joint name '{}'", s.name)));
+        }
+        if s.link.is_empty() {
+            return Err(invalid_model(format!(
+                "joint '{}' carries a link with an empty name",
+                s.name
+            )));
+        }
+        if self.link_names.contains(&s.link) {
+            return Err(invalid_model(format!("duplicate link name '{}'", s.link)));
+        }
+        Ok(())
+    }
+
+    /// Appends a checked joint: its coordinates, limits (unbounded for a free-flyer), link and inertia.
+    fn push(&mut self, s: &JointSpec, kind: JointKind) {
+        let j = Joint::new(
+            s.name.clone(),
+            kind,
+            s.parent,
+            s.placement,
+            s.offset,
+            self.nq,
+            self.nv,
+        );
+        let l = &s.limits;
+        if kind.nv() == 1 {
+            self.lower.push(l.lower);
+            self.upper.push(l.upper);
+            self.velocity_limit.push(l.velocity);
+            self.effort_limit.push(l.effort);
+        } else {
+            for _ in 0..kind.nq() {
+                self.lower.push(Real::NEG_INFINITY);
+                self.upper.push(Real::INFINITY);
+            }
+            for _ in 0..kind.nv() {
+                self.velocity_limit.push(Real::INFINITY);
+                self.effort_limit.push(Real::INFINITY);
             }
         }
+        self.nq += kind.nq();
+        self.nv += kind.nv();
+        self.joints.push(j);
+        self.link_names.push(s.link.clone());
+        self.inertias.push(s.inertia);
+    }
+
+    /// The model, with the tables derived from the tree and the frames (frame offsets, body shapes, level
+    /// order, structure fingerprint, ancestor and DOF-parent tables).
+    fn into_model(
+        self,
+        b: &ModelBuilder,
+        topology: Topology,
+        frames: Vec<Frame>,
+        first_user_frame: FrameIndex,
+    ) -> Result<Model> {
+        let Topology {
+            supports,
+            children,
+            v_joint,
+        } = topology;
         let frame_parent = frames.iter().map(|f| f.parent).collect();
         let frame_offsets = frames
             .iter()
@@ -902,12 +881,12 @@ impl ModelBuilder {
                 perm: joint::signed_permutation(&f.placement.rotation),
             })
             .collect();
-        let body_shape = inertias.iter().map(BodyShape::of).collect();
-        let mut level_order: Vec<JointIndex> = (1..joints.len()).collect();
+        let body_shape = self.inertias.iter().map(BodyShape::of).collect();
+        let mut level_order: Vec<JointIndex> = (1..self.joints.len()).collect();
         level_order.sort_by_key(|&i| supports[i].len());
-        let structure = structure_fingerprint(&joints, &frames);
+        let structure = structure_fingerprint(&self.joints, &frames);
         let ancestor = ancestor_table(&supports)?;
-        let dof_parent = dof_parent_table(&joints, nv);
+        let dof_parent = dof_parent_table(&self.joints, self.nv);
         Ok(Model {
             structure,
             ancestor,
@@ -917,21 +896,160 @@ impl ModelBuilder {
             body_shape,
             frame_parent,
             frame_offsets,
-            name: self.name.clone(),
-            joints,
-            link_names,
-            inertias,
+            name: b.name.clone(),
+            joints: self.joints,
+            link_names: self.link_names,
+            inertias: self.inertias,
             frames,
-            nq,
-            nv,
-            lower,
-            upper,
-            velocity_limit: vel,
-            effort_limit: eff,
-            gravity: self.gravity,
+            nq: self.nq,
+            nv: self.nv,
+            lower: self.lower,
+            upper: self.upper,
+            velocity_limit: self.velocity_limit,
+            effort_limit: self.effort_limit,
+            gravity: b.gravity,
             supports,
             children,
             v_joint,
         })
+    }
+}
+
+/// The joint's placement: a finite rigid transform within [`MAX_LENGTH`]; its offset finite (within
+/// `MAX_LENGTH` for a prismatic joint).
+fn check_joint_placement(s: &JointSpec) -> Result<()> {
+    if !s
+        .placement
+        .rotation
+        .iter()
+        .chain(s.placement.translation.iter())
+        .all(|x| x.is_finite())
+        || !s.placement.is_rigid(1e-9)
+    {
+        return Err(invalid_model(format!(
+            "placement of joint '{}' is not a finite rigid transform",
+            s.name
+        )));
+    }
+    check_placement_bounds(&s.name, &s.placement)?;
+    if !s.offset.is_finite() {
+        return Err(Error::InvalidParameter {
+            name: format!("{}.offset", s.name),
+            value: s.offset,
+            reason: "must be finite",
+        });
+    }
+    if matches!(s.kind, JointKind::Prismatic { .. }) {
+        check_bound(
+            || format!("{}.offset", s.name),
+            s.offset,
+            MAX_LENGTH,
+            "prismatic offset beyond the bound MAX_LENGTH = 1e4 m",
+        )?;
+    }
+    Ok(())
+}
+
+/// The joint's kind: not the root, a free-flyer only below the root, an axis not zero nor non-finite
+/// (normalised, but left untouched if already unit to rounding).
+fn checked_kind(s: &JointSpec) -> Result<JointKind> {
+    match s.kind {
+        JointKind::Root => Err(invalid_model(format!(
+            "joint '{}': only joint 0 can be the root",
+            s.name
+        ))),
+        JointKind::FreeFlyer => {
+            if s.parent != 0 {
+                return Err(invalid_model(format!(
+                    "free-flyer joint '{}' must be a child of the root",
+                    s.name
+                )));
+            }
+            Ok(JointKind::FreeFlyer)
+        }
+        JointKind::Revolute { axis } | JointKind::Prismatic { axis } => {
+            let n = axis.norm();
+            if !n.is_finite() || n < 1e-12 {
+                return Err(invalid_model(format!(
+                    "joint '{}' has a zero or non-finite axis",
+                    s.name
+                )));
+            }
+            // Normalise, but leave an axis that is already unit to rounding untouched, so that
+            // `to_builder().build()` reproduces a model exactly (x / |x| is not idempotent).
+            let axis = if (n - 1.0).abs() <= 4.0 * Real::EPSILON {
+                axis
+            } else {
+                axis / n
+            };
+            Ok(if matches!(s.kind, JointKind::Revolute { .. }) {
+                JointKind::Revolute { axis }
+            } else {
+                JointKind::Prismatic { axis }
+            })
+        }
+    }
+}
+
+/// The joint's limits: neither bound NaN, lower ≤ upper, velocity and effort ≥ 0 (infinity for none).
+fn check_limits(s: &JointSpec) -> Result<()> {
+    let l = &s.limits;
+    // Blame the value at fault: the NaN one, else the lower limit above the upper one.
+    if l.upper.is_nan() && !l.lower.is_nan() {
+        return Err(Error::InvalidParameter {
+            name: format!("{}.limits.upper", s.name),
+            value: l.upper,
+            reason: "upper limit must not be NaN",
+        });
+    }
+    if l.lower.is_nan() || l.lower > l.upper {
+        return Err(Error::InvalidParameter {
+            name: format!("{}.limits.lower", s.name),
+            value: l.lower,
+            reason: "lower limit must be ≤ upper limit and not NaN",
+        });
+    }
+    for (what, x) in [("velocity", l.velocity), ("effort", l.effort)] {
+        if x.is_nan() || x < 0.0 {
+            return Err(Error::InvalidParameter {
+                name: format!("{}.limits.{what}", s.name),
+                value: x,
+                reason: "must be ≥ 0 (infinity for none)",
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The tree's connectivity: each joint's support path and children, and the joint of each DOF.
+struct Topology {
+    supports: Vec<Vec<JointIndex>>,
+    children: Vec<Vec<JointIndex>>,
+    v_joint: Vec<JointIndex>,
+}
+
+impl Topology {
+    fn of(joints: &[Joint]) -> Self {
+        let n = joints.len();
+        let mut supports: Vec<Vec<JointIndex>> = vec![Vec::new(); n];
+        let mut children: Vec<Vec<JointIndex>> = vec![Vec::new(); n];
+        for i in 1..n {
+            let p = joints[i].parent;
+            let mut s = supports[p].clone();
+            s.push(i);
+            supports[i] = s;
+            children[p].push(i);
+        }
+        let mut v_joint = Vec::new();
+        for (i, j) in joints.iter().enumerate() {
+            for _ in 0..j.nv() {
+                v_joint.push(i);
+            }
+        }
+        Self {
+            supports,
+            children,
+            v_joint,
+        }
     }
 }

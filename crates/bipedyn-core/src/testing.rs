@@ -221,7 +221,8 @@ pub fn random_vector(n: usize, s: Real, rng: &mut SplitMix64) -> Vec<Real> {
     (0..n).map(|_| rng.uniform(-s, s)).collect()
 }
 
-/// Named tolerances of the tests, and the [`Tol`] that [`assert_close!`](crate::assert_close) takes.
+/// Named tolerances of the tests, and the [`Tol`](tol::Tol) that [`assert_close!`](crate::assert_close)
+/// takes.
 pub mod tol {
     /// A tolerance: `|actual − expected| ≤ max(abs, rel · |expected|)` entry by entry (with `rel = abs = t`
     /// that is `t · max(|expected|, 1)`).

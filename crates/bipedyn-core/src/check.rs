@@ -55,12 +55,20 @@ pub fn finite(name: &str, value: f64) -> Result<()> {
 /// `Ok` if every entry of `x` is finite, else [`Error::NonFinite`] with the index and value of the first
 /// entry that is not.
 pub fn finite_slice(what: &'static str, x: &[f64]) -> Result<()> {
-    for (index, &value) in x.iter().enumerate() {
-        if !value.is_finite() {
-            return Err(Error::NonFinite { what, index, value });
-        }
+    // One branch-free pass (vectorised); the position is looked up only on failure.
+    if all_finite(x) {
+        return Ok(());
     }
-    Ok(())
+    match x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        Some((index, &value)) => Err(Error::NonFinite { what, index, value }),
+        None => Ok(()),
+    }
+}
+
+/// True if every entry is finite: one pass without branches, which the compiler vectorises.
+#[inline]
+fn all_finite(x: &[f64]) -> bool {
+    !x.iter().fold(false, |bad, v| bad | !v.is_finite())
 }
 
 /// [`finite_slice`] of a state vector (an integrator's or a walker's state).
@@ -85,7 +93,7 @@ pub fn check_vector(what: &'static str, x: &[f64], expected: usize) -> Result<()
 /// entry that is not.
 pub fn check_result(what: &'static str, x: &[f64]) -> Result<()> {
     // One branch-free pass (the compiler vectorises it); the position is looked up only on failure.
-    if !x.iter().fold(false, |bad, v| bad | !v.is_finite()) {
+    if all_finite(x) {
         return Ok(());
     }
     let (index, &value) = x
@@ -99,9 +107,7 @@ pub fn check_result(what: &'static str, x: &[f64]) -> Result<()> {
 /// `Ok` if every placement's translation is finite (rotations of rigid transforms are bounded), else
 /// [`Error::NonFiniteResult`] with index `3·k + c` (placement `k`, coordinate `c`).
 pub fn check_placements(what: &'static str, x: &[crate::spatial::SE3]) -> Result<()> {
-    if x.iter()
-        .all(|m| m.translation.iter().all(|v| v.is_finite()))
-    {
+    if placements_finite(x) {
         return Ok(());
     }
     for (k, m) in x.iter().enumerate() {
@@ -116,6 +122,15 @@ pub fn check_placements(what: &'static str, x: &[crate::spatial::SE3]) -> Result
         }
     }
     Ok(())
+}
+
+/// True if every placement's translation is finite: one pass without branches.
+#[inline]
+pub(crate) fn placements_finite(x: &[crate::spatial::SE3]) -> bool {
+    !x.iter().fold(false, |bad, m| {
+        let t = &m.translation;
+        bad | !t.x.is_finite() | !t.y.is_finite() | !t.z.is_finite()
+    })
 }
 
 #[cfg(test)]

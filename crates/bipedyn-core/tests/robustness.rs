@@ -590,3 +590,39 @@ fn every_checked_entry_point_refuses_the_data_of_another_model() {
     // The Data itself is untouched by the refusals and still serves its own model.
     crba(&twelve, &mut d, &[0.1; 12]).unwrap();
 }
+
+/// Forward kinematics scans only the joints and the user frames for a non-finite result (the other frames
+/// are copies of joint placements); a failure still names the first frame at fault.
+#[test]
+fn overflowing_forward_kinematics_names_the_first_frame_at_fault() {
+    let mut b = ModelBuilder::new("slides", "base", Inertia::zero());
+    let one = b.add_joint(JointSpec::prismatic("s1", 0, SE3::identity(), Vector3::x()));
+    let two = b.add_joint(JointSpec::prismatic(
+        "s2",
+        one,
+        SE3::identity(),
+        Vector3::x(),
+    ));
+    b.add_frame(
+        "tip",
+        two,
+        SE3::from_translation(Vector3::new(0.0, 0.1, 0.0)),
+        FrameKind::Operational,
+    );
+    let m = b.build().unwrap();
+    let mut d = Data::new(&m);
+    forward_kinematics(&m, &mut d, &[1e300, 1e300]).unwrap();
+    // 1.7e308 + 1.7e308 overflows at joint 2, whose joint frame is frame 3: translation x is entry 9.
+    let e = forward_kinematics(&m, &mut d, &[1.7e308, 1.7e308]).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            Error::NonFiniteResult {
+                what: "frame_placements",
+                index: 9,
+                ..
+            }
+        ),
+        "{e}"
+    );
+}

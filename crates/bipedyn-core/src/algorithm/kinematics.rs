@@ -14,7 +14,14 @@ pub fn forward_kinematics<'a>(model: &Model, data: &'a mut Data, q: &[Real]) -> 
     data.check_model(model)?;
     model.check_q(q)?;
     forward_kinematics_unchecked(model, data, q);
-    crate::check::check_placements("frame_placements", &data.frame_placements)?;
+    // Every frame up to the first user frame is a copy of a joint placement, so the joints and the user
+    // frames are all there is to scan; on a failure the full scan names the first frame at fault.
+    let first = model.first_user_frame;
+    if !(crate::check::placements_finite(&data.joint_placements)
+        && crate::check::placements_finite(&data.frame_placements[first..]))
+    {
+        crate::check::check_placements("frame_placements", &data.frame_placements)?;
+    }
     Ok(&data.frame_placements)
 }
 

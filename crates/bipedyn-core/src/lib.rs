@@ -14,7 +14,8 @@
 //!   fault rather than panicking or returning NaN: non-finite inputs, sizes, a free-flyer quaternion not of
 //!   unit norm ([`model::QUATERNION_NORM_TOLERANCE`]), model parameters beyond physical bounds
 //!   ([`model::MAX_LENGTH`], [`model::MAX_MASS`], [`model::MAX_INERTIA`], [`model::MAX_GRAVITY`]), duplicate
-//!   frame names or names XML cannot hold, and results that overflow ([`Error::NonFiniteResult`]).
+//!   frame names or names XML cannot hold, and results that overflow ([`Error::NonFiniteResult`]). The
+//!   checks are written once, in [`check`], and shared with the other crates of the workspace.
 //! * **Algorithms** ([`algorithm`]): free functions `f(&model, &mut data, inputs…)` — forward kinematics
 //!   (eq. 2–3), Jacobians (eq. 4–6), centre of mass, inverse kinematics, and the dynamics of section V:
 //!   energies (eq. 9–17), the inertia matrix `D(q)` by CRBA (eq. 14–16), `∂D/∂q`, Christoffel symbols and

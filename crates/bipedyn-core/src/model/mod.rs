@@ -646,7 +646,8 @@ impl ModelBuilder {
     /// control characters or noncharacters ([`check_name`]), a parent that does not precede its child, a zero
     /// or non-finite axis, a placement that is not a rigid transform or lies beyond [`MAX_LENGTH`], inverted
     /// or NaN limits, negative velocity/effort limits, a free-flyer below another joint, unphysical inertia or
-    /// one beyond [`MAX_MASS`] / [`MAX_INERTIA`], gravity beyond [`MAX_GRAVITY`].
+    /// one beyond [`MAX_MASS`] / [`MAX_INERTIA`], gravity beyond [`MAX_GRAVITY`]; [`Error::Allocation`] if
+    /// the njoints² joint-ancestor table of the dynamics cannot be had.
     pub fn build(&self) -> Result<Model> {
         self.check_root()?;
         let mut tree = JointTree::root(self);

@@ -344,7 +344,8 @@ pub fn close(
 /// use bipedyn_core::assert_close;
 /// use bipedyn_core::testing::tol;
 /// assert_close!([1.0, 2.0], [1.0, 2.0 + 1e-13], tol::MACHINE);
-/// assert_close!(100.0, 100.0 + 1e-9, tol::MACHINE, "scaled by {}", 100);
+/// assert_close!(100.0, 100.0 + 1e-11, tol::MACHINE, "case {}", 1); // 1e-12 · 100 allowed
+/// assert_close!(0.0, 1e-10, tol::MACHINE.scaled(100.0)); // absolute 1e-12 · 100
 /// ```
 #[macro_export]
 macro_rules! assert_close {

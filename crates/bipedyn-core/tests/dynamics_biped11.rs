@@ -3,7 +3,7 @@
 use bipedyn_core::algorithm::cholesky::cholesky_in_place;
 use bipedyn_core::math::{DMatrix, DVector};
 use bipedyn_core::model::biped11::biped11;
-use bipedyn_core::testing::{random_configuration, random_vector, SplitMix64};
+use bipedyn_core::testing::{random_configuration, random_vector, tol, SplitMix64};
 use bipedyn_core::*;
 
 fn max_abs(m: &DMatrix) -> f64 {
@@ -36,7 +36,7 @@ fn biped11_algorithms_agree() {
         let a = random_vector(11, 5.0, &mut rng);
         let reference = mass_matrix_reference(&model, &mut data, &q).unwrap();
         let d = crba(&model, &mut data, &q).unwrap().clone();
-        assert!(max_abs(&(&d - &reference)) <= 1e-12 * max_abs(&reference).max(1.0));
+        assert_close!(d, reference, tol::MACHINE.scaled(max_abs(&reference)));
         let tau = rnea(&model, &mut data, &q, &v, &a).unwrap().clone();
         let g = gravity_torques(&model, &mut data, &q).unwrap().clone();
         let c = coriolis_matrix(&model, &mut data, &q, &v).unwrap().clone();
@@ -48,8 +48,8 @@ fn biped11_algorithms_agree() {
             DVector::from_column_slice(&a),
         );
         let scale = tau.amax().max(1.0);
-        assert!((&tau - (&d * &av + &c * &vv + &g)).amax() <= 1e-10 * scale);
-        assert!((&tau - (&d * &av + &cc * &vv + &g)).amax() <= 1e-10 * scale);
+        assert_close!(tau, &d * &av + &c * &vv + &g, tol::ALGORITHM.scaled(scale));
+        assert_close!(tau, &d * &av + &cc * &vv + &g, tol::ALGORITHM.scaled(scale));
         let t: Vec<f64> = tau.iter().copied().collect();
         let ddq = aba(&model, &mut data, &q, &v, &t).unwrap().clone();
         assert!((&ddq - &av).amax() <= 1e-10 * av.amax());
@@ -62,7 +62,12 @@ fn biped11_algorithms_agree() {
             .clone();
         for cm in [&c, &cc] {
             let n = &ddot - cm * 2.0;
-            assert!(max_abs(&(&n + n.transpose())) <= 1e-10 * max_abs(&ddot).max(1.0));
+            let zero = DMatrix::zeros(11, 11);
+            assert_close!(
+                &n + n.transpose(),
+                zero,
+                tol::ALGORITHM.scaled(max_abs(&ddot))
+            );
         }
     }
 }
@@ -90,9 +95,9 @@ fn biped11_christoffel_matches_finite_differences() {
         for i in 0..n {
             for j in 0..n {
                 for k in 0..n {
-                    assert!((dd[(k * n + i) * n + j] - fd[k][(i, j)]).abs() <= 1e-6);
+                    assert_close!(dd[(k * n + i) * n + j], fd[k][(i, j)], tol::FD.scaled(1.0));
                     let c = 0.5 * (fd[i][(k, j)] + fd[j][(k, i)] - fd[k][(i, j)]);
-                    assert!((chr[(i * n + j) * n + k] - c).abs() <= 1e-6);
+                    assert_close!(chr[(i * n + j) * n + k], c, tol::FD.scaled(1.0));
                 }
             }
         }

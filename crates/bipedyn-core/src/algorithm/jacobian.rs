@@ -40,7 +40,7 @@ pub fn frame_jacobian<'a>(
     if reference == ReferenceFrame::Local {
         rotate_jacobian_to_local(&mut data.jacobian, &o_m_f.rotation);
     }
-    crate::error::check_result("jacobian", data.jacobian.as_slice())?;
+    crate::check::check_result("jacobian", data.jacobian.as_slice())?;
     Ok(&data.jacobian)
 }
 
@@ -59,7 +59,7 @@ pub fn point_jacobian<'a>(
     data.check_model(model)?;
     model.check_q(q)?;
     model.joint(joint)?;
-    crate::error::check_finite("point", point.as_slice())?;
+    crate::check::finite_slice("point", point.as_slice())?;
     support_placements_unchecked(model, data, q, joint);
     let m = data.joint_placements[joint];
     let p = m.act_point(point);
@@ -67,7 +67,7 @@ pub fn point_jacobian<'a>(
     if reference == ReferenceFrame::Local {
         rotate_jacobian_to_local(&mut data.jacobian, &m.rotation);
     }
-    crate::error::check_result("jacobian", data.jacobian.as_slice())?;
+    crate::check::check_result("jacobian", data.jacobian.as_slice())?;
     Ok(&data.jacobian)
 }
 
@@ -140,8 +140,8 @@ pub fn frame_jacobian_dot_times_v(
     // Forward pass along the support: velocity and classical acceleration (v̇ = 0) of each joint origin,
     // world-aligned.
     let mut prev = 0usize;
-    data.vel[0] = Motion::zero();
-    data.acc[0] = Motion::zero();
+    data.jdot_velocity[0] = Motion::zero();
+    data.jdot_acceleration[0] = Motion::zero();
     for &i in &model.supports[joint] {
         let j = &model.joints[i];
         let p = j.parent;
@@ -149,7 +149,7 @@ pub fn frame_jacobian_dot_times_v(
         let o_p = data.joint_placements[p].translation;
         let m = data.joint_placements[i];
         let r = m.translation - o_p;
-        let (vp, ap) = (data.vel[p], data.acc[p]);
+        let (vp, ap) = (data.jdot_velocity[p], data.jdot_acceleration[p]);
         // Motion of the joint origin carried by the parent body.
         let mut w = vp.angular;
         let mut v_o = vp.linear + vp.angular.cross(&r);
@@ -179,14 +179,14 @@ pub fn frame_jacobian_dot_times_v(
             }
             JointKind::Root => {}
         }
-        data.vel[i] = Motion::new(v_o, w);
-        data.acc[i] = Motion::new(a_o, alpha);
+        data.jdot_velocity[i] = Motion::new(v_o, w);
+        data.jdot_acceleration[i] = Motion::new(a_o, alpha);
         prev = i;
     }
     let m = data.joint_placements[joint];
     let o_m_f = m * f.placement;
     let r = o_m_f.translation - m.translation;
-    let (vj, aj) = (data.vel[joint], data.acc[joint]);
+    let (vj, aj) = (data.jdot_velocity[joint], data.jdot_acceleration[joint]);
     let a = aj.linear + aj.angular.cross(&r) + vj.angular.cross(&vj.angular.cross(&r));
     let mut lin = a;
     let mut ang = aj.angular;
@@ -213,8 +213,8 @@ pub fn add_frame_wrench_torques(
 ) -> Result<()> {
     data.check_model(model)?;
     model.check_q(q)?;
-    crate::error::check_finite("wrench.linear", wrench.linear.as_slice())?;
-    crate::error::check_finite("wrench.angular", wrench.angular.as_slice())?;
+    crate::check::finite_slice("wrench.linear", wrench.linear.as_slice())?;
+    crate::check::finite_slice("wrench.angular", wrench.angular.as_slice())?;
     if out.len() != model.nv() {
         return Err(crate::Error::SizeMismatch {
             what: "out",

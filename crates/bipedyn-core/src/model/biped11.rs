@@ -112,25 +112,10 @@ impl Segment {
     /// ≥ 0 (whether they make a physical body is [`Biped11Params::validate`]'s check). The error names the
     /// field at fault as `{name}.mass`, `{name}.com[k]` or `{name}.inertia[k]` (e.g. `Segment.inertia[2]`).
     pub fn validate(&self, name: &str) -> Result<()> {
-        let bad = |field: String, value: Real, reason: &'static str| Error::InvalidParameter {
-            name: format!("{name}.{field}"),
-            value,
-            reason,
-        };
-        if !self.mass.is_finite() || self.mass < 0.0 {
-            return Err(bad("mass".into(), self.mass, "must be finite and ≥ 0"));
-        }
+        crate::check::non_negative(&format!("{name}.mass"), self.mass)?;
         for k in 0..3 {
-            if !self.com[k].is_finite() {
-                return Err(bad(format!("com[{k}]"), self.com[k], "must be finite"));
-            }
-            if !self.inertia[k].is_finite() || self.inertia[k] < 0.0 {
-                return Err(bad(
-                    format!("inertia[{k}]"),
-                    self.inertia[k],
-                    "must be finite and ≥ 0",
-                ));
-            }
+            crate::check::finite(&format!("{name}.com[{k}]"), self.com[k])?;
+            crate::check::non_negative(&format!("{name}.inertia[{k}]"), self.inertia[k])?;
         }
         Ok(())
     }
@@ -292,13 +277,7 @@ impl Biped11Params {
     /// or non-finite height or mass.
     pub fn try_human(height: Real, mass: Real) -> Result<Self> {
         for (name, x) in [("height", height), ("mass", mass)] {
-            if !x.is_finite() || x <= 0.0 {
-                return Err(Error::InvalidParameter {
-                    name: format!("Biped11Params::human.{name}"),
-                    value: x,
-                    reason: "must be finite and > 0",
-                });
-            }
+            crate::check::positive(&format!("Biped11Params::human.{name}"), x)?;
         }
         Ok(Self::human(height, mass))
     }
@@ -496,13 +475,7 @@ impl Biped11Params {
             ("foot_width", self.foot_width),
         ];
         for (name, x) in positive {
-            if !x.is_finite() || x <= 0.0 {
-                return Err(Error::InvalidParameter {
-                    name: format!("Biped11Params.{name}"),
-                    value: x,
-                    reason: "must be finite and > 0",
-                });
-            }
+            crate::check::positive(&format!("Biped11Params.{name}"), x)?;
             if x > crate::model::MAX_LENGTH {
                 return Err(Error::InvalidParameter {
                     name: format!("Biped11Params.{name}"),
@@ -515,13 +488,7 @@ impl Biped11Params {
             ("ankle_height", self.ankle_height),
             ("heel_to_ankle", self.heel_to_ankle),
         ] {
-            if !x.is_finite() || x < 0.0 {
-                return Err(Error::InvalidParameter {
-                    name: format!("Biped11Params.{name}"),
-                    value: x,
-                    reason: "must be finite and ≥ 0",
-                });
-            }
+            crate::check::non_negative(&format!("Biped11Params.{name}"), x)?;
         }
         if self.heel_to_ankle > self.foot_length {
             return Err(Error::InvalidParameter {

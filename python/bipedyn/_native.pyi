@@ -749,6 +749,9 @@ class IkResult:
     def status(self) -> Literal["converged", "stalled", "max_iterations"]:
         """Why the solver stopped."""
     @property
+    def stopped_by(self) -> str:
+        """What stopped the solver, in words (core's `IkStatus::stopped_by`)."""
+    @property
     def residual(self) -> float:
         """Weighted residual √(eᵀ W e)."""
     @property

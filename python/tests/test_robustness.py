@@ -136,7 +136,7 @@ def test_a_difference_step_below_the_integrator_accuracy_is_refused() -> None:
 def test_the_rimless_wheel_uphill_has_no_gait_and_says_so() -> None:
     w = bd.RimlessWheel(gamma=-0.5)
     for call in (w.fixed_point_closed_form, w.fixed_point):
-        with pytest.raises(bd.InvalidParameter, match="RimlessParams::gamma") as e:
+        with pytest.raises(bd.InvalidParameter, match="RimlessParams.gamma") as e:
             call()
         assert e.value.value == -0.5
     assert np.isfinite(w.guess()).all()
@@ -165,7 +165,7 @@ def test_huge_records_are_typed_errors_not_aborts() -> None:
     w = bd.SimplestWalker()
     with pytest.raises(bd.TooLarge) as e:
         w.bifurcation_diagram([0.009], record=2**60)
-    assert e.value.what == "DiagramOptions::record"
+    assert e.value.what == "DiagramOptions.record"
     # A stated bound of the planner: also a MemoryError, naming the parameter.
     with pytest.raises(bd.TooLarge, match="MAX_WALK_SAMPLES") as g:
         bd.gait.plan(sample_rate=10000, steps=500)

@@ -188,7 +188,7 @@ def test_fell_error_and_fall_result() -> None:
 
 
 def test_parameter_validation_and_repr() -> None:
-    with pytest.raises(bd.InvalidParameter, match="BipedParams::l") as e:
+    with pytest.raises(bd.InvalidParameter, match="BipedParams.l") as e:
         bd.Biped(l=-1.0)
     assert isinstance(e.value, ValueError) and e.value.value == -1.0
     with pytest.raises(bd.InvalidParameter, match="gamma"):
@@ -201,7 +201,7 @@ def test_parameter_validation_and_repr() -> None:
         bd.StrideOptions(method="rk4")
     with pytest.raises(bd.InvalidParameter, match="method"):
         bd.StrideOptions(method="euler")  # type: ignore[arg-type]
-    with pytest.raises(bd.InvalidParameter, match="HipPd::p"):
+    with pytest.raises(bd.InvalidParameter, match="HipPd.p"):
         bd.HipPD(p=math.nan)
     with pytest.raises(TypeError):
         bd.Biped(controller=3)

@@ -100,9 +100,9 @@ def test_keyword_errors_keep_their_types() -> None:
         w.bifurcation_diagram([0.01], records=3)  # type: ignore[call-arg]
     assert w.fixed_point(period=1, tol=1e-10, max_iter=30, jacobian="central", h=1e-5, margin=1e-6).period == 1
     # NaN reaches the Rust validation (not refused by the transport) and is named there.
-    with pytest.raises(bd.InvalidParameter, match="SimplestParams::gamma"):
+    with pytest.raises(bd.InvalidParameter, match="SimplestParams.gamma"):
         bd.SimplestWalker(gamma=math.nan)
-    with pytest.raises(bd.InvalidParameter, match="BipedParams::l"):
+    with pytest.raises(bd.InvalidParameter, match="BipedParams.l"):
         bd.Biped.paper_slope().replace(l=-1.0)
 
 

@@ -45,7 +45,7 @@ pub enum Error {
     /// A model or algorithm parameter is out of its domain.
     #[error("invalid parameter {name} = {}: {reason}", Shown(*.value))]
     InvalidParameter {
-        /// Parameter name (e.g. `"left_knee.mass"`, `"IkOptions::damping"`).
+        /// Parameter name (e.g. `"left_knee.mass"`, `"IkOptions.damping"`).
         name: String,
         /// The value given.
         value: f64,

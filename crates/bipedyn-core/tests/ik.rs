@@ -748,7 +748,7 @@ fn numeric_ik_input_errors() {
     ] {
         match run(&mut data, &mut ws, frame, &t, &zero, &o) {
             Err(Error::InvalidParameter { name: n, .. }) => {
-                assert_eq!(n, format!("IkOptions::{name}"))
+                assert_eq!(n, format!("IkOptions.{name}"))
             }
             other => panic!("{name}: {other:?}"),
         }

@@ -162,22 +162,6 @@ pub fn err(kind: Kind, msg: impl AsRef<str>) -> PyErr {
     Python::attach(|py| make(py, kind, msg.as_ref(), &[]))
 }
 
-/// `InvalidParameter` naming the parameter and its value.
-pub fn invalid_parameter(name: &str, value: f64, reason: &str) -> PyErr {
-    Python::attach(|py| {
-        make(
-            py,
-            Kind::InvalidParameter,
-            &format!("invalid parameter {name} = {value}: {reason}"),
-            &[
-                ("name", obj(py, name)),
-                ("value", obj(py, value)),
-                ("reason", obj(py, reason)),
-            ],
-        )
-    })
-}
-
 /// `InvalidParameter` for a non-numeric parameter (a bad string choice and the like).
 pub fn invalid_choice(name: &str, got: &str, allowed: &str) -> PyErr {
     Python::attach(|py| {

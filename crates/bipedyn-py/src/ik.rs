@@ -3,11 +3,12 @@
 
 use std::sync::Arc;
 
-use bipedyn_core::algorithm::ik::{IkStatus, LegIkSolutions};
+use bipedyn_core::algorithm::ik::LegIkSolutions;
 use bipedyn_core::math::Vector3;
 use bipedyn_core::{IkOptions, IkTarget, IkWorkspace, LegIk, LegSide, LegSolution, Model};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 use crate::convert::{self, arr1, pose, vec_n};
 use crate::errors::{guard, invalid_choice, size_mismatch, IntoPy};
@@ -26,6 +27,8 @@ pub struct PyIkResult {
     converged: bool,
     /// Why the solver stopped.
     status: &'static str,
+    /// What stopped the solver, in words (core's `IkStatus::stopped_by`).
+    stopped_by: &'static str,
     /// Weighted residual √(eᵀ W e).
     residual: f64,
     /// Position error (m).
@@ -51,11 +54,7 @@ impl PyIkResult {
                 &bipedyn_core::Error::NotConverged {
                     iterations: r.iterations,
                     residual: r.residual,
-                    stopped_by: match r.status {
-                        "stalled" => IkStatus::Stalled.stopped_by(),
-                        "max_iterations" => IkStatus::MaxIterations.stopped_by(),
-                        _ => IkStatus::Converged.stopped_by(),
-                    },
+                    stopped_by: r.stopped_by,
                 },
             ))
         }
@@ -103,22 +102,17 @@ impl PyModel {
     ///     0.5, True, 10, 0.
     ///
     /// Returns an `IkResult` (non-convergence is not an error; call ``require_converged()``).
-    #[pyo3(signature = (frame, target, q0=None, *, tolerance=1e-10, max_iterations=200, damping=1e-6, position_weight=1.0, orientation_weight=1.0, max_step=0.5, respect_limits=true, max_restarts=10, restart_seed=0))]
+    #[pyo3(signature = (frame, target, q0=None, **options))]
+    #[pyo3(
+        text_signature = "($self, frame, target, q0=None, *, tolerance=1e-10, max_iterations=200, damping=1e-06, position_weight=1.0, orientation_weight=1.0, max_step=0.5, respect_limits=True, max_restarts=10, restart_seed=0)"
+    )]
     fn ik(
         &self,
         py: Python<'_>,
         frame: &Bound<'_, PyAny>,
         target: &Bound<'_, PyAny>,
         q0: Option<&Bound<'_, PyAny>>,
-        #[pyo3(from_py_with = crate::errors::arg)] tolerance: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] max_iterations: usize,
-        #[pyo3(from_py_with = crate::errors::arg)] damping: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] position_weight: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] orientation_weight: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] max_step: f64,
-        #[pyo3(from_py_with = crate::errors::arg)] respect_limits: bool,
-        #[pyo3(from_py_with = crate::errors::arg)] max_restarts: usize,
-        #[pyo3(from_py_with = crate::errors::arg)] restart_seed: u64,
+        options: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<PyIkResult> {
         guard(|| {
             let f = self.frame_index(frame)?;
@@ -127,17 +121,7 @@ impl PyModel {
                 Some(q) => self.q(q)?,
                 None => self.model.neutral(),
             };
-            let opts = IkOptions {
-                tolerance,
-                max_iterations,
-                damping,
-                position_weight,
-                orientation_weight,
-                max_step,
-                respect_limits,
-                max_restarts,
-                restart_seed,
-            };
+            let opts = crate::fields::merge("ik", &IkOptions::default(), options)?;
             let mut ws = IkWorkspace::new(&self.model);
             let mut d = self.data();
             let r =
@@ -146,11 +130,8 @@ impl PyModel {
             Ok(PyIkResult {
                 q: arr1(py, r.q).unbind(),
                 converged: r.converged,
-                status: match r.status {
-                    IkStatus::Converged => "converged",
-                    IkStatus::Stalled => "stalled",
-                    IkStatus::MaxIterations => "max_iterations",
-                },
+                status: r.status.as_str(),
+                stopped_by: r.status.stopped_by(),
                 residual: r.residual,
                 position_error: r.position_error,
                 orientation_error: r.orientation_error,

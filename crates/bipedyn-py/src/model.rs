@@ -230,22 +230,35 @@ impl PyModel {
     /// base : array_like, shape (4, 4), optional
     ///     Placement of the D-H frame 0 in the root frame (default identity).
     #[staticmethod]
-    #[pyo3(signature = (table, *, convention, joint_types=None, names=None, lower=None, upper=None, masses=None, coms=None, inertias=None, name=String::from("dh"), base=None))]
+    #[pyo3(signature = (table, *, convention, **options))]
+    #[pyo3(
+        text_signature = "(table, *, convention, joint_types=None, names=None, lower=None, upper=None, masses=None, coms=None, inertias=None, name='dh', base=None)"
+    )]
     fn from_dh(
         table: &Bound<'_, PyAny>,
         #[pyo3(from_py_with = crate::errors::arg)] convention: pyo3::pybacked::PyBackedStr,
-        joint_types: Option<&Bound<'_, PyAny>>,
-        names: Option<Vec<String>>,
-        lower: Option<&Bound<'_, PyAny>>,
-        upper: Option<&Bound<'_, PyAny>>,
-        masses: Option<&Bound<'_, PyAny>>,
-        coms: Option<&Bound<'_, PyAny>>,
-        inertias: Option<&Bound<'_, PyAny>>,
-        #[pyo3(from_py_with = crate::errors::arg)] name: String,
-        base: Option<&Bound<'_, PyAny>>,
+        options: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         let convention: &str = &convention;
         guard(|| {
+            let mut kw = crate::fields::Kwargs::new("from_dh", options);
+            let joint_types: Option<Bound<'_, PyAny>> = kw.get("joint_types", None)?;
+            let names: Option<Vec<String>> = kw.get("names", None)?;
+            let lower: Option<Bound<'_, PyAny>> = kw.get("lower", None)?;
+            let upper: Option<Bound<'_, PyAny>> = kw.get("upper", None)?;
+            let masses: Option<Bound<'_, PyAny>> = kw.get("masses", None)?;
+            let coms: Option<Bound<'_, PyAny>> = kw.get("coms", None)?;
+            let inertias: Option<Bound<'_, PyAny>> = kw.get("inertias", None)?;
+            let name: String = kw.get("name", String::from("dh"))?;
+            let base: Option<Bound<'_, PyAny>> = kw.get("base", None)?;
+            kw.finish()?;
+            let (joint_types, lower, upper, masses) = (
+                joint_types.as_ref(),
+                lower.as_ref(),
+                upper.as_ref(),
+                masses.as_ref(),
+            );
+            let (coms, inertias, base) = (coms.as_ref(), inertias.as_ref(), base.as_ref());
             let conv = match convention {
                 "modified" => DhConvention::Modified,
                 "standard" => DhConvention::Standard,

@@ -150,11 +150,11 @@ pub fn continue_in_slope<W: Walker<N>, const N: usize>(
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Branch<N>> {
     check_state("x0", x0.as_slice())?;
-    finite("ContinuationOptions::gamma_start", o.gamma_start)?;
-    finite("ContinuationOptions::gamma_end", o.gamma_end)?;
+    finite("ContinuationOptions.gamma_start", o.gamma_start)?;
+    finite("ContinuationOptions.gamma_end", o.gamma_end)?;
     if o.points < 2 {
         return Err(Error::InvalidParameter {
-            name: "ContinuationOptions::points".into(),
+            name: "ContinuationOptions.points".into(),
             value: o.points as f64,
             reason: "must be >= 2",
         });
@@ -342,18 +342,18 @@ impl DiagramOptions {
     /// Checks every field: finite slopes, `period_tol` finite and > 0, `max_period` ≥ 1, the stride
     /// options, and that `transient + record` strides can be counted.
     pub fn validate(&self) -> Result<()> {
-        check_state("DiagramOptions::gammas", &self.gammas)?;
-        crate::error::positive("DiagramOptions::period_tol", self.period_tol)?;
+        check_state("DiagramOptions.gammas", &self.gammas)?;
+        crate::error::positive("DiagramOptions.period_tol", self.period_tol)?;
         if self.max_period == 0 {
             return Err(Error::InvalidParameter {
-                name: "DiagramOptions::max_period".into(),
+                name: "DiagramOptions.max_period".into(),
                 value: 0.0,
                 reason: "must be >= 1",
             });
         }
         if self.transient.checked_add(self.record).is_none() {
             return Err(Error::InvalidParameter {
-                name: "DiagramOptions::record".into(),
+                name: "DiagramOptions.record".into(),
                 value: self.record as f64,
                 reason: "transient + record overflows",
             });
@@ -504,13 +504,13 @@ pub fn bifurcation_diagram<W: Walker<N>, const N: usize>(
     o.validate()?;
     let mut integ = crate::ode::Integrator::<SVec<N>>::new(o.stride.ode)?;
     let mut out = Vec::new();
-    crate::error::try_reserve(&mut out, o.gammas.len(), "DiagramOptions::gammas")?;
+    crate::error::try_reserve(&mut out, o.gammas.len(), "DiagramOptions.gammas")?;
     let mut good = *x0;
     for (i, &gamma) in o.gammas.iter().enumerate() {
         let wg = w.with_slope(gamma)?;
         let mut x = good;
         let mut angles = Vec::new();
-        crate::error::try_reserve(&mut angles, o.record, "DiagramOptions::record")?;
+        crate::error::try_reserve(&mut angles, o.record, "DiagramOptions.record")?;
         let mut fell = None;
         let mut first_recorded = None;
         for k in 0..o.transient + o.record {

@@ -156,8 +156,8 @@ impl Controller for HipPd {
         SVec::<4>::new(0.0, 0.0, 1.0, 0.0)
     }
     fn validate(&self) -> Result<()> {
-        finite("HipPd::p", self.p)?;
-        finite("HipPd::d", self.d)?;
-        finite("HipPd::q3_ref", self.q3_ref)
+        finite("HipPd.p", self.p)?;
+        finite("HipPd.d", self.d)?;
+        finite("HipPd.q3_ref", self.q3_ref)
     }
 }

@@ -89,7 +89,7 @@ pub enum Error {
     /// `limit` (then `limit` is `Some`).
     #[error("{what}: {requested} elements requested, more than {}", limit_text(.limit))]
     TooLarge {
-        /// What was to be stored (`"DiagramOptions::record"`, `"recorded samples"`).
+        /// What was to be stored (`"DiagramOptions.record"`, `"recorded samples"`).
         what: &'static str,
         /// The number of elements asked for.
         requested: usize,

@@ -82,11 +82,11 @@ impl Default for EventOptions {
 impl EventOptions {
     /// Checks every field.
     pub fn validate(&self) -> Result<()> {
-        crate::error::positive("EventOptions::time_tol", self.time_tol)?;
-        crate::error::non_negative("EventOptions::arm_threshold", self.arm_threshold)?;
+        crate::error::positive("EventOptions.time_tol", self.time_tol)?;
+        crate::error::non_negative("EventOptions.arm_threshold", self.arm_threshold)?;
         if self.max_events_per_phase == 0 {
             return Err(Error::InvalidParameter {
-                name: "EventOptions::max_events_per_phase".into(),
+                name: "EventOptions.max_events_per_phase".into(),
                 value: 0.0,
                 reason: "must be >= 1",
             });

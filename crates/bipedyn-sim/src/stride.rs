@@ -123,7 +123,7 @@ impl StrideOptions {
     pub fn validate(&self) -> Result<()> {
         self.ode.validate()?;
         self.events.validate()?;
-        positive("StrideOptions::t_max", self.t_max)
+        positive("StrideOptions.t_max", self.t_max)
     }
 }
 
@@ -646,11 +646,11 @@ pub fn fixed_point<W: Walker<N>, const N: usize>(
 ) -> Result<Gait<N>> {
     w.gait_exists()?;
     check_state("guess", guess.as_slice())?;
-    positive("FixedPointOptions::tol", fp.tol)?;
-    crate::error::non_negative("FixedPointOptions::margin", fp.margin)?;
+    positive("FixedPointOptions.tol", fp.tol)?;
+    crate::error::non_negative("FixedPointOptions.margin", fp.margin)?;
     if fp.period == 0 {
         return Err(Error::InvalidParameter {
-            name: "FixedPointOptions::period".into(),
+            name: "FixedPointOptions.period".into(),
             value: 0.0,
             reason: "must be >= 1",
         });

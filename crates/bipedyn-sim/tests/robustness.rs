@@ -59,7 +59,7 @@ fn a_huge_record_is_a_typed_error_not_an_abort() {
         matches!(
             r,
             Err(Error::TooLarge {
-                what: "DiagramOptions::record",
+                what: "DiagramOptions.record",
                 ..
             })
         ),
@@ -79,7 +79,7 @@ fn a_nan_period_tolerance_is_refused() {
     };
     let r = bifurcation_diagram(&w, &x, &o, &mut |_, _| {});
     assert!(
-        matches!(&r, Err(Error::InvalidParameter { name, .. }) if name == "DiagramOptions::period_tol"),
+        matches!(&r, Err(Error::InvalidParameter { name, .. }) if name == "DiagramOptions.period_tol"),
         "{r:?}"
     );
 }
@@ -105,7 +105,7 @@ fn a_rimless_wheel_uphill_has_no_gait_and_says_so() {
     })
     .unwrap();
     let e = r.fixed_point_closed_form().unwrap_err();
-    assert!(matches!(&e, Error::InvalidParameter { name, .. } if name == "RimlessParams::gamma"));
+    assert!(matches!(&e, Error::InvalidParameter { name, .. } if name == "RimlessParams.gamma"));
     let e = fixed_point(
         &r,
         &r.guess(),
@@ -114,7 +114,7 @@ fn a_rimless_wheel_uphill_has_no_gait_and_says_so() {
     )
     .unwrap_err();
     assert!(
-        matches!(&e, Error::InvalidParameter { name, .. } if name == "RimlessParams::gamma"),
+        matches!(&e, Error::InvalidParameter { name, .. } if name == "RimlessParams.gamma"),
         "{e:?}"
     );
     assert!(r.guess().iter().all(|v| v.is_finite()));

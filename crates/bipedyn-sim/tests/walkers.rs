@@ -708,27 +708,27 @@ fn invalid_parameters_are_refused_by_name() {
         m: -1.0,
         ..BipedParams::default()
     }))
-    .contains("BipedParams::m"));
+    .contains("BipedParams.m"));
     assert!(msg(PassiveBiped::passive(BipedParams {
         l: 0.0,
         ..BipedParams::default()
     }))
-    .contains("BipedParams::l"));
+    .contains("BipedParams.l"));
     assert!(msg(PassiveBiped::passive(BipedParams {
         M: f64::NAN,
         ..BipedParams::default()
     }))
-    .contains("BipedParams::M"));
+    .contains("BipedParams.M"));
     assert!(msg(PassiveBiped::passive(BipedParams {
         r: -0.1,
         ..BipedParams::default()
     }))
-    .contains("BipedParams::r"));
+    .contains("BipedParams.r"));
     assert!(msg(PassiveBiped::passive(BipedParams {
         g: 0.0,
         ..BipedParams::default()
     }))
-    .contains("BipedParams::g"));
+    .contains("BipedParams.g"));
     assert!(SimplestWalker::new(SimplestParams { gamma: 2.0 })
         .unwrap_err()
         .to_string()
@@ -746,7 +746,7 @@ fn invalid_parameters_are_refused_by_name() {
     })
     .unwrap_err()
     .to_string()
-    .contains("CompassParams::b"));
+    .contains("CompassParams.b"));
     assert!(PoweredBiped::new(
         BipedParams::flat_ground(),
         HipPd {
@@ -756,7 +756,7 @@ fn invalid_parameters_are_refused_by_name() {
     )
     .unwrap_err()
     .to_string()
-    .contains("HipPd::p"));
+    .contains("HipPd.p"));
     let w = simplest();
     let bad = StrideOptions {
         t_max: 0.0,

@@ -105,17 +105,6 @@ pub struct CartTrajectory {
     pub zmp: Vec<Real>,
 }
 
-fn positive(name: &str, x: Real) -> Result<()> {
-    if !x.is_finite() || x <= 0.0 {
-        return Err(Error::InvalidParameter {
-            name: alloc::string::String::from(name),
-            value: x,
-            reason: "must be finite and > 0",
-        });
-    }
-    Ok(())
-}
-
 /// Solves the discrete algebraic Riccati equation `P = AᵀPA − AᵀPB(R + BᵀPB)⁻¹BᵀPA + Q` for a single input by
 /// the Riccati recursion from `P = Q` (value iteration), stopping when an update changes `P` by less than 1e-14
 /// relative. For the cart-table system this takes a few thousand 4×4 updates (under a millisecond); the
@@ -167,16 +156,17 @@ pub fn dare_residual(
 impl PreviewController {
     /// Designs the controller for sampling time `dt`, CoM height `z_c` and gravity `g`.
     pub fn new(dt: Real, z_c: Real, g: Real, options: &PreviewOptions) -> Result<Self> {
+        use crate::check::positive;
         positive("dt", dt)?;
         positive("z_c", z_c)?;
         positive("g", g)?;
-        positive("PreviewOptions::q_error", options.q_error)?;
-        positive("PreviewOptions::r_jerk", options.r_jerk)?;
-        positive("PreviewOptions::horizon", options.horizon)?;
+        positive("PreviewOptions.q_error", options.q_error)?;
+        positive("PreviewOptions.r_jerk", options.r_jerk)?;
+        positive("PreviewOptions.horizon", options.horizon)?;
         let n = libm_round(options.horizon / dt).max(1.0) as usize;
         if n > 100_000 {
             return Err(Error::InvalidParameter {
-                name: alloc::string::String::from("PreviewOptions::horizon"),
+                name: alloc::string::String::from("PreviewOptions.horizon"),
                 value: options.horizon,
                 reason: "more than 100 000 preview samples",
             });

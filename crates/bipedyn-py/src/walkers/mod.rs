@@ -19,7 +19,6 @@ use std::sync::{Arc, Mutex};
 
 use bipedyn_sim::control::{Controller, HipPd};
 use bipedyn_sim::math::SVec;
-use bipedyn_sim::stride::FallKind;
 use bipedyn_sim::walkers::{
     Biped, BipedParams, CompassGait, PassiveBiped, PoweredBiped, RimlessWheel, SimplestWalker,
     Walker,

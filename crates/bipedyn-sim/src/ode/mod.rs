@@ -203,22 +203,22 @@ impl OdeOptions {
     /// Checks every field.
     pub fn validate(&self) -> Result<()> {
         if let Method::Rk4 { h } = self.method {
-            crate::error::positive("OdeOptions::method.h", h)?;
+            crate::error::positive("OdeOptions.method.h", h)?;
         }
-        crate::error::positive("OdeOptions::rtol", self.rtol)?;
-        crate::error::positive("OdeOptions::atol", self.atol)?;
-        crate::error::non_negative("OdeOptions::h_init", self.h_init)?;
+        crate::error::positive("OdeOptions.rtol", self.rtol)?;
+        crate::error::positive("OdeOptions.atol", self.atol)?;
+        crate::error::non_negative("OdeOptions.h_init", self.h_init)?;
         if self.h_max.is_nan() || self.h_max <= 0.0 {
             return Err(Error::InvalidParameter {
-                name: "OdeOptions::h_max".into(),
+                name: "OdeOptions.h_max".into(),
                 value: self.h_max,
                 reason: "must be > 0",
             });
         }
-        crate::error::non_negative("OdeOptions::h_min", self.h_min)?;
+        crate::error::non_negative("OdeOptions.h_min", self.h_min)?;
         if self.max_steps == 0 {
             return Err(Error::InvalidParameter {
-                name: "OdeOptions::max_steps".into(),
+                name: "OdeOptions.max_steps".into(),
                 value: 0.0,
                 reason: "must be >= 1",
             });

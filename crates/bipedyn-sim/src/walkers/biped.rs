@@ -109,27 +109,27 @@ impl BipedParams {
     }
     /// Checks every field; the error names the parameter.
     pub fn validate(&self) -> Result<()> {
-        non_negative("BipedParams::M", self.M)?;
-        non_negative("BipedParams::m", self.m)?;
-        non_negative("BipedParams::I", self.I)?;
-        positive("BipedParams::l", self.l)?;
-        finite("BipedParams::c", self.c)?;
-        finite("BipedParams::w", self.w)?;
-        non_negative("BipedParams::r", self.r)?;
-        finite("BipedParams::d", self.d)?;
-        positive("BipedParams::g", self.g)?;
-        finite("BipedParams::gamma", self.gamma)?;
-        non_negative("BipedParams::scuff_angle", self.scuff_angle)?;
+        non_negative("BipedParams.M", self.M)?;
+        non_negative("BipedParams.m", self.m)?;
+        non_negative("BipedParams.I", self.I)?;
+        positive("BipedParams.l", self.l)?;
+        finite("BipedParams.c", self.c)?;
+        finite("BipedParams.w", self.w)?;
+        non_negative("BipedParams.r", self.r)?;
+        finite("BipedParams.d", self.d)?;
+        positive("BipedParams.g", self.g)?;
+        finite("BipedParams.gamma", self.gamma)?;
+        non_negative("BipedParams.scuff_angle", self.scuff_angle)?;
         if self.l + self.d <= 0.0 {
             return Err(Error::InvalidParameter {
-                name: "BipedParams::d".into(),
+                name: "BipedParams.d".into(),
                 value: self.d,
                 reason: "l + d must be > 0",
             });
         }
         if self.gamma.abs() >= core::f64::consts::FRAC_PI_2 {
             return Err(Error::InvalidParameter {
-                name: "BipedParams::gamma".into(),
+                name: "BipedParams.gamma".into(),
                 value: self.gamma,
                 reason: "must be in (-pi/2, pi/2)",
             });
@@ -137,7 +137,7 @@ impl BipedParams {
         let swing_inertia = self.m * (self.c * self.c + self.w * self.w) + self.I;
         if swing_inertia.is_nan() || swing_inertia <= 0.0 {
             return Err(Error::InvalidParameter {
-                name: "BipedParams::m".into(),
+                name: "BipedParams.m".into(),
                 value: self.m,
                 reason: "the swing leg needs inertia about the hip: m (c^2 + w^2) + I > 0",
             });

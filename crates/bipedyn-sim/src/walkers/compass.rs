@@ -69,16 +69,16 @@ impl Default for CompassParams {
 impl CompassParams {
     /// Checks every field; the error names the parameter.
     pub fn validate(&self) -> Result<()> {
-        non_negative("CompassParams::m_h", self.m_h)?;
-        positive("CompassParams::m", self.m)?;
-        non_negative("CompassParams::a", self.a)?;
-        positive("CompassParams::b", self.b)?;
-        positive("CompassParams::g", self.g)?;
-        finite("CompassParams::gamma", self.gamma)?;
-        non_negative("CompassParams::scuff_angle", self.scuff_angle)?;
+        non_negative("CompassParams.m_h", self.m_h)?;
+        positive("CompassParams.m", self.m)?;
+        non_negative("CompassParams.a", self.a)?;
+        positive("CompassParams.b", self.b)?;
+        positive("CompassParams.g", self.g)?;
+        finite("CompassParams.gamma", self.gamma)?;
+        non_negative("CompassParams.scuff_angle", self.scuff_angle)?;
         if self.gamma.abs() >= core::f64::consts::FRAC_PI_2 {
             return Err(Error::InvalidParameter {
-                name: "CompassParams::gamma".into(),
+                name: "CompassParams.gamma".into(),
                 value: self.gamma,
                 reason: "must be in (-pi/2, pi/2)",
             });

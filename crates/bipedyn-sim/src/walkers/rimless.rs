@@ -51,17 +51,17 @@ impl RimlessParams {
     pub fn validate(&self) -> Result<()> {
         if self.spokes < 3 {
             return Err(Error::InvalidParameter {
-                name: "RimlessParams::spokes".into(),
+                name: "RimlessParams.spokes".into(),
                 value: self.spokes as f64,
                 reason: "must be >= 3",
             });
         }
-        positive("RimlessParams::l", self.l)?;
-        positive("RimlessParams::g", self.g)?;
-        finite("RimlessParams::gamma", self.gamma)?;
+        positive("RimlessParams.l", self.l)?;
+        positive("RimlessParams.g", self.g)?;
+        finite("RimlessParams.gamma", self.gamma)?;
         if self.gamma.abs() >= core::f64::consts::FRAC_PI_2 {
             return Err(Error::InvalidParameter {
-                name: "RimlessParams::gamma".into(),
+                name: "RimlessParams.gamma".into(),
                 value: self.gamma,
                 reason: "must be in (-pi/2, pi/2)",
             });
@@ -208,7 +208,7 @@ impl Walker<2> for RimlessWheel {
             Ok(())
         } else {
             Err(Error::InvalidParameter {
-                name: "RimlessParams::gamma".into(),
+                name: "RimlessParams.gamma".into(),
                 value: self.params.gamma,
                 reason:
                     "no gait exists unless the slope is downhill (> 0): every impact loses energy",

@@ -58,10 +58,10 @@ impl Default for SimplestParams {
 impl SimplestParams {
     /// Checks every field.
     pub fn validate(&self) -> Result<()> {
-        finite("SimplestParams::gamma", self.gamma)?;
+        finite("SimplestParams.gamma", self.gamma)?;
         if self.gamma.abs() >= core::f64::consts::FRAC_PI_2 {
             return Err(Error::InvalidParameter {
-                name: "SimplestParams::gamma".into(),
+                name: "SimplestParams.gamma".into(),
                 value: self.gamma,
                 reason: "must be in (-pi/2, pi/2)",
             });

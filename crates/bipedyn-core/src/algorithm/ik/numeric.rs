@@ -136,7 +136,7 @@ impl IkOptions {
     pub fn validate(&self) -> Result<()> {
         let bad = |name: &str, value: Real, reason: &'static str| {
             Err(Error::InvalidParameter {
-                name: alloc::format!("IkOptions::{name}"),
+                name: alloc::format!("IkOptions.{name}"),
                 value,
                 reason,
             })
@@ -179,6 +179,15 @@ pub enum IkStatus {
 }
 
 impl IkStatus {
+    /// The status's name: `"converged"`, `"stalled"` or `"max_iterations"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            IkStatus::Converged => "converged",
+            IkStatus::Stalled => "stalled",
+            IkStatus::MaxIterations => "max_iterations",
+        }
+    }
+
     /// What stopped the solver, in words (the reason of [`Error::NotConverged`]).
     pub fn stopped_by(self) -> &'static str {
         match self {

@@ -1,50 +1,13 @@
 //! A `GaitPlanner` allocates nothing when it plans a walk of the size it has planned before (counting global
 //! allocator, per thread).
-#![allow(unsafe_code)] // a counting global allocator needs `unsafe impl GlobalAlloc`; test only
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
 use bipedyn_core::gait::plan::WalkParams;
 use bipedyn_core::gait::GaitPlanner;
 use bipedyn_core::model::biped11::Biped11Params;
-
-struct Counting;
-
-thread_local! {
-    static ON: Cell<bool> = const { Cell::new(false) };
-    static COUNT: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if ON.with(|c| c.get()) {
-            COUNT.with(|c| c.set(c.get() + 1));
-        }
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if ON.with(|c| c.get()) {
-            COUNT.with(|c| c.set(c.get() + 1));
-        }
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use bipedyn_core::testing::{count_allocations as allocations, CountingAllocator};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-/// Number of allocations made by `f` on this thread.
-fn allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
-    COUNT.with(|c| c.set(0));
-    ON.with(|c| c.set(true));
-    let r = f();
-    ON.with(|c| c.set(false));
-    (COUNT.with(|c| c.get()), r)
-}
+static ALLOC: CountingAllocator = CountingAllocator;
 
 #[test]
 fn planning_a_walk_of_the_same_size_again_allocates_nothing() {

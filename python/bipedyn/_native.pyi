@@ -834,21 +834,42 @@ class LegIk:
 
 @final
 class HipPD:
+    """The paper's hip state machine (section VI.D): in HipSwing (entered at every heel strike) the paper's hip
+    torque is ``T_h = −p (q3 − q3_ref) − d u1`` in the paper's sign convention (the Cornell walker equations:
+    ``T_h`` enters the swing-leg equation as ``−T_h``, so positive gains stabilise, e.g.
+    ``HipPD(p=0.1, d=0.5, q3_ref=0)``); once the swing angle falls through ``q3_ref`` the machine is HipFree
+    (no torque) until the next heel strike. ``torque`` returns the generalised force of q3, ``−T_h`` (the
+    convention of callable controllers). The paper gives no gains; the defaults (bipedyn-sim's
+    ``HipPd::default``: ``p = 0.1``, ``d = 0.5``, ``q3_ref = 0``) give a stable period-one gait of the
+    flat-ground walker (spectral radius 0.707).
+    """
     # Keyword arguments: the fields of bipedyn-sim's HipPd (p, d, q3_ref).
     def __new__(cls, **kwargs: float) -> HipPD: ...
     @property
-    def p(self) -> float: ...
+    def p(self) -> float:
+        """Proportional gain (torque per rad)."""
     @property
-    def d(self) -> float: ...
+    def d(self) -> float:
+        """Derivative gain on the stance-leg rate u1."""
     @property
-    def q3_ref(self) -> float: ...
-    def torque(self, phase: int, x: npt.ArrayLike) -> float: ...
-    def to_dict(self) -> dict[str, float]: ...
-    def replace(self, **kwargs: float) -> HipPD: ...
+    def q3_ref(self) -> float:
+        """Reference swing angle (rad)."""
+    def torque(self, phase: int, x: npt.ArrayLike) -> float:
+        """The generalised force of q3 (``−T_h``, the paper's torque with bipedyn's sign) in ``phase``
+        (0 = HipSwing, 1 = HipFree) at state ``x`` = (q1, u1, q3, u3).
+        """
+    def to_dict(self) -> dict[str, float]:
+        """The gains as a dict (the constructor's keyword arguments)."""
+    def replace(self, **kwargs: float) -> HipPD:
+        """The same controller with some gains changed."""
     def __reduce__(self) -> tuple[Any, tuple[()]]: ...
 
 @final
 class StrideOptions:
+    """Integration options of every stride and simulation of a walker: ``method`` (``"dop853"`` default,
+    ``"dopri5"``, or ``"rk4"`` with its fixed step ``h``), tolerances ``rtol``, ``atol``, the event-time
+    tolerance ``event_tol`` and ``t_max``, the longest step (no heel strike by then is a fall).
+    """
     def __new__(
         cls,
         *,
@@ -861,186 +882,322 @@ class StrideOptions:
         max_steps: int = 100000,
     ) -> StrideOptions: ...
     @property
-    def method(self) -> _Method: ...
+    def method(self) -> _Method:
+        """``"dop853"``, ``"dopri5"`` or ``"rk4"``."""
     @property
-    def rtol(self) -> float: ...
+    def rtol(self) -> float:
+        """Relative tolerance."""
     @property
-    def atol(self) -> float: ...
+    def atol(self) -> float:
+        """Absolute tolerance."""
     @property
-    def t_max(self) -> float: ...
+    def t_max(self) -> float:
+        """Longest step (time units of the model)."""
     def __reduce__(self) -> tuple[Any, tuple[()]]: ...
 
 @final
 class Step:
+    """One stride taken by `Walker.step`: ``fell`` (bool); if it stepped, ``x`` (the state just after the next
+    heel strike), ``x_strike`` (just before it), ``step_time``, ``step_length``; if it fell, ``fall_kind``
+    (``"stance_leg_horizontal"``, ``"swing_foot_below_ground"``, ``"no_heel_strike"``,
+    ``"double_stance_stall"``, ``"rolled_back"``), ``t`` (time of the fall) and ``x`` (the state then).
+    """
     @property
-    def fell(self) -> bool: ...
+    def fell(self) -> bool:
+        """True if the walker fell during the stride."""
     @property
-    def fall_kind(self) -> _FallKind | None: ...
+    def fall_kind(self) -> _FallKind | None:
+        """Fall kind (None if it stepped)."""
     @property
-    def x(self) -> _FloatArray: ...
+    def x(self) -> _FloatArray:
+        """State after the heel strike (or at the fall), shape (dim,)."""
     @property
-    def x_strike(self) -> _FloatArray | None: ...
+    def x_strike(self) -> _FloatArray | None:
+        """State just before the heel strike (None if it fell), shape (dim,)."""
     @property
-    def t(self) -> float: ...
+    def t(self) -> float:
+        """Step duration, or time of the fall."""
     @property
-    def step_time(self) -> float: ...
+    def step_time(self) -> float:
+        """Duration of the step (the same as ``t``)."""
     @property
-    def step_length(self) -> float: ...
+    def step_length(self) -> float:
+        """Step length (NaN if it fell)."""
     @property
-    def rhs_evals(self) -> int: ...
+    def rhs_evals(self) -> int:
+        """Right-hand-side evaluations of the integrator (0 if it fell)."""
 
 @final
 class Gait:
+    """A gait: a fixed point of the n-step stride map with its stability. ``x`` (dim,), ``period``,
+    ``residual`` (|f(x) − x|∞), ``iterations`` (Newton), ``jacobian`` (dim, dim), ``eigenvalues`` (complex,
+    by decreasing modulus), ``spectral_radius``, ``stability`` (``"stable"``, ``"unstable"``,
+    ``"marginal"``), ``stable`` (bool), ``period_time``, ``period_length``.
+    """
     @property
-    def x(self) -> _FloatArray: ...
+    def x(self) -> _FloatArray:
+        """The state just after heel strike, shape (dim,)."""
     @property
-    def period(self) -> int: ...
+    def period(self) -> int:
+        """Period n."""
     @property
-    def residual(self) -> float: ...
+    def residual(self) -> float:
+        """|f(x) − x|∞ at the end."""
     @property
-    def iterations(self) -> int: ...
+    def iterations(self) -> int:
+        """Newton iterations used."""
     @property
-    def jacobian(self) -> _FloatArray: ...
+    def jacobian(self) -> _FloatArray:
+        """Stride Jacobian, shape (dim, dim)."""
     @property
-    def eigenvalues(self) -> _ComplexArray: ...
+    def eigenvalues(self) -> _ComplexArray:
+        """Eigenvalues by decreasing modulus, complex, shape (dim,)."""
     @property
-    def spectral_radius(self) -> float: ...
+    def spectral_radius(self) -> float:
+        """Largest |λ|."""
     @property
-    def stability(self) -> _Stability: ...
+    def stability(self) -> _Stability:
+        """"stable", "unstable" or "marginal"."""
     @property
-    def stable(self) -> bool: ...
+    def stable(self) -> bool:
+        """True if every eigenvalue is inside the unit circle (by the margin)."""
     @property
-    def period_time(self) -> float: ...
+    def period_time(self) -> float:
+        """Total time of the n steps."""
     @property
-    def period_length(self) -> float: ...
+    def period_length(self) -> float:
+        """Total length of the n steps."""
 
 @final
 class Simulation:
+    """A recorded simulation (`Walker.simulate`). Samples: ``t`` (n,), ``x`` (n, dim), ``q`` (n, dim/2)
+    positions and ``u`` (n, dim/2) rates (columns ``state_names[0::2]`` and ``[1::2]``), ``contact`` (n,)
+    int (0 single stance, 1 double stance), ``phase`` (n,) int (controller phase), ``step_index`` (n,) int
+    (which step each sample belongs to), ``points`` (n, k, 2) drawing coordinates (world frame: x forward, y
+    up; names in ``point_names``). A jump appears twice (before and after). Events: ``event_t`` (E,),
+    ``event_x`` (E, dim), ``event_name``, ``event_action`` (``"jumped"``, ``"stopped"``, ``"passed"``,
+    ``"recorded"``). Steps: ``step_t`` (S,) heel-strike times, ``step_time``, ``step_length``, ``step_x``
+    (S, dim). ``fall`` is None or ``{"kind", "t", "x"}``; ``stop`` the reason the run ended.
+    """
     @property
-    def t(self) -> _FloatArray: ...
+    def t(self) -> _FloatArray:
+        """Sample times, shape (n,)."""
     @property
-    def x(self) -> _FloatArray: ...
+    def x(self) -> _FloatArray:
+        """States, shape (n, dim)."""
     @property
-    def q(self) -> _FloatArray: ...
+    def q(self) -> _FloatArray:
+        """Positions (even state columns), shape (n, dim/2)."""
     @property
-    def u(self) -> _FloatArray: ...
+    def u(self) -> _FloatArray:
+        """Rates (odd state columns), shape (n, dim/2)."""
     @property
-    def contact(self) -> _IntArray: ...
+    def contact(self) -> _IntArray:
+        """Contact state per sample (0 single, 1 double stance), shape (n,)."""
     @property
-    def phase(self) -> _IntArray: ...
+    def phase(self) -> _IntArray:
+        """Controller phase per sample, shape (n,)."""
     @property
-    def step_index(self) -> _IntArray: ...
+    def step_index(self) -> _IntArray:
+        """Step index per sample, shape (n,)."""
     @property
-    def points(self) -> _FloatArray: ...
+    def points(self) -> _FloatArray:
+        """Drawing points, shape (n, k, 2)."""
     @property
-    def point_names(self) -> list[str]: ...
+    def point_names(self) -> list[str]:
+        """Names of the k drawing points."""
     @property
-    def state_names(self) -> list[str]: ...
+    def state_names(self) -> list[str]:
+        """Names of the state components."""
     @property
-    def event_t(self) -> _FloatArray: ...
+    def event_t(self) -> _FloatArray:
+        """Event times, shape (E,)."""
     @property
-    def event_x(self) -> _FloatArray: ...
+    def event_x(self) -> _FloatArray:
+        """States at the events (before any reset), shape (E, dim)."""
     @property
-    def event_name(self) -> list[str]: ...
+    def event_name(self) -> list[str]:
+        """Guard names of the events."""
     @property
-    def event_action(self) -> list[_EventAction]: ...
+    def event_action(self) -> list[_EventAction]:
+        """What each event did."""
     @property
-    def step_t(self) -> _FloatArray: ...
+    def step_t(self) -> _FloatArray:
+        """Heel-strike times, shape (S,)."""
     @property
-    def step_time(self) -> _FloatArray: ...
+    def step_time(self) -> _FloatArray:
+        """Step durations, shape (S,)."""
     @property
-    def step_length(self) -> _FloatArray: ...
+    def step_length(self) -> _FloatArray:
+        """Step lengths, shape (S,)."""
     @property
-    def step_x(self) -> _FloatArray: ...
+    def step_x(self) -> _FloatArray:
+        """States just after each heel strike, shape (S, dim)."""
     @property
-    def fall(self) -> dict[str, Any] | None: ...
+    def fall(self) -> dict[str, Any] | None:
+        """The fall that ended the run early (None, or a dict with kind, t, x)."""
     @property
-    def stop(self) -> _WalkEnd: ...
+    def stop(self) -> _WalkEnd:
+        """Why the run ended: "steps_done", "fell" or "time_reached"."""
     @property
-    def foot_radius(self) -> float: ...
+    def foot_radius(self) -> float:
+        """Radius of the feet (for drawing)."""
     @property
-    def gamma(self) -> float: ...
+    def gamma(self) -> float:
+        """Ground slope (rad)."""
 
 @final
 class Branch:
+    """A slope continuation (`Walker.continuation`): per point ``gamma`` (P,), ``x`` (P, dim), ``eigenvalues``
+    (P, dim) complex, ``spectral_radius`` (P,), ``stability`` (list of str), ``period_time``,
+    ``period_length`` (P,); ``bifurcations`` (list of ``(gamma, kind)`` with kind ``"period_doubling"``,
+    ``"fold"`` or ``"neimark_sacker"``); ``lost`` None, or ``(gamma, reason)`` where the branch was lost.
+    """
     @property
-    def gamma(self) -> _FloatArray: ...
+    def gamma(self) -> _FloatArray:
+        """Slopes, shape (P,)."""
     @property
-    def x(self) -> _FloatArray: ...
+    def x(self) -> _FloatArray:
+        """Fixed points, shape (P, dim)."""
     @property
-    def eigenvalues(self) -> _ComplexArray: ...
+    def eigenvalues(self) -> _ComplexArray:
+        """Eigenvalues, shape (P, dim), complex."""
     @property
-    def spectral_radius(self) -> _FloatArray: ...
+    def spectral_radius(self) -> _FloatArray:
+        """Largest |λ|, shape (P,)."""
     @property
-    def stability(self) -> list[_Stability]: ...
+    def stability(self) -> list[_Stability]:
+        """Verdicts."""
     @property
-    def period_time(self) -> _FloatArray: ...
+    def period_time(self) -> _FloatArray:
+        """Step times, shape (P,)."""
     @property
-    def period_length(self) -> _FloatArray: ...
+    def period_length(self) -> _FloatArray:
+        """Step lengths, shape (P,)."""
     @property
-    def bifurcations(self) -> list[tuple[float, _BifurcationKind]]: ...
+    def bifurcations(self) -> list[tuple[float, _BifurcationKind]]:
+        """Bifurcations found: (gamma, kind)."""
     @property
-    def lost(self) -> tuple[float, str] | None: ...
+    def lost(self) -> tuple[float, str] | None:
+        """Where and why the branch was lost, if it was."""
 
 @final
 class Diagram:
+    """A bifurcation diagram (`Walker.bifurcation_diagram`): ``gamma`` (G,), ``stance_angles`` (G, record)
+    with NaN where the walker fell, ``period`` (G,) int (−1: no period found up to ``max_period``, or fell),
+    ``fell`` (list of None or fall kind), ``attractor`` (list: "periodic", "chaotic", "not converged" or
+    "fell": a slope without a period is chaotic when the largest Lyapunov exponent of the stride map along
+    its orbit exceeds 0.05 per stride, otherwise it has not converged yet) and ``lyapunov`` (G,) that exponent
+    (NaN for periodic slopes and falls).
+    """
     @property
-    def gamma(self) -> _FloatArray: ...
+    def gamma(self) -> _FloatArray:
+        """Slopes, shape (G,)."""
     @property
-    def stance_angles(self) -> _FloatArray: ...
+    def stance_angles(self) -> _FloatArray:
+        """Stance angle just after each recorded heel strike, shape (G, record)."""
     @property
-    def period(self) -> _IntArray: ...
+    def period(self) -> _IntArray:
+        """Detected period per slope (−1 for none), shape (G,)."""
     @property
-    def fell(self) -> list[_FallKind | None]: ...
+    def fell(self) -> list[_FallKind | None]:
+        """Fall kind per slope (None if it walked)."""
     @property
-    def attractor(self) -> list[_Attractor]: ...
+    def attractor(self) -> list[_Attractor]:
+        """What each slope's strides are: "periodic", "chaotic", "not converged" or "fell"."""
     @property
-    def lyapunov(self) -> _FloatArray: ...
+    def lyapunov(self) -> _FloatArray:
+        """Largest Lyapunov exponent per stride of the slopes without a period (NaN otherwise), shape (G,)."""
 
 @final
 class StrideBatch:
+    """Strides of a batch (`Walker.stride_batch`): ``x`` (N, dim) the states after ``n`` strides (NaN rows where
+    the walker fell), ``fell`` (N,) bool, ``fall_kind`` (list of None or str), ``time`` and ``length`` (N,)
+    the total time and length of the strides taken.
+    """
     @property
-    def x(self) -> _FloatArray: ...
+    def x(self) -> _FloatArray:
+        """States after the strides, shape (N, dim); NaN where the walker fell."""
     @property
-    def fell(self) -> npt.NDArray[np.bool_]: ...
+    def fell(self) -> npt.NDArray[np.bool_]:
+        """Whether each walker fell, shape (N,)."""
     @property
-    def fall_kind(self) -> list[_FallKind | None]: ...
+    def fall_kind(self) -> list[_FallKind | None]:
+        """Fall kinds."""
     @property
-    def time(self) -> _FloatArray: ...
+    def time(self) -> _FloatArray:
+        """Total time of the strides taken, shape (N,)."""
     @property
-    def length(self) -> _FloatArray: ...
+    def length(self) -> _FloatArray:
+        """Total length of the strides taken, shape (N,)."""
 
 @disjoint_base
 class Walker:
+    """A walking model: a hybrid system whose section jumps are heel strikes (base class of `SimplestWalker`,
+    `CompassGait`, `Biped`, `RimlessWheel`; not constructed directly).
+
+    States are numpy arrays of shape (dim,) just after a heel strike (the Poincaré section), named by
+    ``state_names``. Conventions (bipedyn-sim): planar, in the slope frame; the stance angle (θ or q1) is the
+    angle of the stance leg from the slope normal, positive when the hip is behind the foot; the swing angle
+    (φ or q3) is the stance angle minus the swing-leg angle.
+    """
     @property
-    def name(self) -> str: ...
+    def name(self) -> str:
+        """Short model name (``"simplest"``, ``"compass"``, ``"biped"``, ``"rimless"``)."""
     @property
-    def state_names(self) -> list[str]: ...
+    def state_names(self) -> list[str]:
+        """Names of the state components."""
     @property
-    def dim(self) -> int: ...
+    def dim(self) -> int:
+        """Length of the state."""
     @property
-    def gamma(self) -> float: ...
+    def gamma(self) -> float:
+        """Ground slope γ (rad)."""
     @property
-    def options(self) -> StrideOptions: ...
+    def options(self) -> StrideOptions:
+        """The integration options."""
     @property
-    def point_names(self) -> list[str]: ...
+    def point_names(self) -> list[str]:
+        """Names of the drawing points of `Simulation.points` and `points`."""
     @property
-    def foot_radius(self) -> float: ...
+    def foot_radius(self) -> float:
+        """Radius of the feet (0 for point feet)."""
     @property
-    def params(self) -> dict[str, float]: ...
-    def replace(self, **kwargs: Any) -> Self: ...
+    def params(self) -> dict[str, float]:
+        """The parameters as a dict (keyword arguments of the constructor)."""
+    def replace(self, **kwargs: Any) -> Self:
+        """A copy with some constructor keyword arguments changed (parameters, ``options``, and a `Biped`'s
+        ``controller``), validated as by the constructor.
+        """
     def __reduce__(self) -> tuple[Any, tuple[()]]: ...
-    def guess(self) -> _FloatArray: ...
-    def energy(self, x: npt.ArrayLike) -> float | None: ...
-    def stride(self, x: npt.ArrayLike) -> _FloatArray: ...
-    def step(self, x: npt.ArrayLike) -> Step: ...
-    def stride_n(self, x: npt.ArrayLike, n: int) -> _FloatArray: ...
+    def guess(self) -> _FloatArray:
+        """A rough guess of the state just after heel strike on a period-one gait (a starting point for
+        `fixed_point` and for ``scipy.optimize.fsolve``), shape (dim,).
+        """
+    def energy(self, x: npt.ArrayLike) -> float | None:
+        """Total mechanical energy in single stance at state ``x`` (None where the model does not define it)."""
+    def stride(self, x: npt.ArrayLike) -> _FloatArray:
+        """The stride map: the state just after the next heel strike from the state ``x`` just after one, shape
+        (dim,). Raises `Fell` if the walker falls. Usable as it is by scipy:
+        ``scipy.optimize.fsolve(lambda x: w.stride(x) - x, x0)``.
+        """
+    def step(self, x: npt.ArrayLike) -> Step:
+        """One stride with its details (a `Step`); a fall is a result here, not an exception."""
+    def stride_n(self, x: npt.ArrayLike, n: int) -> _FloatArray:
+        """``n`` strides composed (the n-step map), shape (dim,). Raises `Fell` if the walker falls."""
     def stride_jacobian(
         self, x: npt.ArrayLike, h: float = 1e-5, *, method: _JacobianMethod = ..., n: int = 1
-    ) -> _FloatArray: ...
+    ) -> _FloatArray:
+        """Jacobian of the n-step stride map at ``x``, shape (dim, dim): central differences with perturbation
+        ``h`` (the paper's method, default 1e-5), or ``method="variational"`` (variational equations with
+        saltation matrices at the impacts; exact to the integration tolerance) or ``"auto"``.
+        """
     def eigenvalues(
         self, x: npt.ArrayLike, h: float = 1e-5, *, method: _JacobianMethod = ..., n: int = 1
-    ) -> _ComplexArray: ...
+    ) -> _ComplexArray:
+        """Eigenvalues of the stride Jacobian at ``x`` (complex, by decreasing modulus), shape (dim,); ``h`` and
+        ``method`` as in `stride_jacobian`. At a fixed point they decide stability (all |λ| < 1: stable).
+        """
     def fixed_point(
         self,
         guess: npt.ArrayLike | None = None,
@@ -1051,7 +1208,11 @@ class Walker:
         jacobian: _JacobianMethod = ...,
         h: float = 1e-5,
         margin: float = 1e-6,
-    ) -> Gait: ...
+    ) -> Gait:
+        """A fixed point of the n-step stride map (a gait) by Newton's method with a line search, from
+        ``guess`` (default `guess()`), then its stride Jacobian (``jacobian``: "auto", "central" (with
+        ``h``) or "variational") and eigenvalues. Raises `NotConverged`, or `Fell` if the guess falls.
+        """
     def continuation(
         self,
         x0: npt.ArrayLike,
@@ -1063,7 +1224,12 @@ class Walker:
         jacobian: _JacobianMethod = ...,
         bisections: int = 30,
         progress: bool = False,
-    ) -> Branch: ...
+    ) -> Branch:
+        """Follows the gait through ``x0`` (near a fixed point at the walker's slope) to slope ``gamma_end`` in
+        ``points`` equal steps (secant predictor, Newton corrector), watching for period doubling, folds and
+        Neimark–Sacker bifurcations (located by ``bisections`` bisection steps). ``progress=True`` shows a
+        tqdm bar. Returns a `Branch`.
+        """
     def bifurcation_diagram(
         self,
         gammas: npt.ArrayLike,
@@ -1074,12 +1240,29 @@ class Walker:
         period_tol: float = 1e-6,
         max_period: int = 32,
         progress: bool = False,
-    ) -> Diagram: ...
-    def simulate(self, x0: npt.ArrayLike, steps: int = 10, *, dt: float | None = None) -> Simulation: ...
-    def points(self, x: npt.ArrayLike, contact: float = 0.0) -> _FloatArray: ...
+    ) -> Diagram:
+        """A bifurcation diagram by long forward simulation: at each slope of ``gammas`` (visited in order, each
+        from the previous attractor; the first from ``x0``, default `guess()`), ``transient`` strides are
+        discarded and ``record`` recorded; the period is detected to ``period_tol``. ``progress=True`` shows a
+        tqdm bar. Returns a `Diagram`.
+        """
+    def simulate(self, x0: npt.ArrayLike, steps: int = 10, *, dt: float | None = None) -> Simulation:
+        """Simulates ``steps`` strides from ``x0`` (just after a heel strike; default the fixed point from
+        `guess()` is *not* computed: give one) and records the motion: with ``dt`` the state every ``dt``
+        (plus both sides of every impact), otherwise at every integrator step. Returns a `Simulation`; a fall
+        ends it early (``fall``, ``stop == "fell"``), it is not an exception.
+        """
+    def points(self, x: npt.ArrayLike, contact: float = 0.0) -> _FloatArray:
+        """The drawing points (k, 2) of state ``x`` with the stance contact at arc position ``contact`` along the
+        slope (world frame: x forward, y up; names in ``point_names``).
+        """
     def stride_batch(
         self, X: npt.ArrayLike, n: int = 1, *, threads: int | None = None, progress: bool = False
-    ) -> StrideBatch: ...
+    ) -> StrideBatch:
+        """``n`` strides from each row of ``X`` (N, dim), run in parallel on ``threads`` threads (default all
+        cores) with the GIL released; ``progress=True`` shows a tqdm bar. Falls are per-row results (NaN rows,
+        ``fell``). Returns a `StrideBatch`. Walkers with a Python controller run on one thread.
+        """
     def simulate_batch(
         self,
         X: npt.ArrayLike,
@@ -1088,36 +1271,111 @@ class Walker:
         dt: float | None = None,
         threads: int | None = None,
         progress: bool = False,
-    ) -> list[Simulation]: ...
-    def with_slope(self, gamma: float) -> Self: ...
-    def with_options(self, options: StrideOptions) -> Self: ...
-    def _native_stride_seconds(self, x: npt.ArrayLike, n: int) -> float: ...
+    ) -> list[Simulation]:
+        """`simulate` for each row of ``X`` (N, dim), in parallel with the GIL released (as `stride_batch`);
+        returns a list of `Simulation`.
+        """
+    def with_slope(self, gamma: float) -> Self:
+        """The same walker on slope ``gamma`` (validated)."""
+    def with_options(self, options: StrideOptions) -> Self:
+        """A copy with other integration options (a `StrideOptions`)."""
+    def _native_stride_seconds(self, x: npt.ArrayLike, n: int) -> float:
+        """Native timing hook for the benchmarks: runs the stride map ``n`` times from ``x`` in Rust and returns
+        the mean seconds per stride (no Python in the loop).
+        """
 
 # The model classes' keyword arguments are the fields of their bipedyn-sim parameter structs (SimplestParams,
 # CompassParams, BipedParams, RimlessParams; see each class's docstring and its `params`).
 @final
 class SimplestWalker(Walker):
+    """Garcia, Chatterjee, Ruina & Coleman's simplest walker (1998): a point mass at the hip, infinitesimal feet,
+    unit legs, time in units of √(l/g); state ``[theta, theta_dot, phi, phi_dot]``. Keyword arguments: the
+    fields of bipedyn-sim's `SimplestParams` (``gamma``, the slope in rad, default 0.009, the paper's);
+    ``options``: a `StrideOptions`.
+    """
     def __new__(cls, *, options: StrideOptions | None = None, **kwargs: float) -> SimplestWalker: ...
 
 @final
 class CompassGait(Walker):
+    """Goswami, Thuilot & Espiau's compass gait (1998): hip mass ``m_h``, leg masses ``m`` at ``a`` from the foot
+    and ``b`` from the hip, gravity ``g``, slope ``gamma``, scuffing allowance ``scuff_angle`` (the fields of
+    bipedyn-sim's `CompassParams`); state ``[q1, u1, q3, u3]``. Defaults: their nominal walker (10, 5, 0.5,
+    0.5, 9.81, 3°).
+    """
     def __new__(cls, *, options: StrideOptions | None = None, **kwargs: float) -> CompassGait: ...
 
 @final
 class Biped(Walker):
+    """The paper's general planar biped (section VI, after the Cornell "simpler walking model" program): hip mass
+    ``M``; legs of mass ``m``, inertia ``I`` about their centre of mass, length ``l``, centre of mass ``c`` from
+    the hip along the leg and ``w`` forward of it; round feet of radius ``r`` whose centre is ``d`` beyond the
+    ankle; gravity ``g``; slope ``gamma``; scuffing allowance ``scuff_angle`` (the fields of bipedyn-sim's
+    `BipedParams`); knees locked. State ``[q1, u1, q3, u3]``. Defaults: the paper's slope case (M = 1000,
+    m = 1, I = 0, l = 1, w = 0, c = 1, r = 0, d = 0, g = 1, γ = 0.009).
+
+    ``controller``: None (passive), a `HipPD`, or a Python callable ``f(t, x) -> hip torque`` (slower: the
+    GIL is taken at every evaluation). `Biped.paper_flat_ground()` is the paper's powered flat-ground walker.
+    """
     def __new__(
         cls, *, controller: _Controller = None, options: StrideOptions | None = None, **kwargs: float
     ) -> Biped: ...
     @staticmethod
-    def paper_slope(*, options: StrideOptions | None = None) -> Biped: ...
+    def paper_slope(*, options: StrideOptions | None = None) -> Biped:
+        """staticmethod(function) -> method
+
+        Convert a function to be a static method.
+
+        A static method does not receive an implicit first argument.
+        To declare a static method, use this idiom:
+
+             class C:
+                 @staticmethod
+                 def f(arg1, arg2, argN):
+                     ...
+
+        It can be called either on the class (e.g. C.f()) or on an instance
+        (e.g. C().f()). Both the class and the instance are ignored, and
+        neither is passed implicitly as the first argument to the method.
+
+        Static methods in Python are similar to those found in Java or C++.
+        For a more advanced concept, see the classmethod builtin.
+        """
     @staticmethod
-    def paper_flat_ground(*, controller: _Controller = None, options: StrideOptions | None = None) -> Biped: ...
-    def foot_height(self, x: npt.ArrayLike) -> float: ...
+    def paper_flat_ground(*, controller: _Controller = None, options: StrideOptions | None = None) -> Biped:
+        """staticmethod(function) -> method
+
+        Convert a function to be a static method.
+
+        A static method does not receive an implicit first argument.
+        To declare a static method, use this idiom:
+
+             class C:
+                 @staticmethod
+                 def f(arg1, arg2, argN):
+                     ...
+
+        It can be called either on the class (e.g. C.f()) or on an instance
+        (e.g. C().f()). Both the class and the instance are ignored, and
+        neither is passed implicitly as the first argument to the method.
+
+        Static methods in Python are similar to those found in Java or C++.
+        For a more advanced concept, see the classmethod builtin.
+        """
+    def foot_height(self, x: npt.ArrayLike) -> float:
+        """Height of the swing foot's lowest point above the ground at state ``x``."""
 
 @final
 class RimlessWheel(Walker):
+    """The rimless wheel (McGeer 1990; Coleman, Chatterjee & Ruina 1997): ``spokes`` massless spokes of length
+    ``l`` around a point mass, gravity ``g``, slope ``gamma`` (the fields of bipedyn-sim's `RimlessParams`);
+    state ``[theta, theta_dot]``. Defaults (those of the Rust `RimlessParams::default()`, as for every walker
+    here): 10 spokes, l = g = 1, γ = 0.08. `fixed_point_closed_form()` gives the exact gait for checking.
+    """
     def __new__(cls, *, options: StrideOptions | None = None, **kwargs: float) -> RimlessWheel: ...
-    def fixed_point_closed_form(self) -> tuple[_FloatArray, float]: ...
+    def fixed_point_closed_form(self) -> tuple[_FloatArray, float]:
+        """The closed-form gait: ``(x*, eigenvalue)`` with x* of shape (2,) and the nonzero stride-map
+        eigenvalue cos²(2α).
+        """
 
 @final
 class WalkParams:

@@ -375,18 +375,14 @@ pub fn read_trajectory<R: Read>(reader: R, unit: AngleUnit) -> Result<Trajectory
                     out.q.push(unit.to_radians(x));
                 }
                 if let (Some(k), Some(s)) = (support, out.support.as_mut()) {
-                    s.push(match &rec[*k] {
-                        "double" => Support::Double,
-                        "left" => Support::Left,
-                        "right" => Support::Right,
-                        f => {
-                            return Err(CsvError::BadSupport {
-                                row,
-                                column: k + 1,
-                                field: f.to_string(),
-                            })
+                    let f = &rec[*k];
+                    s.push(bipedyn_core::names::Named::from_name(f).map_err(|_| {
+                        CsvError::BadSupport {
+                            row,
+                            column: k + 1,
+                            field: f.to_string(),
                         }
-                    });
+                    })?);
                 }
             }
         }

@@ -80,6 +80,31 @@ def test_invalid_choice(biped: bd.Model) -> None:
         bd.Model.from_dh([[0.0, 1.0, 0.0, 0.0]], convention="craig")
 
 
+@pytest.mark.parametrize(
+    ("call", "arg", "choices"),
+    [
+        (lambda m: m.frame_jacobian(np.zeros(11), "left_sole", reference="body"), "reference", "'world', 'local'"),
+        (lambda m: bd.Model.from_dh([[0.0, 1.0, 0.0, 0.0]], convention="craig"), "convention",
+         "'standard', 'modified'"),
+        (
+            lambda m: m.torque_profile(np.linspace(0, 1, 5), np.zeros((5, 11)), support="both"),
+            "support",
+            "'double', 'left', 'right'",
+        ),
+        (lambda m: bd.LegIk(m, side="middle"), "side", "'left', 'right'"),
+    ],
+)
+def test_a_wrong_choice_lists_the_choices_of_the_rust_enum(
+    biped: bd.Model, call: object, arg: str, choices: str
+) -> None:
+    # The names are the Rust enums' own (bipedyn_core::names::Named); the binding keeps no table of them.
+    with pytest.raises(bd.InvalidParameter) as e:
+        call(biped)  # type: ignore[operator]
+    assert e.value.name == arg
+    assert e.value.reason == choices
+    assert f"must be one of {choices}" in str(e.value)
+
+
 def test_unknown_keyword_is_type_error() -> None:
     with pytest.raises(TypeError, match="unknown field 'thigh_length'"):
         bd.Biped11Params(thigh_length=0.4)  # type: ignore[call-arg]

@@ -46,6 +46,7 @@ pub mod gait;
 pub mod interrupt;
 pub mod math;
 pub mod model;
+pub mod names;
 #[cfg(feature = "serde")]
 pub mod serialization;
 pub mod spatial;

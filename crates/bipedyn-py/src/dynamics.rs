@@ -4,6 +4,7 @@
 use bipedyn_core::algorithm::torque_profile::LimitKind;
 use bipedyn_core::gait::plan::Support;
 use bipedyn_core::gait::supported::supported_torque_profile;
+use bipedyn_core::names::Named as _;
 use bipedyn_core::{JointTrajectory, Model};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
@@ -205,7 +206,7 @@ pub(crate) fn profile_to_py(
         speed_limit: a1(col(pk, |x| x.speed_limit)),
         violations: violations.into_any().unbind(),
         support: match support {
-            Some((s, _)) => convert::rows(py, s.len(), 1, |i, out| out.push(support_name(s[i])))?,
+            Some((s, _)) => convert::rows(py, s.len(), 1, |i, out| out.push(s[i].as_str()))?,
             None => vec!["torso"; n],
         },
         left_load: match support {
@@ -215,23 +216,9 @@ pub(crate) fn profile_to_py(
     })
 }
 
-/// The name of a support in Python ("left", "right", "double").
-pub(crate) fn support_name(s: Support) -> &'static str {
-    match s {
-        Support::Left => "left",
-        Support::Right => "right",
-        Support::Double => "double",
-    }
-}
-
-/// A support from Python: "left", "right" or "double".
+/// A support from Python: "double", "left" or "right" (core's names).
 fn support_from_str(name: &str) -> PyResult<Support> {
-    match name {
-        "left" => Ok(Support::Left),
-        "right" => Ok(Support::Right),
-        "double" => Ok(Support::Double),
-        _ => Err(invalid_choice("support", name, "'left', 'right', 'double'")),
-    }
+    crate::errors::named("support", name)
 }
 
 /// The `support` argument: one name for every sample or a sequence of N names.

@@ -178,6 +178,17 @@ pub fn invalid_choice(name: &str, got: &str, allowed: &str) -> PyErr {
     })
 }
 
+/// A name that is none of the choices of a Rust enum ([`bipedyn_core::names::UnknownChoice`]), as
+/// `InvalidParameter` naming the argument `arg`.
+pub fn choice_error(arg: &str, e: &bipedyn_core::names::UnknownChoice) -> PyErr {
+    invalid_choice(arg, &e.got, &e.choices_text())
+}
+
+/// The variant of a [`Named`](bipedyn_core::names::Named) enum called `name`, for the argument `arg`.
+pub fn named<T: bipedyn_core::names::Named>(arg: &str, name: &str) -> PyResult<T> {
+    T::from_name(name).map_err(|e| choice_error(arg, &e))
+}
+
 /// `SizeMismatch` for an argument of the wrong shape.
 pub fn size_mismatch(what: &str, expected: &str, got: &str) -> PyErr {
     Python::attach(|py| {

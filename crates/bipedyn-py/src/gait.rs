@@ -5,6 +5,7 @@
 use bipedyn_core::gait::dynamics::{plan, Walk};
 use bipedyn_core::gait::plan::{Support, WalkParams};
 use bipedyn_core::model::biped11::{Biped11Params, JOINT_NAMES};
+use bipedyn_core::names::Named as _;
 use bipedyn_core::SE3;
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods};

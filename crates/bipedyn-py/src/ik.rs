@@ -1,6 +1,7 @@
 //! Inverse kinematics bindings: the numeric solver for any frame of any model (`Model.ik`, result `IkResult`)
 //! and the closed-form biped11 leg solution (`LegIk`, results `LegSolution`).
 
+use bipedyn_core::names::Named as _;
 use std::sync::Arc;
 
 use bipedyn_core::algorithm::ik::LegIkSolutions;
@@ -11,7 +12,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::convert::{self, arr1, pose, vec_n};
-use crate::errors::{guard, invalid_choice, size_mismatch, IntoPy};
+use crate::errors::{guard, size_mismatch, IntoPy};
 use crate::model::PyModel;
 
 /// The outcome of `Model.ik`: ``q`` (nq,) — the solution if ``converged``, else the best iterate —,
@@ -222,11 +223,7 @@ impl PyLegIk {
     ) -> PyResult<Self> {
         let side: &str = &side;
         guard(|| {
-            let side = match side {
-                "left" => LegSide::Left,
-                "right" => LegSide::Right,
-                other => return Err(invalid_choice("side", other, "'left', 'right'")),
-            };
+            let side: LegSide = crate::errors::named("side", side)?;
             Ok(Self {
                 ik: LegIk::new(&model.model, side).py()?,
                 model: Arc::clone(&model.model),

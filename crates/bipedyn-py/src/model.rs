@@ -1,13 +1,13 @@
 //! `Model`: a `bipedyn_core::Model` with a private `Data` workspace; kinematics, Jacobians, centre of mass.
 
+use bipedyn_core::names::Named as _;
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use bipedyn_core::math::{Matrix3, Vector3};
 use bipedyn_core::model::biped11::{Biped11Params, LEFT_SOLE, RIGHT_SOLE};
 use bipedyn_core::model::dh::{DhConvention, DhJointType, DhRow};
 use bipedyn_core::{
-    Data, FrameIndex, FrameKind, Inertia, JointIndex, JointKind, JointLimits, Model,
-    ReferenceFrame, SE3,
+    Data, FrameIndex, Inertia, JointIndex, JointKind, JointLimits, Model, ReferenceFrame, SE3,
 };
 use numpy::{PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
@@ -30,22 +30,9 @@ pub struct PyModel {
     pub(crate) params: Option<Biped11Params>,
 }
 
-/// `"world"` or `"local"` → [`ReferenceFrame`].
+/// `"world"` or `"local"` → [`ReferenceFrame`] (core's names).
 pub(crate) fn reference_frame(s: &str) -> PyResult<ReferenceFrame> {
-    match s {
-        "world" => Ok(ReferenceFrame::World),
-        "local" => Ok(ReferenceFrame::Local),
-        other => Err(invalid_choice("reference", other, "'world', 'local'")),
-    }
-}
-
-fn kind_name(k: FrameKind) -> &'static str {
-    match k {
-        FrameKind::Joint => "joint",
-        FrameKind::Body => "body",
-        FrameKind::Fixed => "fixed",
-        FrameKind::Operational => "operational",
-    }
+    crate::errors::named("reference", s)
 }
 
 impl PyModel {
@@ -259,17 +246,7 @@ impl PyModel {
                 masses.as_ref(),
             );
             let (coms, inertias, base) = (coms.as_ref(), inertias.as_ref(), base.as_ref());
-            let conv = match convention {
-                "modified" => DhConvention::Modified,
-                "standard" => DhConvention::Standard,
-                other => {
-                    return Err(invalid_choice(
-                        "convention",
-                        other,
-                        "'modified', 'standard'",
-                    ))
-                }
-            };
+            let conv: DhConvention = crate::errors::named("convention", convention)?;
             let (n, _, t) = convert::mat2(table, "table", Some(4))?;
             let types = parse_joint_types(n, joint_types)?;
             let names = match names {
@@ -422,7 +399,7 @@ impl PyModel {
         self.model
             .frames()
             .iter()
-            .map(|f| kind_name(f.kind))
+            .map(|f| f.kind.as_str())
             .collect()
     }
     /// The joint carrying each frame; length nframes.

@@ -1,40 +1,9 @@
 //! Names of the simulator's choices as they appear in output and input (CLI, JSON, Python): lower case,
 //! words joined by `_`. Each enum spells its own names (`as_str`, and `from_name` or [`core::str::FromStr`]
-//! for those read back); a name that is none of them is an [`UnknownChoice`] listing the choices.
+//! for those read back); a name that is none of them is an [`UnknownChoice`] listing the choices (core's
+//! type, shared with `bipedyn_core::names`).
 
-use alloc::string::String;
-
-/// A name that is none of the choices of `what`.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("invalid {what} {got:?}: must be one of {}", choices_text(.choices))]
-pub struct UnknownChoice {
-    /// What was being chosen (`"method"`, `"jacobian"`).
-    pub what: &'static str,
-    /// The name given.
-    pub got: String,
-    /// The names accepted.
-    pub choices: &'static [&'static str],
-}
-
-impl UnknownChoice {
-    /// The choices quoted and joined: `'a', 'b', 'c'`.
-    pub fn choices_text(&self) -> String {
-        choices_text(self.choices)
-    }
-}
-
-fn choices_text(choices: &[&str]) -> String {
-    let mut s = String::new();
-    for (i, c) in choices.iter().enumerate() {
-        if i > 0 {
-            s.push_str(", ");
-        }
-        s.push('\'');
-        s.push_str(c);
-        s.push('\'');
-    }
-    s
-}
+pub use bipedyn_core::names::UnknownChoice;
 
 #[cfg(test)]
 mod tests {

@@ -3,6 +3,7 @@
 //! (time, support, torso, CoM, ZMP, soles, joint angles and torques, units in the header; `bipedyn torques`
 //! reads it); `json`: the summary with the parameters, footsteps and servo peaks.
 
+use bipedyn::core::names::Named as _;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 

@@ -33,20 +33,10 @@ pub enum Support {
     Right,
 }
 
-impl Support {
-    /// The name used in output (CLI tables, JSON, Python): lower case, words joined by `_`.
-    pub const fn as_str(self) -> &'static str {
-        match self {
-            Support::Double => "double",
-            Support::Left => "left",
-            Support::Right => "right",
-        }
-    }
-}
-
+/// The name used in output (CLI tables, JSON, Python): [`Named::as_str`](crate::names::Named::as_str).
 impl core::fmt::Display for Support {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.write_str(self.as_str())
+        f.write_str(crate::names::Named::as_str(*self))
     }
 }
 

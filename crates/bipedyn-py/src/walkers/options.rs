@@ -1,18 +1,12 @@
 //! `StrideOptions`: the integration options of a walker, and the names of the methods (bipedyn-sim's).
 
-use bipedyn_sim::names::UnknownChoice;
 use bipedyn_sim::ode::Method;
 use bipedyn_sim::stride::StrideOptions;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use super::SimPy;
-use crate::errors::{guard, invalid_choice};
-
-/// A name that is none of bipedyn-sim's choices, as `InvalidParameter` naming the argument `arg`.
-pub(crate) fn choice_error(arg: &str, e: &UnknownChoice) -> PyErr {
-    invalid_choice(arg, &e.got, &e.choices_text())
-}
+use crate::errors::{choice_error, guard};
 
 /// Integration options of every stride and simulation of a walker: ``method`` (``"dop853"`` default,
 /// ``"dopri5"``, or ``"rk4"`` with its fixed step ``h``), tolerances ``rtol``, ``atol``, the event-time

@@ -19,13 +19,14 @@ use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use super::options::{choice_error, PyStrideOptions};
+use super::options::PyStrideOptions;
 use super::results::{
     batch_obj, branch_obj, complex_array, diagram_obj, gait_obj, sim_obj, smat, step_obj, svec,
     PyBranch, PyDiagram, PyGait, PySimulation, PyStep, PyStrideBatch, SimMeta,
 };
 use super::{sim_error, AnyWalker, PyHipPd, SimPy};
 use crate::convert::{self, arr1, vec1};
+use crate::errors::choice_error;
 use crate::errors::{guard, size_mismatch};
 use crate::fields::Kwargs;
 use crate::watch::watched;

@@ -179,15 +179,6 @@ pub enum IkStatus {
 }
 
 impl IkStatus {
-    /// The status's name: `"converged"`, `"stalled"` or `"max_iterations"`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            IkStatus::Converged => "converged",
-            IkStatus::Stalled => "stalled",
-            IkStatus::MaxIterations => "max_iterations",
-        }
-    }
-
     /// What stopped the solver, in words (the reason of [`Error::NotConverged`]).
     pub fn stopped_by(self) -> &'static str {
         match self {

@@ -76,6 +76,7 @@
 //! outside a limit by at most [`LIMIT_TOLERANCE`] is clamped onto it (and its pose error recomputed); beyond,
 //! the joint is flagged in [`LegSolution::out_of_limits`].
 
+use crate::names::Named as _;
 use alloc::format;
 use alloc::string::String;
 
@@ -120,16 +121,6 @@ pub enum LegSide {
     Left,
     /// The right leg, θ7…θ11 (`q[6..11]`).
     Right,
-}
-
-impl LegSide {
-    /// The name used in output and in the bindings: `"left"` or `"right"`.
-    pub const fn as_str(self) -> &'static str {
-        match self {
-            LegSide::Left => "left",
-            LegSide::Right => "right",
-        }
-    }
 }
 
 /// One solution branch of the leg IK.

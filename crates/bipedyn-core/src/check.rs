@@ -65,10 +65,21 @@ pub fn finite_slice(what: &'static str, x: &[f64]) -> Result<()> {
     }
 }
 
-/// True if every entry is finite: one pass without branches, which the compiler vectorises.
+/// True if every entry is finite: one pass without branches (`0 · x` is ±0 for a finite `x`, NaN otherwise,
+/// summed in four lanes), which the compiler vectorises.
 #[inline]
 fn all_finite(x: &[f64]) -> bool {
-    !x.iter().fold(false, |bad, v| bad | !v.is_finite())
+    let mut acc = [0.0; 4];
+    let mut chunks = x.chunks_exact(4);
+    for c in &mut chunks {
+        for k in 0..4 {
+            acc[k] += c[k] * 0.0;
+        }
+    }
+    for (k, v) in chunks.remainder().iter().enumerate() {
+        acc[k] += v * 0.0;
+    }
+    acc == [0.0; 4]
 }
 
 /// [`finite_slice`] of a state vector (an integrator's or a walker's state).
@@ -253,5 +264,23 @@ mod tests {
             ),
             "{e}"
         );
+    }
+
+    #[test]
+    fn finite_slice_finds_every_non_finite_value_in_every_lane() {
+        for n in [0, 1, 3, 4, 5, 17] {
+            let x: alloc::vec::Vec<f64> = (0..n).map(|k| k as f64 * 0.5 - 3.0).collect();
+            assert!(super::finite_slice("x", &x).is_ok());
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                for i in 0..n {
+                    let mut y = x.clone();
+                    y[i] = bad;
+                    match super::finite_slice("x", &y) {
+                        Err(crate::Error::NonFinite { index, .. }) => assert_eq!(index, i),
+                        other => panic!("{other:?}"),
+                    }
+                }
+            }
+        }
     }
 }

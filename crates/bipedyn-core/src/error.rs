@@ -191,11 +191,6 @@ pub enum Error {
 /// Result alias of the crate.
 pub type Result<T> = core::result::Result<T, Error>;
 
-// The checks live in [`crate::check`]; re-exported here under their old paths.
-pub use crate::check::{
-    check_placements, check_result, check_vector, finite_slice as check_finite,
-};
-
 /// A vector of `len` copies of `value`, or [`Error::Allocation`] if the memory cannot be had.
 pub fn try_vec<T: Clone>(what: &'static str, len: usize, value: T) -> Result<alloc::vec::Vec<T>> {
     let bytes = len.saturating_mul(core::mem::size_of::<T>().max(1));

@@ -197,17 +197,17 @@ fn check_plan(plan: &WalkPlan) -> Result<()> {
             });
         }
     }
-    super::check_finite_series("plan.q", plan.q.as_flattened())?;
-    super::check_finite_series("plan.qd", plan.qd.as_flattened())?;
-    super::check_finite_series("plan.qdd", plan.qdd.as_flattened())?;
-    super::check_finite_series("plan.torso_velocity", plan.torso_velocity.as_flattened())?;
-    super::check_finite_series(
+    crate::check::finite_slice("plan.q", plan.q.as_flattened())?;
+    crate::check::finite_slice("plan.qd", plan.qd.as_flattened())?;
+    crate::check::finite_slice("plan.qdd", plan.qdd.as_flattened())?;
+    crate::check::finite_slice("plan.torso_velocity", plan.torso_velocity.as_flattened())?;
+    crate::check::finite_slice(
         "plan.torso_acceleration",
         plan.torso_acceleration.as_flattened(),
     )?;
     for t in &plan.torso {
-        crate::error::check_finite("plan.torso", t.translation.as_slice())?;
-        crate::error::check_finite("plan.torso", t.rotation.as_slice())?;
+        crate::check::finite_slice("plan.torso", t.translation.as_slice())?;
+        crate::check::finite_slice("plan.torso", t.rotation.as_slice())?;
     }
     Ok(())
 }

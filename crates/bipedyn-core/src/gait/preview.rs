@@ -260,8 +260,8 @@ impl PreviewController {
     /// Runs the controller along a ZMP reference (one axis, one value per sample, held constant after its end)
     /// from the state `[c0, 0, 0]`; the preview sums come from [`PreviewController::preview_terms`].
     pub fn track(&self, zmp_ref: &[Real], c0: Real) -> Result<CartTrajectory> {
-        crate::error::check_finite("zmp_ref", zmp_ref)?;
-        crate::error::check_finite("c0", &[c0])?;
+        crate::check::finite_slice("zmp_ref", zmp_ref)?;
+        crate::check::finite_slice("c0", &[c0])?;
         let n = zmp_ref.len();
         let mut out = CartTrajectory {
             com: Vec::with_capacity(n),
@@ -304,8 +304,8 @@ impl PreviewController {
         preview: &mut [Vec<Real>; 2],
         out: &mut [CartTrajectory; 2],
     ) -> Result<()> {
-        crate::error::check_finite("zmp_ref", ref_x)?;
-        crate::error::check_finite("zmp_ref", ref_y)?;
+        crate::check::finite_slice("zmp_ref", ref_x)?;
+        crate::check::finite_slice("zmp_ref", ref_y)?;
         if ref_x.len() != ref_y.len() {
             return Err(Error::SizeMismatch {
                 what: "ref_y",

@@ -50,7 +50,7 @@ pub fn cubic_spline_derivatives_columns_into<const K: usize>(
             reason: "must be finite and > 0",
         });
     }
-    super::check_finite_series("y", y.as_flattened())?;
+    crate::check::finite_slice("y", y.as_flattened())?;
     let n = y.len();
     if n < 3 {
         return Err(Error::SizeMismatch {

@@ -51,8 +51,9 @@ use alloc::string::String;
 use alloc::vec;
 use alloc::vec::Vec;
 
+use crate::check::finite_slice as check_finite;
 use crate::data::Data;
-use crate::error::{check_finite, Error, Result};
+use crate::error::{Error, Result};
 use crate::math::{
     abs, sin_cos, sqrt, FrameIndex, JointIndex, Matrix3, Matrix6, Real, Vector3, Vector6,
 };

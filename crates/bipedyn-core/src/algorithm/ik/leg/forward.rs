@@ -53,7 +53,7 @@ impl LegIk {
                 value: waist,
             });
         }
-        crate::error::check_finite("solution.q", &solution.q)?;
+        crate::check::finite_slice("solution.q", &solution.q)?;
         q[self.waist_idx_q] = waist;
         for k in 0..5 {
             q[self.idx_q[k]] = solution.q[k];

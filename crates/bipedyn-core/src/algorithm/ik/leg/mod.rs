@@ -80,8 +80,9 @@ use crate::names::Named as _;
 use alloc::format;
 use alloc::string::String;
 
+use crate::check::finite_slice as check_finite;
 use crate::data::Data;
-use crate::error::{check_finite, Error, Result};
+use crate::error::{Error, Result};
 use crate::math::{
     abs, asin, atan2, axis_angle, sin_cos, sqrt, FrameIndex, JointIndex, Matrix3, Real, Vector3,
 };

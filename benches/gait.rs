@@ -10,11 +10,8 @@ use criterion::Criterion;
 
 pub fn benches(c: &mut Criterion) {
     let biped = Biped11Params::default();
-    // The defaults otherwise: 1.6 s of quiet standing at each end (the preview horizon) make it 2,880 samples,
-    // about 17k instructions per sample under callgrind (36k before the speed work of session 2): the fixed-base
-    // RNEA 6.5k, the torso correction (leg IK by sines and cosines + CoM, 1.42 evaluations per sample, then
-    // the angles) 5k, the task-space plan with the preview control 1.3k, the contact torques 0.9k, the torque
-    // profile 0.85k, the splines 0.4k.
+    // The defaults otherwise: 1.6 s of quiet standing at each end (the preview horizon) make it 2,880 samples
+    // (where the instructions per sample go: benches/README.md).
     let params = WalkParams {
         steps: 10,
         ..WalkParams::for_biped(&biped)

@@ -4,7 +4,7 @@
 use bipedyn_core::algorithm::torque_profile::LimitKind;
 use bipedyn_core::gait::plan::Support;
 use bipedyn_core::gait::supported::supported_torque_profile;
-use bipedyn_core::names::Named as _;
+use bipedyn_core::names::Named;
 use bipedyn_core::{JointTrajectory, Model};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
@@ -229,7 +229,10 @@ fn supports(ob: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<Support>> {
     let names: Vec<String> = ob.extract().map_err(|_| {
         crate::errors::err(
             crate::errors::Kind::InvalidParameter,
-            "support must be 'left', 'right', 'double' or a sequence of them, one per sample",
+            format!(
+                "support must be one of {} or a sequence of them, one per sample",
+                Support::NAMES.join(", ")
+            ),
         )
     })?;
     if names.len() != n {

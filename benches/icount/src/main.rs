@@ -1,0 +1,82 @@
+//! Instruction-count harness (benches/icount/run.sh): `bipedyn-icount OP N` runs OP N times; callgrind totals
+//! of N and 0 runs give the instructions per call. OPs: fk, rnea, crba, aba (biped11), h31_rnea, h31_crba,
+//! h31_aba (the seeded 31-DOF humanoid tree), stride_simplest, stride_biped, stride_powered.
+use bipedyn::model::biped11;
+use bipedyn::sim::math::SVec;
+use bipedyn::sim::stride::{fixed_point, stride, FixedPointOptions, StrideOptions};
+use bipedyn::sim::walkers::{
+    BipedParams, PassiveBiped, PoweredBiped, SimplestParams, SimplestWalker, Walker,
+};
+use bipedyn::{aba, crba, forward_kinematics, rnea, Data};
+use std::hint::black_box;
+
+fn main() {
+    let a: Vec<String> = std::env::args().collect();
+    let op = a[1].as_str();
+    let n: usize = a[2].parse().unwrap();
+    let (op, model) = match op.strip_prefix("h31_") {
+        Some(rest) => (rest, bipedyn::testing::humanoid_tree(4)),
+        None => (op, biped11::biped11()),
+    };
+    let mut data = Data::new(&model);
+    let q: Vec<f64> = (0..model.nq())
+        .map(|i| 0.05 * (i as f64 + 1.0).sin())
+        .collect();
+    let v: Vec<f64> = (0..model.nv())
+        .map(|i| 0.3 * (i as f64 + 2.0).cos())
+        .collect();
+    let tau: Vec<f64> = rnea(&model, &mut data, &q, &v, &v)
+        .unwrap()
+        .iter()
+        .copied()
+        .collect();
+    let opts = StrideOptions::default();
+    match op {
+        "fk" => {
+            for _ in 0..n {
+                forward_kinematics(&model, &mut data, black_box(&q)).unwrap();
+            }
+        }
+        "rnea" => {
+            for _ in 0..n {
+                rnea(&model, &mut data, black_box(&q), &v, &v).unwrap();
+            }
+        }
+        "crba" => {
+            for _ in 0..n {
+                crba(&model, &mut data, black_box(&q)).unwrap();
+            }
+        }
+        "aba" => {
+            for _ in 0..n {
+                aba(&model, &mut data, black_box(&q), &v, &tau).unwrap();
+            }
+        }
+        "stride_simplest" => {
+            let w = SimplestWalker::new(SimplestParams::default()).unwrap();
+            let (th, thd) = (0.20031090049483f64, -0.19983247291764f64);
+            let x = SVec::<4>::new(th, thd, 2.0 * th, thd * (1.0 - (2.0 * th).cos()));
+            for _ in 0..n {
+                stride(&w, black_box(&x), &opts).unwrap();
+            }
+        }
+        "stride_biped" => {
+            let w = PassiveBiped::passive(BipedParams::default()).unwrap();
+            let g = fixed_point(&w, &w.guess(), &FixedPointOptions::default(), &opts).unwrap();
+            for _ in 0..n {
+                stride(&w, black_box(&g.x), &opts).unwrap();
+            }
+        }
+        "stride_powered" => {
+            let w = PoweredBiped::paper_flat_ground().unwrap();
+            let g = fixed_point(&w, &w.guess(), &FixedPointOptions::default(), &opts).unwrap();
+            for _ in 0..n {
+                stride(&w, black_box(&g.x), &opts).unwrap();
+            }
+        }
+        other => {
+            eprintln!("unknown op {other:?}");
+            std::process::exit(2);
+        }
+    }
+}

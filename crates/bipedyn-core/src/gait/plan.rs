@@ -768,8 +768,8 @@ pub(crate) fn fill_task_plan(
     Ok(())
 }
 
-/// Standard gravity of the cart-table model (m/s²).
-const GRAVITY: Real = 9.80665;
+/// Standard gravity of the cart-table model (m/s²): the models' own default.
+const GRAVITY: Real = crate::model::STANDARD_GRAVITY;
 
 fn libm_ceil(x: Real) -> Real {
     let f = x - (x % 1.0);

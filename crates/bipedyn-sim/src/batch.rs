@@ -89,13 +89,7 @@ pub fn stride_batch<W: Walker<N> + Sync, const N: usize>(
     done: &AtomicUsize,
 ) -> Result<Option<Vec<Result<MultiStride<N>>>>> {
     check_rows::<N>(xs)?;
-    if n == 0 {
-        return Err(Error::InvalidParameter {
-            name: "n".into(),
-            value: 0.0,
-            reason: "must be >= 1",
-        });
-    }
+    crate::stride::check_strides(n)?;
     opts.validate()?;
     let job = |i: usize, interrupt: Interrupt| {
         stride_n(w, &row::<N>(xs, i), n, &with_interrupt(opts, interrupt))

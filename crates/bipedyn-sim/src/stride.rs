@@ -267,6 +267,19 @@ pub struct MultiStride<const N: usize> {
     pub length: f64,
 }
 
+/// The number of strides of an n-step map: `n ≥ 1`, else [`Error::InvalidParameter`] naming `n` (the one
+/// place of the rule: [`stride_n`], [`stride_n_variational`] and the batches call it).
+pub fn check_strides(n: usize) -> Result<()> {
+    if n == 0 {
+        return Err(Error::InvalidParameter {
+            name: "n".into(),
+            value: 0.0,
+            reason: "must be >= 1",
+        });
+    }
+    Ok(())
+}
+
 /// The n-step map.
 pub fn stride_n<W: Walker<N>, const N: usize>(
     w: &W,
@@ -275,13 +288,7 @@ pub fn stride_n<W: Walker<N>, const N: usize>(
     opts: &StrideOptions,
 ) -> Result<MultiStride<N>> {
     check_state("x0", x0.as_slice())?;
-    if n == 0 {
-        return Err(Error::InvalidParameter {
-            name: "n".into(),
-            value: 0.0,
-            reason: "must be >= 1",
-        });
-    }
+    check_strides(n)?;
     let mut integ = Integrator::<SVec<N>>::new(opts.ode)?;
     let mut x = *x0;
     let (mut time, mut length) = (0.0, 0.0);
@@ -329,13 +336,7 @@ pub fn stride_n_variational<W: Walker<N>, const N: usize>(
     opts: &StrideOptions,
 ) -> Result<(MultiStride<N>, SMat<N>)> {
     check_state("x0", x0.as_slice())?;
-    if n == 0 {
-        return Err(Error::InvalidParameter {
-            name: "n".into(),
-            value: 0.0,
-            reason: "must be >= 1",
-        });
-    }
+    check_strides(n)?;
     let mut integ = Integrator::<Augmented<N>>::new(opts.ode)?;
     let mut y = Augmented::identity(*x0);
     let (mut time, mut length) = (0.0, 0.0);

@@ -492,7 +492,7 @@ def walking_pattern(
                     Line2D([], [], color="saddlebrown", marker="^", linestyle="none",
                            label="contact at each heel strike")]
     t0, t1 = float(sim.t[idx[0]]), float(sim.t[idx[-1]])
-    handles += [Line2D([], [], color="0.2", alpha=alphas[0], linewidth=2.2, label=f"t = {t0:.2f} (light)"),
+    handles += [Line2D([], [], color="0.2", alpha=alphas[0], linewidth=2.2, label=f"t = {t0:.2f} √(l/g) (light)"),
                 Line2D([], [], color="0.2", alpha=1.0, linewidth=2.2, label=f"t = {t1:.2f} √(l/g) (dark)")]
     a.set_aspect("equal")
     a.set_xlabel("horizontal position x (leg lengths)")

@@ -2,7 +2,8 @@
 //!
 //! Kinematics, dynamics and simulation of walking robots. This facade re-exports
 //! [`bipedyn_core`] (models, kinematics, dynamics) as [`core`] and at the top level, and [`bipedyn_sim`]
-//! (integrators, hybrid systems, walking models) as [`sim`].
+//! (integrators, hybrid systems, walking models) as [`sim`], and [`bipedyn_control`] (walking controller,
+//! servos) as [`control`].
 //!
 //! # Features
 //!
@@ -14,6 +15,7 @@
 //!   (`--no-default-features --features std,urdf,serde`).
 #![warn(missing_docs)]
 
+pub use bipedyn_control as control;
 pub use bipedyn_core as core;
 pub use bipedyn_core::*;
 pub use bipedyn_sim as sim;

@@ -1,0 +1,1 @@
+//! Servos: calibration, the hobby-servo model and its identification.

@@ -6,9 +6,11 @@ pub mod dynamics;
 pub mod plan;
 pub mod planner;
 pub mod preview;
+pub mod sample;
 pub mod spline;
 pub mod support;
 pub mod supported;
 pub mod walk;
 
 pub use planner::GaitPlanner;
+pub use sample::GaitSample;

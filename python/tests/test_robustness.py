@@ -281,8 +281,13 @@ def test_ctrl_c_stops_the_conversion_of_a_long_walk() -> None:
                 durations.append(time.monotonic() - start)
                 returned = True
                 walk = None
-                time.sleep(delay + 5)  # the call ended first: the signal lands here
-                pytest.fail("no SIGINT")
+                # The call ended first: the signal lands while the sender (slow to start on a loaded machine)
+                # has not yet exited, or just after.
+                deadline = time.monotonic() + 60
+                while sender.poll() is None and time.monotonic() < deadline:
+                    time.sleep(0.01)
+                time.sleep(1.0)
+                pytest.fail(f"no SIGINT (sender exit status {sender.poll()})")
             except KeyboardInterrupt:
                 caught = time.monotonic()
         finally:

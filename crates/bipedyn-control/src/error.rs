@@ -20,6 +20,30 @@ pub enum Error {
         /// What is required of it.
         reason: &'static str,
     },
+    // --- servo: calibration, model and identification (src/servo/) ---
+    /// A logged servo response cannot be used for identification: the log (its position in the list given),
+    /// the field (`time`, `command`, `measured`, `load`), the first offending index and why.
+    #[error("servo log {log}: {field}[{index}]: {reason}")]
+    InvalidLog {
+        /// Position of the log in the list given to the fit.
+        log: usize,
+        /// The field at fault: `time`, `command`, `measured` or `load`.
+        field: &'static str,
+        /// The first offending index (for a wrong length: the length found).
+        index: usize,
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// The logs do not determine the parameters asked for: the Jacobian of the fit is rank-deficient (a
+    /// combination of these parameters leaves the simulated response unchanged).
+    #[error("servo fit: {parameters} cannot be identified from these logs: {reason}")]
+    Unidentifiable {
+        /// The parameters involved (comma-separated names, as in `ServoParam::as_str`).
+        parameters: String,
+        /// Why (and what would help).
+        reason: &'static str,
+    },
+    // --- end servo ---
 }
 
 /// `Result` with [`Error`].

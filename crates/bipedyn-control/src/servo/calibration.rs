@@ -310,7 +310,7 @@ impl ServoBank {
 
     /// Typical hobby servos ([`ServoCalibration::for_joint`], direction normal) on every joint of biped11 with
     /// the joint ranges of `params` (in the order of
-    /// [`JOINT_NAMES`](bipedyn_core::model::biped11::JOINT_NAMES)). The directions and offsets of a real robot
+    /// [`JOINT_NAMES`]). The directions and offsets of a real robot
     /// come from its own calibration.
     pub fn for_biped(params: &Biped11Params) -> Result<Self> {
         let l = &params.limits;

@@ -13,13 +13,13 @@
 //! The paper (Thavai & Kadam, conclusion) names servo modelling as the next step after its rigid-body model.
 
 pub mod calibration;
-// identify: next commit
+pub mod identify;
 pub mod model;
 
 pub use calibration::{
     Clamp, ClampLimit, ClampReport, Direction, JointClamp, ServoBank, ServoCalibration,
 };
-
+pub use identify::{fit_servo, FitOptions, ServoFit, ServoLog, ServoParam};
 pub use model::{HobbyServo, ServoParams, ServoState};
 
 use crate::error::{Error, Result};

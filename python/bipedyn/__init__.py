@@ -43,6 +43,7 @@ from ._errors import (
     IndexOutOfRange,
     IntegrationError,
     InvalidInertia,
+    InvalidLog,
     InvalidModel,
     InvalidParameter,
     JointLimit,
@@ -53,6 +54,7 @@ from ._errors import (
     Singular,
     SizeMismatch,
     TooLarge,
+    Unidentifiable,
     UnknownName,
     Unreachable,
     Unstable,
@@ -63,11 +65,13 @@ from ._native import (
     Biped11Limits,
     Biped11Params,
     Branch,
+    Clamp,
     CompassGait,
     Diagram,
     Eq26Report,
     Gait,
     HipPD,
+    HobbyServo,
     IkResult,
     JointLimits,
     LegIk,
@@ -75,6 +79,10 @@ from ._native import (
     Model,
     RimlessWheel,
     Segment,
+    ServoBank,
+    ServoCalibration,
+    ServoFit,
+    ServoParams,
     SimplestWalker,
     Simulation,
     Step,
@@ -84,6 +92,7 @@ from ._native import (
     Walker,
     WalkParams,
     WalkResult,
+    fit_servo,
 )
 
 __version__: str = _native.__version__
@@ -139,6 +148,16 @@ __all__ = [
     "ArgumentValueError",
     "ArgumentOverflow",
     "MissingDependency",
+    # bipedyn-control: servos.
+    "ServoCalibration",
+    "ServoBank",
+    "Clamp",
+    "ServoParams",
+    "HobbyServo",
+    "ServoFit",
+    "fit_servo",
+    "InvalidLog",
+    "Unidentifiable",
 ]
 
 

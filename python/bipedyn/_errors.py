@@ -33,6 +33,8 @@ __all__ = [
     "ArgumentValueError",
     "ArgumentOverflow",
     "MissingDependency",
+    "InvalidLog",
+    "Unidentifiable",
 ]
 
 
@@ -139,6 +141,18 @@ class MissingDependency(BipedynError, ImportError):
 
     package: str
     extra: str
+
+
+class InvalidLog(BipedynError, ValueError):
+    """A logged servo response cannot be fitted: too short, fields of different lengths, NaN or infinity, times
+    that do not increase, no motion (attributes ``log``: its position in the list, ``field``: ``"time"``,
+    ``"command"``, ``"measured"`` or ``"load"``, ``index``: the first bad sample or the length found,
+    ``reason``)."""
+
+
+class Unidentifiable(Singular):
+    """The logs do not determine the servo parameters asked for: a combination of them leaves the simulated
+    response unchanged (attributes ``parameters``: their names, comma-separated, ``reason``)."""
 
 
 def missing_dependency(package: str, extra: str = "plot") -> MissingDependency:

@@ -36,6 +36,13 @@ __all__ = [
     "WalkParams",
     "WalkResult",
     "plan_walk",
+    "ServoCalibration",
+    "Clamp",
+    "ServoBank",
+    "ServoParams",
+    "HobbyServo",
+    "ServoFit",
+    "fit_servo",
     "_panic_for_tests",
     "_panic_in_thread_for_tests",
     "_raise_for_tests",
@@ -1558,6 +1565,297 @@ def plan_walk(params: WalkParams) -> WalkResult:
     (with ``time``) when the full-model ZMP comes closer than ``params.zmp_margin`` to the edge of the support
     polygon, `Unreachable` when a sole pose is out of reach. Returns a `WalkResult`.
     """
+
+# --- bipedyn-control: servos (crates/bipedyn-py/src/control/servo.rs) ---
+_Direction = Literal["normal", "reversed"]
+_ClampLimit = Literal["angle_min", "angle_max", "pulse_min", "pulse_max"]
+_ServoParam = Literal["kp", "stall_torque", "no_load_speed", "deadband", "inertia", "viscous", "coulomb"]
+_Logs = npt.ArrayLike | Sequence[npt.ArrayLike]
+
+@final
+class ServoCalibration:
+    """The calibration of one servo: servo angle ``φ = s·θ + zero_offset`` for joint angle θ (``s = +1`` for
+    direction ``"normal"``, −1 for ``"reversed"``), pulse width ``p = centre_pulse + pulse_per_rad·φ``.
+    """
+    def __new__(
+        cls,
+        *,
+        zero_offset: float = 0.0,
+        direction: _Direction | None = None,
+        pulse_per_rad: float = ...,
+        centre_pulse: float = 1500.0,
+        pulse_min: float = 500.0,
+        pulse_max: float = 2500.0,
+        angle_min: float = ...,
+        angle_max: float = ...,
+    ) -> ServoCalibration: ...
+    @staticmethod
+    def for_joint(limits: JointLimits, direction: _Direction | None = None) -> ServoCalibration:
+        """A typical hobby servo (500–2500 µs over 180°, centre 1500 µs) on a joint of range ``limits`` (a
+        `JointLimits`), the middle of the range at the centre pulse.
+        """
+    @property
+    def zero_offset(self) -> float:
+        """Servo angle at joint angle 0 (rad)."""
+    @property
+    def direction(self) -> _Direction:
+        """Mounting direction, ``"normal"`` or ``"reversed"``."""
+    @property
+    def pulse_per_rad(self) -> float:
+        """Pulse width per radian (µs/rad)."""
+    @property
+    def centre_pulse(self) -> float:
+        """Pulse width at servo angle 0 (µs)."""
+    @property
+    def pulse_min(self) -> float:
+        """Shortest pulse (µs)."""
+    @property
+    def pulse_max(self) -> float:
+        """Longest pulse (µs)."""
+    @property
+    def angle_min(self) -> float:
+        """Lowest joint angle (rad)."""
+    @property
+    def angle_max(self) -> float:
+        """Highest joint angle (rad)."""
+    def pulse_of(self, angle: float) -> float:
+        """The pulse width (µs) for joint angle ``angle`` (rad), without clamping."""
+    def angle_of(self, pulse: float) -> float:
+        """The joint angle (rad) for pulse width ``pulse`` (µs): the exact inverse of `pulse_of`."""
+    def to_pulse(self, angle: float) -> tuple[float, list[Clamp]]:
+        """The pulse width (µs) for ``angle`` (rad) clamped to the joint range, then to the pulse limits, and the
+        list of clamps applied (`Clamp`, index 0, joint ``""``; empty if none).
+        """
+    def to_dict(self) -> dict[str, Any]:
+        """The fields as a dict (the constructor's keyword arguments)."""
+    def __reduce__(self) -> tuple[Any, tuple[()]]: ...
+
+@final
+class Clamp:
+    """One clamp of a conversion: the joint (its ``index`` in the bank and name ``joint``), the ``limit``
+    (``"angle_min"``, ``"angle_max"`` — rad — or ``"pulse_min"``, ``"pulse_max"`` — µs), the value
+    ``requested`` and the value ``applied``; ``excess`` = |requested − applied|.
+    """
+    @property
+    def index(self) -> int:
+        """Index of the joint in the bank."""
+    @property
+    def joint(self) -> str:
+        """Name of the joint."""
+    @property
+    def limit(self) -> _ClampLimit:
+        """The limit applied: ``"angle_min"``, ``"angle_max"``, ``"pulse_min"`` or ``"pulse_max"``."""
+    @property
+    def requested(self) -> float:
+        """The value asked for (rad for an angle limit, µs for a pulse limit)."""
+    @property
+    def applied(self) -> float:
+        """The value used: the limit."""
+    @property
+    def excess(self) -> float:
+        """By how much the request exceeded the limit, |requested − applied|."""
+
+@final
+class ServoBank:
+    """The calibrations of every servo of a robot, by joint name. ``ServoBank(names, calibrations)`` or
+    `ServoBank.for_biped`. ``to_pulses(angles)`` returns the pulse widths and the list of clamps (never
+    silent); ``to_angles(pulses)`` is the exact inverse (no clamping).
+    """
+    def __new__(cls, names: Sequence[str], calibrations: Sequence[ServoCalibration]) -> ServoBank: ...
+    @staticmethod
+    def for_biped(params: Biped11Params | None = None) -> ServoBank:
+        """Typical hobby servos on every joint of biped11 (``JOINT_NAMES`` order) with the joint ranges of
+        ``params`` (a `Biped11Params`; default the servo robot preset).
+        """
+    @property
+    def names(self) -> list[str]:
+        """The joints' names."""
+    @property
+    def calibrations(self) -> list[ServoCalibration]:
+        """The calibrations, in the order of `names`."""
+    def __len__(self) -> int: ...
+    def to_pulses(self, angles: npt.ArrayLike) -> tuple[_FloatArray, list[Clamp]]:
+        """Pulse widths (µs), shape (n,), for the joint angles ``angles`` (rad), shape (n,), each clamped to its
+        joint range and pulse limits; with the list of clamps applied (`Clamp`, empty if none).
+        """
+    def to_angles(self, pulses: npt.ArrayLike) -> _FloatArray:
+        """Joint angles (rad), shape (n,), for the pulse widths ``pulses`` (µs), shape (n,): the exact inverse."""
+
+@final
+class ServoParams:
+    """Parameters of the hobby-servo model (SI units, output shaft). Keyword arguments: the fields, every one
+    left out keeps the value of `ServoParams.servo_robot` — ``kp`` (N·m/rad), ``stall_torque`` (N·m),
+    ``no_load_speed`` (rad/s), ``deadband`` (half-width, rad), ``inertia`` (kg·m²), ``viscous``
+    (N·m·s/rad), ``coulomb`` (N·m), ``command_rate`` (Hz; 0: sampled at every step), ``command_quantum`` and
+    ``sensor_quantum`` (rad; 0: none), ``max_substep`` (s). A bad value raises `InvalidParameter` naming it
+    (``ServoParams.kp`` …).
+    """
+    def __new__(cls, **kwargs: float) -> ServoParams: ...
+    @staticmethod
+    def servo_robot() -> ServoParams:
+        """The servos of ``Biped11Params.servo_robot()``: 1.5 N·m stall torque, 5.2 rad/s no-load speed (the
+        preset's limits), the rest estimates for a "15 kg·cm" analog servo on 50 Hz PWM (see the Rust docs of
+        ``ServoParams::servo_robot``).
+        """
+    @staticmethod
+    def smart_bus(rate: float) -> ServoParams:
+        """The same motor as a smart servo on a bus sampled at ``rate`` Hz (e.g. 333, 1000), 12-bit encoder."""
+    @property
+    def kp(self) -> float:
+        """Proportional gain (N·m/rad)."""
+    @property
+    def stall_torque(self) -> float:
+        """Stall torque (N·m)."""
+    @property
+    def no_load_speed(self) -> float:
+        """No-load speed (rad/s)."""
+    @property
+    def deadband(self) -> float:
+        """Deadband half-width (rad)."""
+    @property
+    def inertia(self) -> float:
+        """Output-referred inertia (kg·m²)."""
+    @property
+    def viscous(self) -> float:
+        """Viscous friction (N·m·s/rad)."""
+    @property
+    def coulomb(self) -> float:
+        """Coulomb friction (N·m)."""
+    @property
+    def command_rate(self) -> float:
+        """Command sampling rate (Hz; 0: every step)."""
+    @property
+    def command_quantum(self) -> float:
+        """Command resolution (rad; 0: none)."""
+    @property
+    def sensor_quantum(self) -> float:
+        """Sensor resolution (rad; 0: none)."""
+    @property
+    def max_substep(self) -> float:
+        """Longest integration substep (s)."""
+    @property
+    def back_emf(self) -> float:
+        """Back-EMF constant ``stall_torque / no_load_speed`` (N·m·s/rad)."""
+    @property
+    def damping_ratio(self) -> float:
+        """Damping ratio of the unsaturated loop."""
+    @property
+    def natural_frequency(self) -> float:
+        """Natural frequency of the unsaturated loop (rad/s)."""
+    def torque_speed_line(self, speed: float) -> float:
+        """Motor torque at full duty and speed ``speed`` (rad/s): ``stall_torque·(1 − speed/no_load_speed)``."""
+    def drive(self, error: float) -> float:
+        """The drive torque (N·m) for a position error ``error`` (rad), after the deadband, saturated at the
+        stall torque.
+        """
+    def to_dict(self) -> dict[str, float]:
+        """The fields as a dict (the constructor's keyword arguments)."""
+    def replace(self, **kwargs: float) -> ServoParams:
+        """The same parameters with some fields changed (validated)."""
+    def __reduce__(self) -> tuple[Any, tuple[()]]: ...
+
+@final
+class HobbyServo:
+    """A hobby position servo (see `ServoParams`), at rest at angle 0. ``set_command(angle)`` puts a command on
+    the line, ``step(dt, load_torque=0)`` advances the model (the servo samples the command at its rate);
+    ``simulate(time, command, load=None)`` runs a whole command log from the current state.
+    """
+    def __new__(cls, params: ServoParams | None = None) -> HobbyServo: ...
+    @property
+    def params(self) -> ServoParams:
+        """The parameters."""
+    @property
+    def angle(self) -> float:
+        """Output angle (rad)."""
+    @property
+    def velocity(self) -> float:
+        """Output speed (rad/s)."""
+    @property
+    def measured(self) -> float:
+        """The angle as the servo's sensor reads it (rad)."""
+    @property
+    def held_command(self) -> float:
+        """The command the servo holds (rad)."""
+    @property
+    def motor_torque(self) -> float:
+        """Motor torque at the end of the last step (N·m, friction not included)."""
+    @property
+    def state(self) -> dict[str, float]:
+        """The state as a dict: ``angle``, ``velocity``, ``command``, ``held``, ``until_sample``."""
+    def set_command(self, angle: float) -> None:
+        """Puts ``angle`` (rad) on the command line."""
+    def step(self, dt: float, load_torque: float = 0.0) -> None:
+        """Advances by ``dt`` seconds (0 < dt ≤ 10) under the external torque ``load_torque`` (N·m)."""
+    def reset(self, angle: float = 0.0) -> None:
+        """At rest at ``angle`` (rad), holding it."""
+    def simulate(self, time: npt.ArrayLike, command: npt.ArrayLike, load: npt.ArrayLike | None = None) -> _FloatArray:
+        """Runs a command log from the current state: over ``[time[i], time[i+1]]`` the command ``command[i]``
+        (rad) is on the line and the load ``load[i]`` (N·m; default 0) acts. Returns the angle at every time
+        (rad), shape (n,), the first being the current one.
+        """
+
+@final
+class ServoFit:
+    """The result of `fit_servo`: the fitted ``params`` (a `ServoParams`), the fitted ``parameters`` (names) with
+    their ``values`` and ``standard_errors`` (dicts by name, the parameters' units), ``correlation`` (n × n),
+    the fitted ``initial_angles`` of the logs (rad), ``residual_sum_of_squares`` (rad²), ``residual_rms``
+    (rad), ``residual_count``, ``iterations`` and ``converged``.
+    """
+    @property
+    def params(self) -> ServoParams:
+        """The fitted parameters (the initial ones with the fitted fields replaced)."""
+    @property
+    def parameters(self) -> list[_ServoParam]:
+        """Names of the fitted parameters, in the order of the fit."""
+    @property
+    def values(self) -> dict[_ServoParam, float]:
+        """Fitted values by name."""
+    @property
+    def standard_errors(self) -> dict[_ServoParam, float]:
+        """Standard errors by name (from ``s²·(JᵀJ)⁻¹``)."""
+    @property
+    def correlation(self) -> _FloatArray:
+        """Correlation matrix of the fitted parameters, shape (n, n)."""
+    @property
+    def initial_angles(self) -> _FloatArray:
+        """The fitted initial angle of each log (rad), shape (logs,)."""
+    @property
+    def residual_sum_of_squares(self) -> float:
+        """Sum of squared residuals (rad²)."""
+    @property
+    def residual_rms(self) -> float:
+        """Root-mean-square residual (rad)."""
+    @property
+    def residual_count(self) -> int:
+        """Number of residuals (every sample of every log)."""
+    @property
+    def iterations(self) -> int:
+        """Levenberg–Marquardt iterations done."""
+    @property
+    def converged(self) -> bool:
+        """Whether a convergence test was met."""
+
+def fit_servo(
+    time: _Logs,
+    command: _Logs,
+    measured: _Logs,
+    load: _Logs | Sequence[npt.ArrayLike | None] | None = None,
+    *,
+    initial: ServoParams | None = None,
+    parameters: Sequence[_ServoParam] | None = None,
+    max_iterations: int = 100,
+    tolerance: float = 1e-10,
+) -> ServoFit:
+    """Fits the servo model to logged responses by Levenberg–Marquardt over the simulated response (Marquardt
+    1963, Moré 1978). ``time`` (s), ``command`` (rad) and ``measured`` (rad) are each a 1-D array (one log),
+    a 2-D array or a list of 1-D arrays (one per log); ``load`` (N·m, optional) a known external torque per
+    sample, in the same form (a list may hold None for an unloaded log). Times must increase (non-uniform
+    sampling is fine). ``initial`` (a `ServoParams`, default the servo robot's) is the starting point and
+    holds the fixed parameters; ``parameters`` the names to fit (default ``kp``, ``stall_torque``,
+    ``no_load_speed``, ``deadband``, ``inertia``, ``coulomb``). A bad log raises `InvalidLog` naming the
+    log, field and index; parameters the logs cannot determine raise `Unidentifiable`.
+    """
+# --- end bipedyn-control: servos ---
 
 def _panic_for_tests(message: str) -> None: ...
 def _panic_in_thread_for_tests(message: str) -> None: ...

@@ -1,6 +1,6 @@
-"""The error table (issue 19 item 3): every variant of bipedyn-core's and bipedyn-sim's error enums raises
-its exception class, message and attributes through the binding. The rows come from the Rust table (one row
-per variant, its `match` has no wildcard arm); each row's example is raised by a hidden hook."""
+"""The error table (issue 19 item 3): every variant of bipedyn-core's, bipedyn-sim's and bipedyn-control's error
+enums raises its exception class, message and attributes through the binding. The rows come from the Rust table
+(one row per variant, its `match` has no wildcard arm); each row's example is raised by a hidden hook."""
 
 from __future__ import annotations
 
@@ -128,6 +128,28 @@ EXPECTED: dict[str, tuple[type[bd.BipedynError], str, dict[str, Any]]] = {
         {"what": "recorded samples", "requested": 2**40, "limit": None},
     ),
     "sim.Core": (bd.UnknownName, "unknown joint 'tail'", {"kind": "joint", "name": "tail"}),
+    # bipedyn-control (one row per variant, alphabetical)
+    "control.Core": (
+        bd.SizeMismatch,
+        "angles: expected length 11, got 10",
+        {"what": "angles", "expected": 11, "got": 10},
+    ),
+    "control.InvalidLog": (
+        bd.InvalidLog,
+        "servo log 1: time[40]: not after the previous time (times must increase)",
+        {"log": 1, "field": "time", "index": 40, "reason": "not after the previous time (times must increase)"},
+    ),
+    "control.InvalidParameter": (
+        bd.InvalidParameter,
+        "invalid parameter ServoParams.kp = -1: must be finite and > 0",
+        {"name": "ServoParams.kp", "value": -1.0, "reason": "must be finite and > 0"},
+    ),
+    "control.Unidentifiable": (
+        bd.Unidentifiable,
+        "servo fit: no_load_speed, viscous cannot be identified from these logs: a combination of them leaves "
+        "the response unchanged",
+        {"parameters": "no_load_speed, viscous", "reason": "a combination of them leaves the response unchanged"},
+    ),
 }
 
 

@@ -15,6 +15,7 @@
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+use bipedyn_control::Error as ControlError;
 use bipedyn_core::Error;
 use bipedyn_sim::Error as SimError;
 use pyo3::prelude::*;
@@ -71,10 +72,14 @@ pub enum Kind {
     /// `MissingDependency(BipedynError, ImportError)`: an optional dependency (the `plot` extra) is not
     /// installed.
     MissingDependency,
+    /// `InvalidLog(BipedynError, ValueError)`: a logged servo response that cannot be fitted.
+    InvalidLog,
+    /// `Unidentifiable(Singular)`: the logs do not determine the servo parameters asked for.
+    Unidentifiable,
 }
 
 impl Kind {
-    const COUNT: usize = 22;
+    const COUNT: usize = 24;
 
     /// Every kind, in declaration order (the tests raise each one).
     pub const ALL: [Kind; Kind::COUNT] = [
@@ -100,6 +105,8 @@ impl Kind {
         Kind::ArgumentValue,
         Kind::ArgumentOverflow,
         Kind::MissingDependency,
+        Kind::InvalidLog,
+        Kind::Unidentifiable,
     ];
 
     fn index(self) -> usize {
@@ -131,6 +138,8 @@ impl Kind {
             Kind::ArgumentValue => "ArgumentValueError",
             Kind::ArgumentOverflow => "ArgumentOverflow",
             Kind::MissingDependency => "MissingDependency",
+            Kind::InvalidLog => "InvalidLog",
+            Kind::Unidentifiable => "Unidentifiable",
         }
     }
 }
@@ -390,6 +399,44 @@ error_table! {
     }
 }
 
+error_table! {
+    /// The row of a bipedyn-control error: its exception class and attributes (a core error inside: the
+    /// core's). One row per variant, alphabetical.
+    fn control_row, const CONTROL_ROWS, fn control_examples(py, e: &ControlError) {
+        "control.Core": ControlError::Core(c) => core_row(py, c).1,
+            example ControlError::Core(Error::SizeMismatch { what: "angles", expected: 11, got: 10 });
+        "control.InvalidLog": ControlError::InvalidLog { log, field, index, reason } =>
+            (Kind::InvalidLog, attrs![py; log, field, index, reason]),
+            example ControlError::InvalidLog {
+                log: 1,
+                field: "time",
+                index: 40,
+                reason: "not after the previous time (times must increase)",
+            };
+        "control.InvalidParameter": ControlError::InvalidParameter { name, value, reason } =>
+            (Kind::InvalidParameter, attrs![py; name, value, reason]),
+            example ControlError::InvalidParameter {
+                name: "ServoParams.kp".into(),
+                value: -1.0,
+                reason: "must be finite and > 0",
+            };
+        "control.Unidentifiable": ControlError::Unidentifiable { parameters, reason } =>
+            (Kind::Unidentifiable, attrs![py; parameters, reason]),
+            example ControlError::Unidentifiable {
+                parameters: "no_load_speed, viscous".into(),
+                reason: "a combination of them leaves the response unchanged",
+            };
+    }
+}
+
+/// Converts a bipedyn-control error into its Python exception (class per variant, fields as attributes).
+pub fn control_error(e: &ControlError) -> PyErr {
+    Python::attach(|py| {
+        let (_, (kind, attrs)) = control_row(py, e);
+        make(py, kind, &e.to_string(), &attrs)
+    })
+}
+
 /// Converts a core error into its Python exception (class per variant, fields as attributes).
 pub fn core_error(e: &Error) -> PyErr {
     Python::attach(|py| {
@@ -432,12 +479,23 @@ impl<T> IntoPy<T> for bipedyn_sim::Result<T> {
     }
 }
 
+impl<T> IntoPy<T> for bipedyn_control::Result<T> {
+    fn py(self) -> PyResult<T> {
+        self.map_err(|e| control_error(&e))
+    }
+}
+
 /// The walker bindings' name of [`IntoPy`] (one trait for both crates' results).
 pub use self::IntoPy as SimPy;
 
-/// The rows of both error tables (core, then simulator), in order: a hidden test hook.
+/// The rows of the error tables (core, simulator, control), in order: a hidden test hook.
 pub fn example_rows() -> Vec<&'static str> {
-    CORE_ROWS.iter().chain(SIM_ROWS).copied().collect()
+    CORE_ROWS
+        .iter()
+        .chain(SIM_ROWS)
+        .chain(CONTROL_ROWS)
+        .copied()
+        .collect()
 }
 
 /// Raises the example of the table row `row` through the same mapping as every binding (a hidden test hook);
@@ -446,16 +504,23 @@ pub fn raise_example(row: &str) -> PyResult<()> {
     Python::attach(|py| {
         let core = CORE_ROWS.iter().position(|r| *r == row);
         let sim = SIM_ROWS.iter().position(|r| *r == row);
-        let (hit, e) = match (core, sim) {
-            (Some(i), _) => {
+        let control = CONTROL_ROWS.iter().position(|r| *r == row);
+        let (hit, e) = match (core, sim, control) {
+            (Some(i), _, _) => {
                 let e = core_examples().swap_remove(i);
                 (core_row(py, &e).0, core_error(&e))
             }
-            (None, Some(i)) => {
+            (None, Some(i), _) => {
                 let e = sim_examples().swap_remove(i);
                 (sim_row(py, &e).0, sim_error(&e))
             }
-            (None, None) => return Err(err(Kind::ArgumentValue, format!("no error row {row:?}"))),
+            (None, None, Some(i)) => {
+                let e = control_examples().swap_remove(i);
+                (control_row(py, &e).0, control_error(&e))
+            }
+            (None, None, None) => {
+                return Err(err(Kind::ArgumentValue, format!("no error row {row:?}")))
+            }
         };
         if hit == row {
             Err(e)

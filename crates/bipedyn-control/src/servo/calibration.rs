@@ -141,7 +141,10 @@ pub struct ServoCalibration {
 }
 
 /// Pulse width per radian of the typical hobby servo: 500–2500 µs over 180°.
-pub const TYPICAL_PULSE_PER_RAD: Real = 2000.0 / core::f64::consts::PI;
+pub const TYPICAL_PULSE_PER_RAD: Real = 2000.0 / PI;
+
+/// π in [`Real`] (a cast to the alias: exact in f64, rounded once in f32).
+const PI: Real = core::f64::consts::PI as Real;
 
 impl ServoCalibration {
     /// A typical hobby servo (500–2500 µs over 180°, centre 1500 µs) on a joint of range `limits`, mounted so

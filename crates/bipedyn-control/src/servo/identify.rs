@@ -25,7 +25,8 @@
 //! (1978, *The Levenberg–Marquardt algorithm: implementation and theory*, LNM 630): the step solves
 //! `(JᵀJ + λ·D²) δ = −Jᵀr` with `D` the running maximum of the column norms of the Jacobian `J` (so that the
 //! step does not depend on the parameters' units), `λ` adapted by the gain ratio with Nielsen's rule (Nielsen
-//! 1999, IMM-REP-1999-05). `J` is by central finite differences of the simulation (forward at a bound).
+//! 1999, IMM-REP-1999-05). `J` is by central finite differences of the simulation, step `ε^(1/3)·(1 + |x|)` (one-sided
+//! second-order at a bound).
 //!
 //! # Uncertainty and identifiability
 //!
@@ -310,6 +311,8 @@ struct Problem<'a> {
     m: usize,
     /// Simulation buffer, one log at a time.
     sim: Vec<Real>,
+    /// Relative finite-difference step, `ε^(1/3)`.
+    fd_step: Real,
 }
 
 impl Problem<'_> {
@@ -385,7 +388,8 @@ impl Problem<'_> {
         let mut rp = DVector::zeros(self.m);
         let mut rm = DVector::zeros(self.m);
         for j in 0..n {
-            let h = 1.0e-5 * (1.0 + bipedyn_core::math::abs(x[j]));
+            // ε^(1/3): the step that balances truncation and rounding for central differences.
+            let h = self.fd_step * (1.0 + bipedyn_core::math::abs(x[j]));
             let lower_bound = self.bounded(j);
             let mut xp = x.clone();
             xp[j] += h;
@@ -481,6 +485,7 @@ pub fn fit_servo(
         scales: which.iter().map(|w| w.scale(initial)).collect(),
         m,
         sim: alloc::vec![0.0; longest],
+        fd_step: ComplexField::powf(Real::EPSILON, 1.0 / 3.0),
     };
 
     let mut x = prob.coordinates(initial);

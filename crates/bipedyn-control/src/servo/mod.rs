@@ -11,6 +11,30 @@
 //!   ([`fit_servo`]), with standard errors and a typed error for a bad log or unidentifiable parameters.
 //!
 //! The paper (Thavai & Kadam, conclusion) names servo modelling as the next step after its rigid-body model.
+//!
+//! ```
+//! use bipedyn_control::servo::{HobbyServo, ServoBank, ServoParams};
+//! use bipedyn_core::model::biped11::Biped11Params;
+//!
+//! // Built once: the bank and its clamp report; then every tick converts without allocating.
+//! let bank = ServoBank::for_biped(&Biped11Params::servo_robot())?;
+//! let mut report = bank.new_report();
+//! let mut pulses = [0.0; 11];
+//! let mut angles = [0.0; 11];
+//! angles[3] = 3.0; // the left knee, beyond its 140° range
+//! assert_eq!(bank.to_pulses(&angles, &mut pulses, &mut report)?, 1);
+//! let (joint, clamp) = report.clamped().next().unwrap();
+//! assert_eq!((bank.names()[joint].as_str(), clamp.range.unwrap().limit.as_str()), ("left_knee", "angle_max"));
+//!
+//! // One servo of the preset, commanded to 0.5 rad at 200 Hz for 0.5 s, unloaded.
+//! let mut servo = HobbyServo::new(ServoParams::servo_robot())?;
+//! servo.set_command(0.5)?;
+//! for _ in 0..100 {
+//!     servo.step(0.005, 0.0)?;
+//! }
+//! assert!((servo.angle() - 0.5).abs() < 0.01);
+//! # Ok::<(), bipedyn_control::Error>(())
+//! ```
 
 pub mod calibration;
 pub mod identify;

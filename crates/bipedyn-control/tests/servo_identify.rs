@@ -386,3 +386,45 @@ fn bad_logs_are_typed_errors_naming_the_field_and_index() {
         "ServoParams.kp"
     );
 }
+
+#[test]
+fn a_smart_servo_with_a_quantised_sensor_is_fitted_with_the_quantisation_as_noise() {
+    // A smart servo on a 333 Hz bus whose 12-bit encoder both closes its loop and gives the log (readings in
+    // counts of 2π/4096, no other noise). With the quantiser inside the fitted model the response is piecewise
+    // constant in the parameters at the scale of a count and the finite-difference Jacobian is meaningless;
+    // fitted with `sensor_quantum = 0` (the quantisation as noise) the estimates are biased by the unmodelled
+    // quantiser but useful: stated accuracy 1 % for stall torque and no-load speed, 3 % for kp and inertia,
+    // 15 % for deadband and Coulomb friction (found: 0.07 %, 0.06 %, 2.0 %, 0.6 %, 8.7 %, 6.5 %).
+    let p = ServoParams::smart_bus(333.0);
+    let make = |a: Real, b: Real, load: Real| {
+        let mut log = synth(&p, a, b, load, 0.0, 0.0, 0);
+        for y in &mut log.measured {
+            *y = p.quantise_sensor(*y);
+        }
+        log
+    };
+    let logs = [make(0.6, 0.2, 0.0), make(0.5, -0.3, -0.5)];
+    let views: Vec<ServoLog<'_>> = logs.iter().map(Log::view).collect();
+    let start = ServoParams {
+        command_rate: p.command_rate,
+        command_quantum: p.command_quantum,
+        sensor_quantum: 0.0,
+        ..guess()
+    };
+    let fit = fit_servo(&views, &start, &FitOptions::default()).unwrap();
+    // The residual is about the quantisation noise, q/√12 = 0.44 mrad.
+    assert!(
+        fit.residual_rms < 1.5 * p.sensor_quantum / (12.0 as Real).sqrt(),
+        "{}",
+        fit.residual_rms
+    );
+    for (w, v) in fit.parameters.iter().zip(&fit.values) {
+        let t = w.get(&p);
+        let bound = match w {
+            ServoParam::StallTorque | ServoParam::NoLoadSpeed => 0.01,
+            ServoParam::Kp | ServoParam::Inertia => 0.03,
+            _ => 0.15,
+        };
+        assert!(((v - t) / t).abs() < bound, "{}: {v} vs {t}", w.as_str());
+    }
+}

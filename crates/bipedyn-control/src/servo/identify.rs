@@ -38,6 +38,14 @@
 //! viscous friction and no-load speed enter only as `τ_s/ω_0 + b` (fit one of them), and without a known load
 //! torque or inertia every torque and the inertia can be scaled together (fit the stall torque only from logs
 //! with a known `load`, or fix it).
+//!
+//! **Limitation: a quantised sensor inside the servo.** With [`ServoParams::sensor_quantum`] > 0 in the fitted
+//! model the response is piecewise constant in the parameters at the scale of a sensor count, and the
+//! finite-difference Jacobian is meaningless (the fit stops at a poor point, with a residual well above the
+//! quantisation noise). Fit such a servo (a smart servo with an encoder) with `sensor_quantum = 0` in
+//! `initial`: the quantisation then acts as noise, and the estimates carry the bias of the unmodelled quantiser
+//! (for a 12-bit encoder in the tests: 2 % in kp, 9 % in the deadband, < 1 % in stall torque, no-load speed and
+//! inertia).
 
 use alloc::string::String;
 use alloc::vec::Vec;

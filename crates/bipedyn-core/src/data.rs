@@ -92,6 +92,12 @@ pub struct Data {
     /// Joint torques of the paper's simplified model (eq. 26: only the `i = j` velocity terms kept), length
     /// nv. Written by [`simplified_torques_eq26`](crate::simplified_torques_eq26).
     pub tau_eq26: DVector,
+    /// The drives' friction torques `B q̇ + T_c σ(q̇)`, length nv. Written by
+    /// [`friction_torques`](crate::friction_torques), [`rnea_with_friction`](crate::rnea_with_friction) and
+    /// [`aba_with_friction`](crate::aba_with_friction).
+    pub friction_torque: DVector,
+    /// Scratch of [`aba_with_friction`](crate::aba_with_friction): `τ − τ_f`. Length nv.
+    pub(crate) friction_net_torque: DVector,
     /// Kinetic energy `K` (J, eq. 11/15). Written by [`kinetic_energy`](crate::kinetic_energy).
     pub kinetic_energy: Real,
     /// Potential energy `P` (J, eq. 17) of all bodies, root link included, zero at the root origin.
@@ -199,6 +205,8 @@ impl Data {
             dmass_dq: Vec::new(),
             christoffel: Vec::new(),
             tau_eq26: DVector::zeros(nv),
+            friction_torque: DVector::zeros(nv),
+            friction_net_torque: DVector::zeros(nv),
             kinetic_energy: 0.0,
             potential_energy: 0.0,
             dof_subspace: vec![Motion::zero(); nv],

@@ -66,6 +66,9 @@ pub use algorithm::coriolis::{coriolis_matrix, mass_matrix_time_derivative};
 pub use algorithm::crba::{crba, mass_matrix_reference};
 pub use algorithm::energy::{kinetic_energy, mechanical_energy, potential_energy};
 pub use algorithm::eq26::{eq26_deviation, simplified_torques_eq26, Eq26Report};
+pub use algorithm::friction::{
+    aba_with_friction, friction_torques, rnea_with_friction, CoulombModel,
+};
 pub use algorithm::ik::{
     inverse_kinematics, IkOptions, IkResult, IkStatus, IkTarget, IkWorkspace, LegIk,
     LegIkSolutions, LegSide, LegSolution,
@@ -84,5 +87,6 @@ pub use algorithm::torque_profile::{
 pub use data::Data;
 pub use error::{Error, Result};
 pub use math::{na, FrameIndex, JointIndex, Real};
+pub use model::JointDrive;
 pub use model::{Frame, FrameKind, Joint, JointKind, JointLimits, JointSpec, Model, ModelBuilder};
 pub use spatial::{Force, Inertia, Motion, SE3};

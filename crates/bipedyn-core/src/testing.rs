@@ -183,6 +183,26 @@ pub fn humanoid_tree(seed: u64) -> Model {
     b.build().expect("humanoid tree is valid")
 }
 
+/// The same model with a random drive on every 1-DOF joint: armature in [0.01, 0.5] kg·m² (or kg), viscous
+/// damping in [0, 2] N·m·s/rad, Coulomb friction in [0, 1] N·m, gear ratio in [1, 300]; the name gets a
+/// `_drives` suffix. Seeded.
+pub fn with_random_drives(model: &Model, seed: u64) -> Model {
+    let mut rng = SplitMix64::new(seed);
+    let mut b = model.to_builder();
+    b.name = format!("{}_drives", b.name);
+    for j in b.joints.iter_mut() {
+        if j.kind.nv() == 1 {
+            j.drive = crate::model::JointDrive::new(
+                rng.uniform(0.01, 0.5),
+                rng.uniform(0.0, 2.0),
+                rng.uniform(0.0, 1.0),
+            )
+            .with_gear_ratio(rng.uniform(1.0, 300.0));
+        }
+    }
+    b.build().expect("a valid model with valid drives is valid")
+}
+
 /// A random configuration: 1-DOF joints uniform in [-π, π] (within limits if finite), free-flyers at a
 /// random pose with a unit quaternion.
 pub fn random_configuration(model: &Model, rng: &mut SplitMix64) -> Vec<Real> {

@@ -3,12 +3,24 @@
 use bipedyn_core::algorithm::cholesky::cholesky_in_place;
 use bipedyn_core::math::{DMatrix, DVector};
 use bipedyn_core::testing::{
-    humanoid_tree, random_configuration, random_tree, random_vector, tol, RandomTreeOptions,
-    SplitMix64,
+    humanoid_tree, random_configuration, random_tree, random_vector, tol, with_random_drives,
+    RandomTreeOptions, SplitMix64,
 };
 use bipedyn_core::*;
 
+/// The test models, each also with a random drive (armature, friction) on every 1-DOF joint: every route
+/// must agree with the armature on too.
 fn models() -> Vec<Model> {
+    let plain = plain_models();
+    let drives: Vec<Model> = plain
+        .iter()
+        .enumerate()
+        .map(|(k, m)| with_random_drives(m, 100 + k as u64))
+        .collect();
+    plain.into_iter().chain(drives).collect()
+}
+
+fn plain_models() -> Vec<Model> {
     vec![
         random_tree(1, &RandomTreeOptions::default()),
         random_tree(

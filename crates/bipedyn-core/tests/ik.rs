@@ -659,6 +659,7 @@ fn numeric_ik_on_a_floating_base() {
         limits: JointLimits::unlimited(),
         link: "torso".into(),
         inertia: Inertia::zero(),
+        drive: Default::default(),
     });
     let src = base.to_builder();
     for j in &src.joints {

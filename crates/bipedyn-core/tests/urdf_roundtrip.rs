@@ -298,6 +298,7 @@ fn ff_builder() -> ModelBuilder {
         limits: JointLimits::unlimited(),
         link: "body".into(),
         inertia: Inertia::point_mass(1.0, Vector3::zeros()),
+        drive: Default::default(),
     });
     b
 }

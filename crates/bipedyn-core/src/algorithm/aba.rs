@@ -13,7 +13,8 @@ use crate::spatial::{Force, Motion};
 use super::world::{joint_motion, mat_mul_motion, mv, root_acceleration, world_pass};
 
 /// Joint accelerations `q̈` under joint torques `τ` by the articulated-body algorithm (eq. 25 solved for
-/// `q̈`).
+/// `q̈`), with the drives' armature in `D` and no friction (as Pinocchio's `aba`;
+/// [`aba_with_friction`](crate::aba_with_friction) subtracts the friction torques from `τ`).
 ///
 /// * `q`: length `nq`; `v`: length `nv`; `tau`: length `nv`.
 ///
@@ -69,7 +70,9 @@ pub(crate) fn aba_unchecked(
             let (lo, hi) = data.aba_inertia.split_at_mut(i);
             let ia = &hi[0];
             let u6: Vector6 = ia * s;
-            let d = s.dot(&u6);
+            // The drive's armature adds to the joint-space articulated inertia D = Sᵀ Iᴬ S (Featherstone
+            // 2008, §9.5); U = Iᴬ S is unchanged.
+            let d = s.dot(&u6) + model.armature[k];
             if !(d.is_finite() && d > 0.0) {
                 return Err(singular(model, i));
             }

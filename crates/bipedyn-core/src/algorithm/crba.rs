@@ -20,7 +20,8 @@ use super::kinematics::joint_placements_unchecked;
 use super::world::world_pass;
 
 /// The inertia matrix `D(q)` (eq. 14–16), nv × nv, full and symmetric, by the composite-rigid-body
-/// algorithm. `q`: length `nq`. Result in `data.mass_matrix`.
+/// algorithm, with the drives' armature on its diagonal ([`Model::armature`]). `q`: length `nq`. Result in
+/// `data.mass_matrix`.
 ///
 /// For a fixed-base model the root link does not move and does not appear in `D`; for a free-flyer the
 /// first 6 rows/columns belong to the base (body-frame velocity).
@@ -60,6 +61,19 @@ pub(crate) fn crba_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
             data.body_inertia[p].add(&ic);
         }
     }
+    add_armature(model, dm);
+}
+
+/// Adds the drives' armature (reflected rotor inertia, [`JointDrive`](crate::model::JointDrive)) to the
+/// diagonal of the column-major nv × nv matrix `dm`; nothing at all for a model without armature.
+#[inline]
+pub(crate) fn add_armature(model: &Model, dm: &mut [Real]) {
+    if model.has_armature {
+        let nv = model.nv();
+        for (k, &ja) in model.armature.iter().enumerate() {
+            dm[k * nv + k] += ja;
+        }
+    }
 }
 
 /// Composite inertias `data.composite_inertia[i]` = sum of the root-frame inertias of the subtree of `i`.
@@ -78,6 +92,9 @@ pub(crate) fn composite_inertias(model: &Model, data: &mut Data) {
 /// `D(q)` written literally from eq. 14: `Σᵢ mᵢ Jvᵢᵀ Jvᵢ + Jωᵢᵀ Rᵢ Iᵢ Rᵢᵀ Jωᵢ` over every moving body i, where
 /// `Jvᵢ` is the Jacobian of body i's centre of mass and `Jωᵢ` its angular Jacobian (root frame), `Rᵢ` its
 /// orientation and `Iᵢ` its inertia about its centre of mass in body axes.
+///
+/// The drives' armature `Jₐ` (the rotors' kinetic energy `½ Jₐ q̇²` added to eq. 11) is added to the
+/// diagonal, as in [`crba`].
 ///
 /// A slow reference for tests (it allocates the returned matrix and evaluates one Jacobian per body); use
 /// [`crba`] otherwise. For a free-flyer the base columns are those of the body-frame twist, as in [`crba`].
@@ -115,5 +132,6 @@ pub fn mass_matrix_reference(model: &Model, data: &mut Data, q: &[Real]) -> Resu
             }
         }
     }
+    add_armature(model, d.as_mut_slice());
     Ok(d)
 }

@@ -16,7 +16,8 @@ use crate::model::Model;
 use super::kinematics::joint_placements_unchecked;
 use super::world::{fill_inertias, fill_subspace, fill_velocities};
 
-/// Kinetic energy `K(q, q̇)` (eq. 11) in joules. Result in `data.kinetic_energy`.
+/// Kinetic energy `K(q, q̇)` (eq. 11) in joules, with the drives' rotors `½ Jₐ q̇²` ([`Model::armature`]),
+/// so that `K = ½ q̇ᵀ D q̇` with `D` of [`crba`](crate::crba). Result in `data.kinetic_energy`.
 ///
 /// `q`: length `nq`; `v`: length `nv`.
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[Real], v: &[Real]) -> Result<Real> {
@@ -31,6 +32,11 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[Real], v: &[Real]) ->
     for i in 1..model.joints.len() {
         let vi = &data.body_velocity[i];
         k += 0.5 * vi.dot(&data.body_inertia[i].mul_motion(vi));
+    }
+    if model.has_armature {
+        for (&ja, &vk) in model.armature.iter().zip(v) {
+            k += 0.5 * ja * vk * vk;
+        }
     }
     data.kinetic_energy = k;
     crate::check::check_result("kinetic_energy", &[k])?;

@@ -10,6 +10,7 @@ pub mod coriolis;
 pub mod crba;
 pub mod energy;
 pub mod eq26;
+pub mod friction;
 pub mod ik;
 pub mod jacobian;
 pub mod kinematics;

@@ -179,6 +179,8 @@ pub fn reroot(model: &Model, frame: FrameIndex, gravity: Vector3) -> Result<(Mod
                 limits,
                 link: model.link_names()[child].clone(),
                 inertia,
+                // Armature and friction do not depend on the joint's direction.
+                drive: j.drive,
             });
             map.joint[oj] = idx;
             map.body_joint[child] = idx;
@@ -243,6 +245,7 @@ pub fn add_free_flyer(model: &Model, name: &str) -> Result<Model> {
         limits: JointLimits::unlimited(),
         link: old.root_link.clone(),
         inertia: old.root_inertia,
+        drive: crate::model::JointDrive::none(),
     });
     for mut j in old.joints {
         j.parent += 1;

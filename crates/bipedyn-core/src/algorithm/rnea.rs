@@ -22,6 +22,10 @@ use super::world::root_acceleration;
 
 /// Joint torques `τ = D(q) q̈ + C(q, q̇) q̇ + g(q)` (eq. 25) by recursive Newton–Euler.
 ///
+/// `D` includes the drives' armature (`τ += Jₐ q̈`, [`Model::armature`]) but no friction, as Pinocchio's
+/// `rnea`; [`rnea_with_friction`](crate::rnea_with_friction) adds the friction torques, as Robotics
+/// Toolbox's `rne` does.
+///
 /// * `q`: configuration, length `nq`; `v`: velocities `q̇`, length `nv`; `a`: accelerations `q̈`, length `nv`.
 ///   For a free-flyer, `v` and `a` are the body-frame twist of the base and its time derivative.
 ///
@@ -205,6 +209,11 @@ pub(crate) fn rnea_unchecked(
         if p > 0 {
             let fp = data.local_placements[i].act_force(&f);
             data.body_force[p] += fp;
+        }
+    }
+    if let (Some(a), true) = (a, model.has_armature) {
+        for (k, (&ja, &ak)) in model.armature.iter().zip(a).enumerate() {
+            data.tau[k] += ja * ak;
         }
     }
 }

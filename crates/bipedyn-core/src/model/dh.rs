@@ -20,7 +20,7 @@ use alloc::vec::Vec;
 
 use crate::error::{Error, Result};
 use crate::math::{JointIndex, Real, Vector3};
-use crate::model::{FrameKind, JointKind, JointLimits, JointSpec, Model, ModelBuilder};
+use crate::model::{FrameKind, JointDrive, JointKind, JointLimits, JointSpec, Model, ModelBuilder};
 use crate::spatial::{Inertia, SE3};
 
 /// Which D-H convention a table uses.
@@ -66,6 +66,9 @@ pub struct DhRow {
     pub link: String,
     /// The link's inertia expressed in its D-H link frame.
     pub inertia: Inertia,
+    /// The joint's drive: armature, friction, gear ([`JointDrive::none`] by default). serde: optional.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub drive: JointDrive,
 }
 
 impl DhRow {
@@ -81,6 +84,7 @@ impl DhRow {
             limits: JointLimits::unlimited(),
             link: alloc::format!("{name}_link"),
             inertia: Inertia::zero(),
+            drive: JointDrive::none(),
         }
     }
     /// A prismatic row (see [`DhRow::revolute`]).
@@ -101,6 +105,12 @@ impl DhRow {
     pub fn with_link(mut self, link: &str, inertia: Inertia) -> Self {
         self.link = String::from(link);
         self.inertia = inertia;
+        self
+    }
+    /// Sets the joint's drive (armature, friction, gear; [`JointDrive::from_motor`] converts Robotics
+    /// Toolbox's motor-side `Jm, G, B, Tc`).
+    pub fn with_drive(mut self, drive: JointDrive) -> Self {
+        self.drive = drive;
         self
     }
     fn check(&self) -> Result<()> {
@@ -237,6 +247,7 @@ impl ModelBuilder {
                 limits: row.limits,
                 link,
                 inertia: row.inertia.transformed(&link_in_joint),
+                drive: row.drive,
             };
             let j = self.add_joint(spec);
             // In the modified convention the link frame is the joint frame, which the model already names

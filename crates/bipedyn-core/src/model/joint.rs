@@ -137,6 +137,153 @@ impl JointLimits {
     }
 }
 
+/// The drive of a 1-DOF joint — motor, gearbox and their losses — as the dynamics see it on the joint side.
+///
+/// * **Armature** `Jₐ` (kg·m² for a revolute joint, kg for a prismatic one): the reflected inertia of the
+///   rotor (and gear train), `Jₐ = G²·Jₘ` for a motor of rotor inertia `Jₘ` behind a gear of ratio `G`. It is
+///   added to the diagonal of the inertia matrix `D(q)` of eq. 14–16 (the rotor's kinetic energy
+///   `½ Jₐ q̇²` added to eq. 11), in every algorithm alike: CRBA, RNEA (`τ += Jₐ q̈`), ABA, the Cholesky
+///   forward dynamics and the Christoffel route (`∂D/∂q` and `C` do not change: `Jₐ` is constant). This is
+///   the armature of Featherstone (*Rigid Body Dynamics Algorithms*, 2008, §9.5 "gears", the rotor's
+///   gyroscopic coupling with the moving link neglected) and of Pinocchio's `model.armature`.
+/// * **Viscous damping** `B` (N·m·s/rad or N·s/m) and **Coulomb friction** `T_c` (N·m or N): the friction
+///   torque `τ_f = B q̇ + T_c·σ(q̇)` that the actuator must overcome (friction takes `τ_f · q̇ ≥ 0` W out of
+///   the system). `σ` is the sign function — set-valued at rest, `σ(0) ∈ [−1, 1]` — in inverse dynamics,
+///   or its smooth approximation `tanh(q̇/ε)` in forward dynamics; see
+///   [`CoulombModel`](crate::algorithm::friction::CoulombModel). The plain rigid-body algorithms
+///   ([`rnea`](crate::rnea), [`aba`](crate::aba), …) leave friction out, as Pinocchio's do;
+///   [`rnea_with_friction`](crate::rnea_with_friction) and [`aba_with_friction`](crate::aba_with_friction)
+///   add it.
+/// * **Gear ratio** `G` (motor turns per joint turn, > 0) and optional **motor-side limits**: the motor's
+///   top speed (rad/s at the motor) and torque (N·m at the motor). They do not enter the dynamics; they
+///   give the joint-side limits [`JointDrive::joint_velocity_limit`] (`ωₘ/G`) and
+///   [`JointDrive::joint_effort_limit`] (`G·τₘ`, a lossless gear), for torque-profile checks.
+///
+/// All values are joint-side (as in Pinocchio and URDF). Robotics Toolbox gives motor-side values (`Jm`, `G`,
+/// `B`, `Tc` of its links): [`JointDrive::from_motor`] converts them. Asymmetric Coulomb friction (RTB's
+/// `Tc = [Tc⁺, Tc⁻]`) is not represented: one magnitude for both directions.
+///
+/// The default is no drive: every term zero, `G = 1`, no motor limit; such a joint computes exactly as
+/// before drives existed (bit for bit).
+///
+/// serde: missing fields take their default; infinite limits are written as `"inf"`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+#[cfg_attr(feature = "serde", serde(default))]
+pub struct JointDrive {
+    /// Reflected rotor inertia `Jₐ = G²·Jₘ` on the joint side (kg·m², or kg for a prismatic joint), ≥ 0.
+    pub armature: Real,
+    /// Viscous friction coefficient `B` on the joint side (N·m·s/rad, or N·s/m), ≥ 0.
+    pub damping: Real,
+    /// Coulomb friction torque `T_c` on the joint side (N·m, or N), ≥ 0.
+    pub friction: Real,
+    /// Gear ratio `G` (motor turns per joint turn), > 0; 1 for a direct drive.
+    pub gear_ratio: Real,
+    /// Largest motor speed (rad/s at the motor), > 0; infinity for none.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serialization::extended_f64"))]
+    pub motor_velocity_limit: Real,
+    /// Largest motor torque (N·m at the motor), > 0; infinity for none.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serialization::extended_f64"))]
+    pub motor_effort_limit: Real,
+}
+
+impl Default for JointDrive {
+    fn default() -> Self {
+        Self::none()
+    }
+}
+
+impl JointDrive {
+    /// No drive: no armature, no friction, `G = 1`, no motor limits.
+    pub const fn none() -> Self {
+        Self {
+            armature: 0.0,
+            damping: 0.0,
+            friction: 0.0,
+            gear_ratio: 1.0,
+            motor_velocity_limit: Real::INFINITY,
+            motor_effort_limit: Real::INFINITY,
+        }
+    }
+
+    /// A drive from joint-side armature (kg·m²), viscous damping (N·m·s/rad) and Coulomb friction (N·m),
+    /// `G = 1` and no motor limits (the three numbers of Pinocchio's model and of URDF's `<dynamics>`).
+    pub const fn new(armature: Real, damping: Real, friction: Real) -> Self {
+        Self {
+            armature,
+            damping,
+            friction,
+            ..Self::none()
+        }
+    }
+
+    /// A drive from motor-side values, as Robotics Toolbox's links give them: rotor inertia `jm` (kg·m²),
+    /// gear ratio `g` (> 0; RTB's sign of `G`, the motor's direction, is not kept: pass `|G|`), viscous
+    /// friction `b` (N·m·s/rad) and Coulomb friction `tc` (N·m), all at the motor. On the joint side they
+    /// become `Jₐ = G² Jₘ`, `B G²` and `T_c G` (RTB's `Link.friction`: `τ = −G (B G q̇ + T_c)`).
+    pub fn from_motor(jm: Real, g: Real, b: Real, tc: Real) -> Self {
+        Self {
+            armature: g * g * jm,
+            damping: g * g * b,
+            friction: g * tc,
+            gear_ratio: g,
+            ..Self::none()
+        }
+    }
+
+    /// Sets the motor-side limits: top speed (rad/s at the motor) and top torque (N·m at the motor).
+    pub fn with_motor_limits(mut self, velocity: Real, effort: Real) -> Self {
+        self.motor_velocity_limit = velocity;
+        self.motor_effort_limit = effort;
+        self
+    }
+
+    /// Sets the gear ratio `G` (it does not rescale the other fields).
+    pub fn with_gear_ratio(mut self, g: Real) -> Self {
+        self.gear_ratio = g;
+        self
+    }
+
+    /// True for the default drive (exactly [`JointDrive::none`]).
+    pub fn is_none(&self) -> bool {
+        *self == Self::none()
+    }
+
+    /// The joint speed the motor allows, `ωₘ / G` (rad/s or m/s; infinity for no motor limit).
+    pub fn joint_velocity_limit(&self) -> Real {
+        self.motor_velocity_limit / self.gear_ratio
+    }
+
+    /// The joint torque the motor allows through a lossless gear, `G · τₘ` (N·m or N; infinity for none).
+    pub fn joint_effort_limit(&self) -> Real {
+        self.motor_effort_limit * self.gear_ratio
+    }
+
+    /// Checks the drive: armature, damping and friction finite and ≥ 0, the gear ratio finite and > 0, the
+    /// motor limits > 0 (infinity for none). The error names the field as `{name}.armature` (`.damping`, …).
+    pub fn validate(&self, name: &str) -> Result<()> {
+        use crate::check::{non_negative, positive};
+        non_negative(&format!("{name}.armature"), self.armature)?;
+        non_negative(&format!("{name}.damping"), self.damping)?;
+        non_negative(&format!("{name}.friction"), self.friction)?;
+        positive(&format!("{name}.gear_ratio"), self.gear_ratio)?;
+        for (field, x) in [
+            ("motor_velocity_limit", self.motor_velocity_limit),
+            ("motor_effort_limit", self.motor_effort_limit),
+        ] {
+            if x.is_nan() || x <= 0.0 {
+                return Err(Error::InvalidParameter {
+                    name: format!("{name}.{field}"),
+                    value: x,
+                    reason: "must be > 0 (infinity for none)",
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
 /// One joint of a [`Model`](crate::Model) and the body (link) it carries.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
@@ -152,6 +299,8 @@ pub struct Joint {
     /// Constant added to the joint variable before it moves the joint (the D-H tables' "θ2 + 90°"); 0 for
     /// free-flyers.
     pub offset: Real,
+    /// The joint's drive (armature, friction, gear); [`JointDrive::none`] for free-flyers and the root.
+    pub drive: JointDrive,
     /// First index of this joint in `q`.
     pub idx_q: usize,
     /// First index of this joint in `v`.
@@ -183,6 +332,7 @@ impl Joint {
             parent,
             placement,
             offset,
+            drive: JointDrive::none(),
             idx_q,
             idx_v,
             rot_a: placement.rotation,

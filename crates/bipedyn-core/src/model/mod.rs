@@ -16,7 +16,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 pub use frame::{Frame, FrameKind};
-pub use joint::{free_flyer_transform, Joint, JointKind, JointLimits};
+pub use joint::{free_flyer_transform, Joint, JointDrive, JointKind, JointLimits};
 
 use crate::error::{Error, Result};
 use crate::math::{FrameIndex, JointIndex, Real, Vector3};
@@ -146,6 +146,13 @@ pub struct Model {
     pub(crate) upper: Vec<Real>,
     pub(crate) velocity_limit: Vec<Real>,
     pub(crate) effort_limit: Vec<Real>,
+    /// Per DOF: the drives' armature, viscous damping and Coulomb friction ([`JointDrive`]; zero for
+    /// free-flyer DOFs). Length nv each.
+    pub(crate) armature: Vec<Real>,
+    pub(crate) damping: Vec<Real>,
+    pub(crate) friction: Vec<Real>,
+    /// Some armature is not zero (the dynamics add it; without it they compute exactly as before drives).
+    pub(crate) has_armature: bool,
     pub(crate) gravity: Vector3,
     /// For each joint, the joints from the first below the root down to itself (root excluded).
     pub(crate) supports: Vec<Vec<JointIndex>>,
@@ -379,6 +386,23 @@ impl Model {
     pub fn effort_limits(&self) -> &[Real] {
         &self.effort_limit
     }
+    /// The drives' armature (reflected rotor inertia `G²·Jₘ`, kg·m² or kg) per DOF, length `nv`; zero for
+    /// joints without a drive and for free-flyer DOFs. See [`JointDrive`].
+    pub fn armature(&self) -> &[Real] {
+        &self.armature
+    }
+    /// The drives' viscous damping `B` (N·m·s/rad or N·s/m) per DOF, length `nv`. See [`JointDrive`].
+    pub fn damping(&self) -> &[Real] {
+        &self.damping
+    }
+    /// The drives' Coulomb friction `T_c` (N·m or N) per DOF, length `nv`. See [`JointDrive`].
+    pub fn friction(&self) -> &[Real] {
+        &self.friction
+    }
+    /// True if some joint has a drive other than [`JointDrive::none`].
+    pub fn has_drives(&self) -> bool {
+        self.joints.iter().any(|j| !j.drive.is_none())
+    }
     /// Joints from the first below the root down to `joint` (root excluded), in order.
     pub fn support(&self, joint: JointIndex) -> &[JointIndex] {
         &self.supports[joint]
@@ -513,6 +537,7 @@ impl Model {
                 limits,
                 link: self.link_names[i].clone(),
                 inertia: self.inertias[i],
+                drive: j.drive,
             });
         }
         // `build` creates the first 2·njoints − 1 frames (root body, then joint and body frame of each joint);
@@ -544,6 +569,10 @@ pub struct JointSpec {
     pub link: String,
     /// The link's inertia in the joint frame.
     pub inertia: Inertia,
+    /// The joint's drive: armature, friction, gear ([`JointDrive::none`] by default; refused on a
+    /// free-flyer). serde: optional.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub drive: JointDrive,
 }
 
 impl JointSpec {
@@ -558,6 +587,7 @@ impl JointSpec {
             limits: JointLimits::unlimited(),
             link: format!("{name}_link"),
             inertia: Inertia::zero(),
+            drive: JointDrive::none(),
         }
     }
     /// A prismatic joint along `axis` (see [`JointSpec::revolute`]).
@@ -581,6 +611,11 @@ impl JointSpec {
     /// Sets the offset.
     pub fn with_offset(mut self, offset: Real) -> Self {
         self.offset = offset;
+        self
+    }
+    /// Sets the drive (armature, friction, gear).
+    pub fn with_drive(mut self, drive: JointDrive) -> Self {
+        self.drive = drive;
         self
     }
 }
@@ -646,7 +681,8 @@ impl ModelBuilder {
     /// control characters or noncharacters ([`check_name`]), a parent that does not precede its child, a zero
     /// or non-finite axis, a placement that is not a rigid transform or lies beyond [`MAX_LENGTH`], inverted
     /// or NaN limits, negative velocity/effort limits, a free-flyer below another joint, unphysical inertia or
-    /// one beyond [`MAX_MASS`] / [`MAX_INERTIA`], gravity beyond [`MAX_GRAVITY`]; [`Error::Allocation`] if
+    /// one beyond [`MAX_MASS`] / [`MAX_INERTIA`], a drive with a negative or non-finite term or on a
+    /// free-flyer ([`JointDrive::validate`]), gravity beyond [`MAX_GRAVITY`]; [`Error::Allocation`] if
     /// the njoints² joint-ancestor table of the dynamics cannot be had.
     pub fn build(&self) -> Result<Model> {
         self.check_root()?;
@@ -755,6 +791,9 @@ struct JointTree {
     upper: Vec<Real>,
     velocity_limit: Vec<Real>,
     effort_limit: Vec<Real>,
+    armature: Vec<Real>,
+    damping: Vec<Real>,
+    friction: Vec<Real>,
     nq: usize,
     nv: usize,
 }
@@ -778,6 +817,9 @@ impl JointTree {
             upper: Vec::new(),
             velocity_limit: Vec::new(),
             effort_limit: Vec::new(),
+            armature: Vec::new(),
+            damping: Vec::new(),
+            friction: Vec::new(),
             nq: 0,
             nv: 0,
         }
@@ -796,6 +838,7 @@ impl JointTree {
         check_joint_placement(s)?;
         let kind = checked_kind(s)?;
         check_limits(s)?;
+        check_drive(s)?;
         s.inertia.validate(&s.link)?;
         check_inertia_bounds(&s.link, &s.inertia)?;
         Ok(kind)
@@ -825,7 +868,7 @@ impl JointTree {
 
     /// Appends a checked joint: its coordinates, limits (unbounded for a free-flyer), link and inertia.
     fn push(&mut self, s: &JointSpec, kind: JointKind) {
-        let j = Joint::new(
+        let mut j = Joint::new(
             s.name.clone(),
             kind,
             s.parent,
@@ -834,13 +877,22 @@ impl JointTree {
             self.nq,
             self.nv,
         );
+        j.drive = s.drive;
         let l = &s.limits;
         if kind.nv() == 1 {
             self.lower.push(l.lower);
             self.upper.push(l.upper);
             self.velocity_limit.push(l.velocity);
             self.effort_limit.push(l.effort);
+            self.armature.push(s.drive.armature);
+            self.damping.push(s.drive.damping);
+            self.friction.push(s.drive.friction);
         } else {
+            for _ in 0..kind.nv() {
+                self.armature.push(0.0);
+                self.damping.push(0.0);
+                self.friction.push(0.0);
+            }
             for _ in 0..kind.nq() {
                 self.lower.push(Real::NEG_INFINITY);
                 self.upper.push(Real::INFINITY);
@@ -888,7 +940,12 @@ impl JointTree {
         let structure = structure_fingerprint(&self.joints, &frames);
         let ancestor = ancestor_table(&supports)?;
         let dof_parent = dof_parent_table(&self.joints, self.nv);
+        let has_armature = self.armature.iter().any(|&x| x != 0.0);
         Ok(Model {
+            has_armature,
+            armature: self.armature,
+            damping: self.damping,
+            friction: self.friction,
             structure,
             ancestor,
             dof_parent,
@@ -990,6 +1047,24 @@ fn checked_kind(s: &JointSpec) -> Result<JointKind> {
             })
         }
     }
+}
+
+/// The joint's drive: valid ([`JointDrive::validate`], named `{joint}.drive`), and none on a free-flyer.
+fn check_drive(s: &JointSpec) -> Result<()> {
+    s.drive.validate(&format!("{}.drive", s.name))?;
+    check_bound(
+        || format!("{}.drive.armature", s.name),
+        s.drive.armature,
+        MAX_INERTIA,
+        "armature above the bound MAX_INERTIA = 1e9 kg·m²",
+    )?;
+    if matches!(s.kind, JointKind::FreeFlyer) && !s.drive.is_none() {
+        return Err(invalid_model(format!(
+            "free-flyer joint '{}' cannot have a drive (drives are for revolute and prismatic joints)",
+            s.name
+        )));
+    }
+    Ok(())
 }
 
 /// The joint's limits: neither bound NaN, lower ≤ upper, velocity and effort ≥ 0 (infinity for none).

@@ -95,6 +95,8 @@ struct MovableJoint {
     axis: Vector3,
     /// `(attribute, value)` of `<limit>`, infinite values included.
     limit: Vec<(&'static str, Real)>,
+    /// `(damping, friction)` of the joint's drive, for `<dynamics>` (written if either is not zero).
+    dynamics: (Real, Real),
 }
 
 struct FixedJoint {
@@ -219,6 +221,7 @@ pub fn to_string(model: &Model) -> Result<String> {
             child: names[i].clone(),
             axis,
             limit,
+            dynamics: (j.drive.damping, j.drive.friction),
         });
     }
 
@@ -318,6 +321,15 @@ pub fn to_string(model: &Model) -> Result<String> {
             .collect();
         if needs_1_2 || !attrs.is_empty() {
             let _ = writeln!(out, "    <limit{}/>", attrs.concat());
+        }
+        let (damping, friction) = m.dynamics;
+        if damping != 0.0 || friction != 0.0 {
+            let _ = writeln!(
+                out,
+                "    <dynamics damping=\"{}\" friction=\"{}\"/>",
+                num(damping),
+                num(friction)
+            );
         }
         let _ = writeln!(out, "  </joint>");
     }

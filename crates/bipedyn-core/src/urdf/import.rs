@@ -109,6 +109,17 @@ fn limits(j: &urdf_rs::Joint, has_limit: bool, continuous: bool) -> JointLimits 
     }
 }
 
+/// The joint's `<dynamics damping="…" friction="…"/>` as a drive (viscous damping in N·m·s/rad, Coulomb
+/// friction in N·m, joint side, as Pinocchio reads them). URDF has no tag for armature or a gear ratio: they
+/// stay 0 and 1. The builder checks the values (negative or non-finite ones are refused, naming
+/// `{joint}.drive.damping` or `.friction`).
+fn drive(j: &urdf_rs::Joint) -> crate::model::JointDrive {
+    match &j.dynamics {
+        Some(d) => crate::model::JointDrive::new(0.0, d.damping, d.friction),
+        None => crate::model::JointDrive::none(),
+    }
+}
+
 fn build(robot: &urdf_rs::Robot, has_limit: &[bool], opts: &UrdfOptions) -> Result<Model> {
     if robot.links.is_empty() {
         return Err(urdf(String::from("the robot has no <link>")));
@@ -347,6 +358,7 @@ impl Tree {
                     limits: JointLimits::unlimited(),
                     link: links[root].name.clone(),
                     inertia: Inertia::zero(),
+                    drive: crate::model::JointDrive::none(),
                 });
             }
         }
@@ -464,6 +476,7 @@ impl Tree {
             limits: limits(j, has_limit, continuous),
             link: links[c].name.clone(),
             inertia: Inertia::zero(),
+            drive: drive(j),
         });
         self.bodies.push(inertia);
         self.location[c] = Some(Location {

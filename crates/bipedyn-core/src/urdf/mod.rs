@@ -36,7 +36,13 @@
 //!   [`JointKind::FreeFlyer`] named `root_joint` carrying the URDF root link.
 //! * **Order.** Movable joints are numbered in document order, except that a joint is delayed until its
 //!   parent is numbered; an exported model therefore imports with the same joint (and `q`) order.
-//! * **Ignored:** `<visual>`, `<collision>`, `<material>`, `<dynamics>` (damping, friction), `<calibration>`,
+//! * **Drives.** `<dynamics damping friction>` of a movable joint become its drive's viscous damping
+//!   (N·m·s/rad) and Coulomb friction (N·m), joint side ([`JointDrive`](crate::model::JointDrive)), as
+//!   Pinocchio reads them; negative or non-finite values are refused naming `{joint}.drive.damping`
+//!   (`.friction`). URDF has no armature or gear ratio (Pinocchio reads none either, and bipedyn reads no
+//!   non-URDF extension such as a `<transmission>`): imported joints have armature 0 and `G = 1`; set them
+//!   on the builder ([`JointSpec::drive`](crate::model::JointSpec::drive)) after import.
+//! * **Ignored:** `<visual>`, `<collision>`, `<material>`, `<calibration>`,
 //!   `<safety_controller>`, URDF 1.2 acceleration/deceleration/jerk limits, and non-URDF elements
 //!   (`<transmission>`, `<gazebo>`). URDF has no gravity: imported models get the default
 //!   `(0, 0, −9.80665)`.
@@ -59,6 +65,8 @@
 //! then import keeps every frame by name ([`FrameKind::Operational`] frames come back as
 //! [`FrameKind::Fixed`]). Numbers are written in Rust's shortest round-trip form, so export → import
 //! reproduces FK and inertias to rounding (≈1e-15; the rpy round trip is the only inexact step).
+//! A joint whose drive has damping or friction gets `<dynamics damping friction>`; its armature, gear ratio
+//! and motor limits are not written (URDF has no tag for them), so they are lost in the round trip.
 //!
 //! A model with a free-flyer root exports as its floating body alone (URDF has no floating root joint):
 //! import it back with [`FloatingBase::FreeFlyer`]. Such a model can be exported only if the free-flyer is

@@ -175,6 +175,7 @@ pub fn free_flyer_model() -> Model {
         limits: JointLimits::unlimited(),
         link: "pelvis".into(),
         inertia: body(5.0, [0.0, 0.0, 0.05], [0.1, 0.08, 0.06], [0.2, 0.0, 0.0]),
+        drive: Default::default(),
     });
     let hip = b.add_joint(
         JointSpec::revolute(

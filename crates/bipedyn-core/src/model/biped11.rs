@@ -41,7 +41,7 @@ use crate::error::{Error, Result};
 use crate::math::{deg, Matrix3, Real, Vector3};
 use crate::model::anthropometry as anth;
 use crate::model::dh::{DhConvention, DhRow};
-use crate::model::{FrameKind, JointLimits, Model, ModelBuilder};
+use crate::model::{FrameKind, JointDrive, JointLimits, Model, ModelBuilder};
 use crate::spatial::{Inertia, SE3};
 
 /// Joint names in `q` order.
@@ -235,6 +235,10 @@ pub struct Biped11Params {
     pub foot: Segment,
     /// Joint limits.
     pub limits: Biped11Limits,
+    /// The drive of every joint (one servo type throughout): armature, friction, gear. serde: optional
+    /// ([`JointDrive::none`] when missing).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub drive: JointDrive,
 }
 
 /// Body height of the default human (m).
@@ -269,6 +273,32 @@ fn segment_from_row(
         inertia,
     }
 }
+
+/// Estimated drive of the servo robot's "15 kg·cm" hobby servos ([`Biped11Params::servo_robot`]), from
+/// motor-side values ([`JointDrive::from_motor`]); estimates, with the reasoning:
+///
+/// * **Gear ratio `G = 200`.** Such a servo runs at about 6 rad/s unloaded (0.17 s per 60°) from a small
+///   brushed motor of the 130/260 class running at about 12,000 rpm ≈ 1,250 rad/s unloaded (the MIT 2.007
+///   kit's Mabuchi RC-260 runs at 24,000 rpm at 6 V): `G ≈ 1250 / 6 ≈ 200`. Check: such a motor stalls at
+///   ≈ 10 mN·m; through `G = 200` and a gear efficiency of 0.75 that is the servo's 1.5 N·m.
+/// * **Rotor inertia `Jₘ = 2·10⁻⁷ kg·m²`**: an iron-core rotor of ≈ 8 g and ≈ 7 mm radius, `½ m r²`. The
+///   armature `G² Jₘ = 0.008 kg·m²` is then **three times the inertia of a whole leg about its hip**
+///   (≈ 0.0025 kg·m² for 0.37 kg at ≈ 8 cm): far from negligible, as the issue says.
+/// * **Coulomb friction `T_c = 0.05 N·m`** at the output: the motor's no-load friction torque (no-load
+///   current ≈ 0.1 A × torque constant ≈ 2.5 mN·m/A = 0.25 mN·m) times `G`.
+/// * **Viscous damping `0.004 N·m·s/rad`** at the output: a mechanical motor-side `1e-7 N·m·s/rad` times
+///   `G²`. The back-EMF damping of a powered servo (`G² k_t²/R ≈ 0.1 N·m·s/rad`) belongs to its driver,
+///   not to this mechanical drive.
+/// * **Motor limits**: `5.2 · 200 = 1040 rad/s` and `1.5 / 200 = 7.5 mN·m` at the motor, which give back
+///   the joint limits 5.2 rad/s and 1.5 N·m of the preset.
+pub const SERVO_DRIVE: JointDrive = JointDrive {
+    armature: 200.0 * 200.0 * 2e-7,
+    damping: 200.0 * 200.0 * 1e-7,
+    friction: 200.0 * 2.5e-4,
+    gear_ratio: 200.0,
+    motor_velocity_limit: 5.2 * 200.0,
+    motor_effort_limit: 1.5 / 200.0,
+};
 
 impl Biped11Params {
     /// A human of `height` (m) and `mass` (kg), scaled from the published tables of
@@ -348,6 +378,7 @@ impl Biped11Params {
             ankle_link: Segment::NONE,
             foot,
             limits: Biped11Limits::paper([10.0; 6], effort),
+            drive: JointDrive::none(),
         }
     }
 
@@ -355,6 +386,9 @@ impl Biped11Params {
     /// 0.37), in the style of the paper's acrylic robot with one
     /// servo per joint (illustrative numbers, not a particular product). Servo limits: 1.5 N·m (a "15 kg·cm"
     /// servo) and 5.2 rad/s (0.20 s per 60°).
+    ///
+    /// **Drives** ([`Biped11Params::drive`], the same servo at every joint; [`SERVO_DRIVE`]): *estimates*,
+    /// not datasheet values (hobby-servo datasheets give neither rotor inertia nor gear ratio).
     pub fn servo_robot() -> Self {
         let bx = |m: Real, sx: Real, sy: Real, sz: Real, com: [Real; 3]| Segment {
             mass: m,
@@ -386,6 +420,7 @@ impl Biped11Params {
             ankle_link: bx(0.07, 0.04, 0.02, 0.03, [0.0, 0.0, 0.0]),
             foot: bx(0.06, 0.100, 0.060, 0.008, [0.015, 0.0, -ah + 0.004]),
             limits: Biped11Limits::paper([5.2; 6], [1.5; 6]),
+            drive: SERVO_DRIVE,
         }
     }
 
@@ -501,7 +536,8 @@ impl Biped11Params {
             s.validate(&format!("Biped11Params.{name}"))?;
             segment_inertia(s).validate(name)?;
         }
-        self.limits.validate("Biped11Params.limits")
+        self.limits.validate("Biped11Params.limits")?;
+        self.drive.validate("Biped11Params.drive")
     }
 
     fn segments(&self) -> [(&'static str, &Segment); 7] {
@@ -524,6 +560,7 @@ impl Biped11Params {
             DhRow::revolute(names[k], deg(alpha), a, 0.0, deg(theta))
                 .with_limits(lim[k])
                 .with_link(&link_name(names[k]), Inertia::zero())
+                .with_drive(self.drive)
         };
         [
             r(0, 90.0, self.l2, 90.0),
@@ -542,6 +579,7 @@ impl Biped11Params {
             DhRow::revolute(names[k], deg(alpha), a, 0.0, deg(theta))
                 .with_limits(lim[k])
                 .with_link(&link_name(names[k]), Inertia::zero())
+                .with_drive(self.drive)
         };
         [
             r(0, -90.0, -self.l7, -90.0),
@@ -557,6 +595,7 @@ impl Biped11Params {
         DhRow::revolute(JOINT_NAMES[0], 0.0, 0.0, 0.0, 0.0)
             .with_limits(self.limits.waist)
             .with_link("pelvis", Inertia::zero())
+            .with_drive(self.drive)
     }
 
     /// Placement of the paper's D-H frame 0 in the torso frame (`x₀` left, `y₀` forward, `z₀` down).

@@ -342,6 +342,10 @@ class Model:
         inertias: npt.ArrayLike | None = None,
         name: str = ...,
         base: npt.ArrayLike | None = None,
+        armature: npt.ArrayLike | None = None,
+        damping: npt.ArrayLike | None = None,
+        friction: npt.ArrayLike | None = None,
+        gear_ratio: npt.ArrayLike | None = None,
     ) -> Model:
         """A serial chain from a Denavit–Hartenberg table.
 
@@ -372,6 +376,12 @@ class Model:
             Model name.
         base : array_like, shape (4, 4), optional
             Placement of the D-H frame 0 in the root frame (default identity).
+        armature, damping, friction : array_like, shape (N,), optional
+            The joints' drives, joint side: reflected rotor inertia G²·Jm (kg·m² or kg), viscous damping
+            (N·m·s/rad or N·s/m) and Coulomb friction (N·m or N); default 0. From Robotics Toolbox's
+            motor-side ``Jm, G, B, Tc``: ``armature = G² Jm``, ``damping = G² B``, ``friction = |G| Tc``.
+        gear_ratio : array_like, shape (N,), optional
+            Gear ratios G > 0 (default 1); they do not enter the dynamics.
         """
     @property
     def name(self) -> str:
@@ -427,6 +437,15 @@ class Model:
     def effort_limits(self) -> _FloatArray:
         """Effort limits, shape (nv,)."""
     @property
+    def armature(self) -> _FloatArray:
+        """The drives' armature (reflected rotor inertia G²·Jm, kg·m² or kg) per DOF, shape (nv,)."""
+    @property
+    def damping(self) -> _FloatArray:
+        """The drives' viscous damping B (N·m·s/rad or N·s/m) per DOF, shape (nv,)."""
+    @property
+    def friction(self) -> _FloatArray:
+        """The drives' Coulomb friction Tc (N·m or N) per DOF, shape (nv,)."""
+    @property
     def gravity(self) -> _FloatArray:
         """Gravity acceleration in the root frame (m/s²), shape (3,)."""
     @property
@@ -442,6 +461,16 @@ class Model:
         """The neutral configuration (zeros; identity quaternions for free-flyers), shape (nq,)."""
     def with_gravity(self, g: npt.ArrayLike) -> Model:
         """The same model with another gravity vector ``g`` (root frame, shape (3,))."""
+    def with_drives(
+        self,
+        *,
+        armature: npt.ArrayLike | None = None,
+        damping: npt.ArrayLike | None = None,
+        friction: npt.ArrayLike | None = None,
+    ) -> Model:
+        """The same model with the drives' ``armature`` (kg·m² or kg), viscous ``damping`` (N·m·s/rad or
+        N·s/m) and Coulomb ``friction`` (N·m or N) replaced, each of shape (nv,) (``None`` keeps them).
+        """
     def frame_id(self, name: str) -> int:
         """Index of the frame called ``name``."""
     def joint_id(self, name: str) -> int:
@@ -520,11 +549,32 @@ class Model:
         """Nonlinear effects C(q, q̇) q̇ + g(q), shape (nv,)."""
     def rnea(self, q: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> _FloatArray:
         """Inverse dynamics τ = D(q) q̈ + C(q, q̇) q̇ + g(q) (eq. 25) by recursive Newton–Euler, shape (nv,).
-        ``q``: (nq,), ``v``, ``a``: (nv,).
+        ``q``: (nq,), ``v``, ``a``: (nv,). D includes the drives' `armature`, but no friction (as Pinocchio's
+        ``rnea``; `rnea_with_friction` adds it).
         """
     def aba(self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike) -> _FloatArray:
-        """Forward dynamics q̈ = D⁻¹ (τ − C q̇ − g) by the articulated-body algorithm, shape (nv,). Raises
-        `Singular` when a joint moves a massless subtree.
+        """Forward dynamics q̈ = D⁻¹ (τ − C q̇ − g) by the articulated-body algorithm, shape (nv,), with the
+        drives' `armature` in D and no friction (`aba_with_friction` adds it). Raises `Singular` when a joint
+        moves a massless subtree.
+        """
+    def rnea_with_friction(self, q: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> _FloatArray:
+        """Inverse dynamics with the drives' friction, shape (nv,): `rnea` (armature included) plus the friction
+        torques ``B q̇ + Tc sign(q̇)`` with the set-valued Coulomb law (``sign(0) = 0``, the centre of
+        ``[−Tc, Tc]``), as Robotics Toolbox's ``rne``. ``q``: (nq,), ``v``, ``a``: (nv,).
+        """
+    def aba_with_friction(
+        self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike, *, epsilon: float
+    ) -> _FloatArray:
+        """Forward dynamics with the drives' friction, shape (nv,): `aba` (armature included) under
+        ``τ − B q̇ − Tc tanh(q̇/epsilon)``, the smooth Coulomb law (``epsilon`` > 0, rad/s or m/s) that keeps
+        the equations of motion an ODE.
+        """
+    def friction_torques(
+        self, v: npt.ArrayLike, *, coulomb: Literal["sign", "tanh"] = ..., epsilon: float | None = None
+    ) -> _FloatArray:
+        """The drives' friction torques ``B q̇ + Tc σ(q̇)`` (N·m or N), shape (nv,): ``coulomb="sign"``
+        (default; set-valued, ``σ(0) = 0``) or ``"tanh"`` (smooth, ``σ = tanh(q̇/epsilon)``, ``epsilon``
+        required).
         """
     def forward_dynamics(
         self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike, *, method: Literal["aba", "cholesky"] = ...

@@ -392,7 +392,8 @@ impl PyModel {
     }
 
     /// Inverse dynamics τ = D(q) q̈ + C(q, q̇) q̇ + g(q) (eq. 25) by recursive Newton–Euler, shape (nv,).
-    /// ``q``: (nq,), ``v``, ``a``: (nv,).
+    /// ``q``: (nq,), ``v``, ``a``: (nv,). D includes the drives' `armature`, but no friction (as Pinocchio's
+    /// ``rnea``; `rnea_with_friction` adds it).
     fn rnea<'py>(
         &self,
         py: Python<'py>,
@@ -408,8 +409,9 @@ impl PyModel {
         })
     }
 
-    /// Forward dynamics q̈ = D⁻¹ (τ − C q̇ − g) by the articulated-body algorithm, shape (nv,). Raises
-    /// `Singular` when a joint moves a massless subtree.
+    /// Forward dynamics q̈ = D⁻¹ (τ − C q̇ − g) by the articulated-body algorithm, shape (nv,), with the
+    /// drives' `armature` in D and no friction (`aba_with_friction` adds it). Raises `Singular` when a joint
+    /// moves a massless subtree.
     fn aba<'py>(
         &self,
         py: Python<'py>,
@@ -447,6 +449,80 @@ impl PyModel {
                 other => return Err(invalid_choice("method", other, "'aba', 'cholesky'")),
             };
             Ok(arr1(py, a.as_slice()))
+        })
+    }
+
+    /// Inverse dynamics with the drives' friction, shape (nv,): `rnea` (armature included) plus the friction
+    /// torques ``B q̇ + Tc sign(q̇)`` with the set-valued Coulomb law (``sign(0) = 0``, the centre of
+    /// ``[−Tc, Tc]``), as Robotics Toolbox's ``rne``. ``q``: (nq,), ``v``, ``a``: (nv,).
+    fn rnea_with_friction<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        a: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        guard(|| {
+            let (q, v, a) = (self.q(q)?, self.v(v, "v")?, self.v(a, "a")?);
+            let mut d = self.data();
+            let t = bipedyn_core::rnea_with_friction(&self.model, &mut d, &q, &v, &a).py()?;
+            Ok(arr1(py, t.as_slice()))
+        })
+    }
+
+    /// Forward dynamics with the drives' friction, shape (nv,): `aba` (armature included) under
+    /// ``τ − B q̇ − Tc tanh(q̇/epsilon)``, the smooth Coulomb law (``epsilon`` > 0, rad/s or m/s) that keeps
+    /// the equations of motion an ODE.
+    #[pyo3(signature = (q, v, tau, *, epsilon))]
+    fn aba_with_friction<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        epsilon: f64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        guard(|| {
+            let (q, v, t) = (self.q(q)?, self.v(v, "v")?, self.v(tau, "tau")?);
+            let mut d = self.data();
+            let a =
+                bipedyn_core::aba_with_friction(&self.model, &mut d, &q, &v, &t, epsilon).py()?;
+            Ok(arr1(py, a.as_slice()))
+        })
+    }
+
+    /// The drives' friction torques ``B q̇ + Tc σ(q̇)`` (N·m or N), shape (nv,): ``coulomb="sign"``
+    /// (default; set-valued, ``σ(0) = 0``) or ``"tanh"`` (smooth, ``σ = tanh(q̇/epsilon)``, ``epsilon``
+    /// required).
+    #[pyo3(signature = (v, *, coulomb=String::from("sign"), epsilon=None))]
+    fn friction_torques<'py>(
+        &self,
+        py: Python<'py>,
+        v: &Bound<'py, PyAny>,
+        #[pyo3(from_py_with = crate::errors::arg)] coulomb: String,
+        epsilon: Option<f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        guard(|| {
+            let v = self.v(v, "v")?;
+            let law =
+                match (coulomb.as_str(), epsilon) {
+                    ("sign", None) => bipedyn_core::CoulombModel::SetValued,
+                    ("tanh", Some(epsilon)) => bipedyn_core::CoulombModel::Smooth { epsilon },
+                    ("sign", Some(_)) => {
+                        return Err(crate::errors::err(
+                            crate::errors::Kind::ArgumentValue,
+                            "friction_torques: epsilon is for coulomb='tanh' only",
+                        ))
+                    }
+                    ("tanh", None) => return Err(crate::errors::err(
+                        crate::errors::Kind::ArgumentValue,
+                        "friction_torques(coulomb='tanh') needs epsilon (rad/s), e.g. epsilon=0.01",
+                    )),
+                    (other, _) => return Err(invalid_choice("coulomb", other, "'sign', 'tanh'")),
+                };
+            let mut d = self.data();
+            let f = bipedyn_core::friction_torques(&self.model, &mut d, &v, law).py()?;
+            Ok(arr1(py, f.as_slice()))
         })
     }
 

@@ -7,7 +7,8 @@ use bipedyn_core::math::{Matrix3, Vector3};
 use bipedyn_core::model::biped11::{Biped11Params, LEFT_SOLE, RIGHT_SOLE};
 use bipedyn_core::model::dh::{DhConvention, DhJointType, DhRow};
 use bipedyn_core::{
-    Data, FrameIndex, Inertia, JointIndex, JointKind, JointLimits, Model, ReferenceFrame, SE3,
+    Data, FrameIndex, Inertia, JointDrive, JointIndex, JointKind, JointLimits, Model,
+    ReferenceFrame, SE3,
 };
 use numpy::{PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
@@ -216,10 +217,16 @@ impl PyModel {
     ///     Model name.
     /// base : array_like, shape (4, 4), optional
     ///     Placement of the D-H frame 0 in the root frame (default identity).
+    /// armature, damping, friction : array_like, shape (N,), optional
+    ///     The joints' drives, joint side: reflected rotor inertia G²·Jm (kg·m² or kg), viscous damping
+    ///     (N·m·s/rad or N·s/m) and Coulomb friction (N·m or N); default 0. From Robotics Toolbox's
+    ///     motor-side ``Jm, G, B, Tc``: ``armature = G² Jm``, ``damping = G² B``, ``friction = |G| Tc``.
+    /// gear_ratio : array_like, shape (N,), optional
+    ///     Gear ratios G > 0 (default 1); they do not enter the dynamics.
     #[staticmethod]
     #[pyo3(signature = (table, *, convention, **options))]
     #[pyo3(
-        text_signature = "(table, *, convention, joint_types=None, names=None, lower=None, upper=None, masses=None, coms=None, inertias=None, name='dh', base=None)"
+        text_signature = "(table, *, convention, joint_types=None, names=None, lower=None, upper=None, masses=None, coms=None, inertias=None, name='dh', base=None, armature=None, damping=None, friction=None, gear_ratio=None)"
     )]
     fn from_dh(
         table: &Bound<'_, PyAny>,
@@ -238,6 +245,10 @@ impl PyModel {
             let inertias: Option<Bound<'_, PyAny>> = kw.get("inertias", None)?;
             let name: String = kw.get("name", String::from("dh"))?;
             let base: Option<Bound<'_, PyAny>> = kw.get("base", None)?;
+            let armature: Option<Bound<'_, PyAny>> = kw.get("armature", None)?;
+            let damping: Option<Bound<'_, PyAny>> = kw.get("damping", None)?;
+            let friction: Option<Bound<'_, PyAny>> = kw.get("friction", None)?;
+            let gear_ratio: Option<Bound<'_, PyAny>> = kw.get("gear_ratio", None)?;
             kw.finish()?;
             let (joint_types, lower, upper, masses) = (
                 joint_types.as_ref(),
@@ -265,6 +276,10 @@ impl PyModel {
             let lo = optional_vec(lower, "lower", n, f64::NEG_INFINITY)?;
             let hi = optional_vec(upper, "upper", n, f64::INFINITY)?;
             let ms = optional_vec(masses, "masses", n, 0.0)?;
+            let ja = optional_vec(armature.as_ref(), "armature", n, 0.0)?;
+            let b = optional_vec(damping.as_ref(), "damping", n, 0.0)?;
+            let tc = optional_vec(friction.as_ref(), "friction", n, 0.0)?;
+            let g = optional_vec(gear_ratio.as_ref(), "gear_ratio", n, 1.0)?;
             let cs = match coms {
                 None => vec![0.0; 3 * n],
                 Some(c) => {
@@ -311,9 +326,11 @@ impl PyModel {
                     Matrix3::from_row_slice(&is[9 * k..9 * k + 9]),
                 );
                 let link = format!("{}_link", names[k]);
+                let drive = JointDrive::new(ja[k], b[k], tc[k]).with_gear_ratio(g[k]);
                 rows.push(
                     row.with_limits(JointLimits::range(lo[k], hi[k]))
-                        .with_link(&link, inertia),
+                        .with_link(&link, inertia)
+                        .with_drive(drive),
                 );
             }
             let model = bipedyn_core::model::dh::chain_model(&name, conv, base, &rows).py()?;
@@ -427,6 +444,21 @@ impl PyModel {
     fn effort_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         arr1(py, self.model.effort_limits())
     }
+    /// The drives' armature (reflected rotor inertia G²·Jm, kg·m² or kg) per DOF, shape (nv,).
+    #[getter]
+    fn armature<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr1(py, self.model.armature())
+    }
+    /// The drives' viscous damping B (N·m·s/rad or N·s/m) per DOF, shape (nv,).
+    #[getter]
+    fn damping<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr1(py, self.model.damping())
+    }
+    /// The drives' Coulomb friction Tc (N·m or N) per DOF, shape (nv,).
+    #[getter]
+    fn friction<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        arr1(py, self.model.friction())
+    }
     /// Gravity acceleration in the root frame (m/s²), shape (3,).
     #[getter]
     fn gravity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
@@ -460,6 +492,32 @@ impl PyModel {
             let g = vec3(g, "gravity")?;
             let m = (*self.model).clone().with_gravity(Vector3::from(g)).py()?;
             Self::new(m, self.params.clone())
+        })
+    }
+
+    /// The same model with the drives' ``armature`` (kg·m² or kg), viscous ``damping`` (N·m·s/rad or
+    /// N·s/m) and Coulomb ``friction`` (N·m or N) replaced, each of shape (nv,) (``None`` keeps them).
+    #[pyo3(signature = (*, armature=None, damping=None, friction=None))]
+    fn with_drives(
+        &self,
+        armature: Option<&Bound<'_, PyAny>>,
+        damping: Option<&Bound<'_, PyAny>>,
+        friction: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        guard(|| {
+            let conv =
+                |x: Option<&Bound<'_, PyAny>>, what: &str| x.map(|x| vec1(x, what)).transpose();
+            let (a, d, f) = (
+                conv(armature, "armature")?,
+                conv(damping, "damping")?,
+                conv(friction, "friction")?,
+            );
+            let m = self
+                .model
+                .with_drive_terms(a.as_deref(), d.as_deref(), f.as_deref())
+                .py()?;
+            // A model with other drives is no longer the preset its parameters describe.
+            Self::new(m, None)
         })
     }
 

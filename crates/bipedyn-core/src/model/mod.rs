@@ -403,6 +403,45 @@ impl Model {
     pub fn has_drives(&self) -> bool {
         self.joints.iter().any(|j| !j.drive.is_none())
     }
+    /// The same model with the drives' armature (kg·m² or kg), viscous damping (N·m·s/rad or N·s/m) and
+    /// Coulomb friction (N·m or N) replaced per DOF (length `nv` each; `None` keeps the current values);
+    /// gear ratios and motor limits are kept. For a model read from URDF, which has no armature tag. Errors:
+    /// a wrong length or non-finite entry ([`crate::check::check_vector`]), a negative value (naming
+    /// `{joint}.drive.armature`, …), or a non-zero value on a free-flyer DOF ([`Error::InvalidModel`]).
+    pub fn with_drive_terms(
+        &self,
+        armature: Option<&[Real]>,
+        damping: Option<&[Real]>,
+        friction: Option<&[Real]>,
+    ) -> Result<Model> {
+        for (what, x) in [
+            ("armature", armature),
+            ("damping", damping),
+            ("friction", friction),
+        ] {
+            if let Some(x) = x {
+                crate::check::check_vector(what, x, self.nv)?;
+            }
+        }
+        let mut b = self.to_builder();
+        for (spec, j) in b.joints.iter_mut().zip(&self.joints[1..]) {
+            for k in 0..j.nv() {
+                let dof = j.idx_v + k;
+                let set = |field: &mut Real, x: Option<&[Real]>| {
+                    if let Some(x) = x {
+                        // A free-flyer keeps a zero drive unless some DOF asks for one (then refused).
+                        if j.nv() == 1 || x[dof] != 0.0 {
+                            *field = x[dof];
+                        }
+                    }
+                };
+                set(&mut spec.drive.armature, armature);
+                set(&mut spec.drive.damping, damping);
+                set(&mut spec.drive.friction, friction);
+            }
+        }
+        b.build()
+    }
     /// Joints from the first below the root down to `joint` (root excluded), in order.
     pub fn support(&self, joint: JointIndex) -> &[JointIndex] {
         &self.supports[joint]

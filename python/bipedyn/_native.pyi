@@ -12,6 +12,7 @@ __all__ = [
     "__version__",
     "Segment",
     "JointLimits",
+    "JointDrive",
     "Biped11Limits",
     "Biped11Params",
     "Model",
@@ -127,6 +128,52 @@ class JointLimits:
         """Largest effort (N·m or N)."""
 
 @final
+class JointDrive:
+    """The drive of a 1-DOF joint, joint side: armature (reflected rotor inertia G²·Jm), viscous and Coulomb
+    friction, gear ratio and motor-side limits (``bipedyn_core::JointDrive``).
+
+    Parameters
+    ----------
+    armature : float
+        Reflected rotor inertia G²·Jm (kg·m², or kg for a prismatic joint), ≥ 0; on the diagonal of M.
+    damping : float
+        Viscous friction B (N·m·s/rad or N·s/m), ≥ 0.
+    friction : float
+        Coulomb friction Tc (N·m or N), ≥ 0.
+    gear_ratio : float
+        Gear ratio G (motor turns per joint turn), > 0; it does not enter the dynamics.
+    motor_velocity_limit, motor_effort_limit : float
+        Top motor speed (rad/s at the motor) and torque (N·m at the motor), > 0; infinity for none.
+    """
+    def __new__(
+        cls,
+        armature: float = ...,
+        damping: float = ...,
+        friction: float = ...,
+        gear_ratio: float = ...,
+        motor_velocity_limit: float = ...,
+        motor_effort_limit: float = ...,
+    ) -> JointDrive: ...
+    @property
+    def armature(self) -> float:
+        """Reflected rotor inertia G²·Jm (kg·m² or kg)."""
+    @property
+    def damping(self) -> float:
+        """Viscous friction B (N·m·s/rad or N·s/m)."""
+    @property
+    def friction(self) -> float:
+        """Coulomb friction Tc (N·m or N)."""
+    @property
+    def gear_ratio(self) -> float:
+        """Gear ratio G."""
+    @property
+    def motor_velocity_limit(self) -> float:
+        """Top motor speed (rad/s at the motor)."""
+    @property
+    def motor_effort_limit(self) -> float:
+        """Top motor torque (N·m at the motor)."""
+
+@final
 class Biped11Limits:
     """Joint limits of biped11 per joint group (both legs share them).
 
@@ -189,7 +236,8 @@ class Biped11Params:
     ``l7``, ``l9``, ``l10`` (the right leg's: each follows its left counterpart unless given too, so the legs
     stay symmetric unless asked), ``ankle_height``, ``foot_length``, ``foot_width``,
     ``heel_to_ankle`` (float); the segments ``torso``, ``pelvis``, ``hip_link``, ``thigh``, ``shank``,
-    ``ankle_link``, ``foot`` (`Segment`); ``limits`` (`Biped11Limits`). The result is validated: a bad value
+    ``ankle_link``, ``foot`` (`Segment`); ``limits`` (`Biped11Limits`); ``drive`` (`JointDrive`, every
+    joint's). The result is validated: a bad value
     raises `InvalidParameter` naming the field, an unknown keyword raises `TypeError`. A set that differs
     from the one it started from gets its own name, ``<preset name>-custom``, unless ``name`` is given.
     """
@@ -215,6 +263,7 @@ class Biped11Params:
         ankle_link: Segment = ...,
         foot: Segment = ...,
         limits: Biped11Limits = ...,
+        drive: JointDrive = ...,
     ) -> Biped11Params: ...
     @staticmethod
     def human(height: float = 1.75, mass: float = 70.0) -> Biped11Params:
@@ -225,7 +274,8 @@ class Biped11Params:
     @staticmethod
     def servo_robot() -> Biped11Params:
         """A 0.33 m, 1.4 kg hobby-servo biped in the style of the paper's acrylic robot (1.5 N·m, 5.2 rad/s
-        servos).
+        servos), with estimated servo drives (`drive`: gear 200, armature 0.008 kg·m², Coulomb friction
+        0.05 N·m, damping 0.004 N·m·s/rad; see ``bipedyn_core::model::biped11::SERVO_DRIVE``).
         """
     def replace(
         self,
@@ -249,6 +299,7 @@ class Biped11Params:
         ankle_link: Segment = ...,
         foot: Segment = ...,
         limits: Biped11Limits = ...,
+        drive: JointDrive = ...,
     ) -> Biped11Params:
         """A validated copy with some fields replaced (keywords as in the constructor)."""
     def build(self) -> Model:
@@ -315,6 +366,9 @@ class Biped11Params:
     @property
     def limits(self) -> Biped11Limits:
         """Joint limits."""
+    @property
+    def drive(self) -> JointDrive:
+        """The drive of every joint (the servo preset's are estimates; none for the human)."""
 
 @final
 class Model:

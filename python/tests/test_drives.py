@@ -89,10 +89,26 @@ def test_drives_in_python_are_the_cores() -> None:
 
 
 def test_servo_preset_has_its_estimated_drives() -> None:
-    m = Model.biped11(bipedyn.Biped11Params.servo_robot())
+    p = bipedyn.Biped11Params.servo_robot()
+    m = Model.biped11(p)
     np.testing.assert_allclose(m.armature, np.full(11, 200.0**2 * 2e-7), rtol=1e-15)
     assert np.all(m.friction > 0) and np.all(m.damping > 0)
+    assert p.drive.gear_ratio == 200.0 and p.drive.motor_velocity_limit == pytest.approx(5.2 * 200.0)
     assert np.all(Model.biped11().armature == 0.0)
+    assert bipedyn.Biped11Params().drive == bipedyn.JointDrive()
+    # A preset with other drives, through the parameters (repr and JSON round trips).
+    d = bipedyn.JointDrive(armature=0.01, damping=0.02, friction=0.03, gear_ratio=100.0)
+    q = p.replace(drive=d)
+    assert q.drive == d and q.name.endswith("-custom")
+    np.testing.assert_array_equal(q.build().armature, np.full(11, 0.01))
+    assert eval(repr(d), {"JointDrive": bipedyn.JointDrive, "inf": float("inf")}) == d
+    assert bipedyn.Biped11Params.from_json(q.to_json()) == q
+    with pytest.raises(bipedyn.InvalidParameter):
+        bipedyn.JointDrive(damping=-1.0)
+    with pytest.raises(bipedyn.InvalidParameter):
+        bipedyn.JointDrive(gear_ratio=0.0)
+    with pytest.raises(TypeError):
+        p.replace(drive=0.5)
 
 
 def test_from_dh_takes_drives() -> None:
@@ -240,7 +256,6 @@ def test_drives_against_robotics_toolbox(name: str) -> None:
     robot.gravity = [0.0, 0.0, -9.80665]
     ja, b, tc, g = _switch_drives_on(robot)
     ours = _ours(robot, ja, b, tc, g)
-    n = robot.n
     np.testing.assert_array_equal(ours.armature, ja)
     _check_against_rtb(robot, ours, name)
 

@@ -231,7 +231,7 @@ def test_params_construction_and_validation() -> None:
 def test_params_repr_round_trip() -> None:
     for p in (Biped11Params.human(1.62, 55.0), Biped11Params.servo_robot()):
         env = {"Biped11Params": Biped11Params, "Segment": Segment, "JointLimits": JointLimits,
-               "Biped11Limits": Biped11Limits, "inf": math.inf}
+               "Biped11Limits": Biped11Limits, "JointDrive": bd.JointDrive, "inf": math.inf}
         assert eval(repr(p), env) == p
 
 

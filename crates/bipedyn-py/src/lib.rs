@@ -84,6 +84,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<params::PySegment>()?;
     m.add_class::<params::PyJointLimits>()?;
+    m.add_class::<params::PyJointDrive>()?;
     m.add_class::<params::PyBiped11Limits>()?;
     m.add_class::<params::PyBiped11Params>()?;
     m.add_class::<model::PyModel>()?;

@@ -5,7 +5,7 @@
 //! value raises `InvalidParameter` naming the field.
 
 use bipedyn_core::model::biped11::{Biped11Limits, Biped11Params, Segment};
-use bipedyn_core::{JointLimits, Real};
+use bipedyn_core::{JointDrive, JointLimits, Real};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -167,6 +167,95 @@ impl PyJointLimits {
             fmt_f(self.0.upper),
             fmt_f(self.0.velocity),
             fmt_f(self.0.effort)
+        )
+    }
+}
+
+/// The drive of a 1-DOF joint, joint side: armature (reflected rotor inertia G²·Jm), viscous and Coulomb
+/// friction, gear ratio and motor-side limits (``bipedyn_core::JointDrive``).
+///
+/// Parameters
+/// ----------
+/// armature : float
+///     Reflected rotor inertia G²·Jm (kg·m², or kg for a prismatic joint), ≥ 0; on the diagonal of M.
+/// damping : float
+///     Viscous friction B (N·m·s/rad or N·s/m), ≥ 0.
+/// friction : float
+///     Coulomb friction Tc (N·m or N), ≥ 0.
+/// gear_ratio : float
+///     Gear ratio G (motor turns per joint turn), > 0; it does not enter the dynamics.
+/// motor_velocity_limit, motor_effort_limit : float
+///     Top motor speed (rad/s at the motor) and torque (N·m at the motor), > 0; infinity for none.
+#[pyclass(frozen, eq, name = "JointDrive", module = "bipedyn._native")]
+#[derive(Clone, PartialEq)]
+pub struct PyJointDrive(pub JointDrive);
+
+#[pymethods]
+impl PyJointDrive {
+    #[new]
+    #[pyo3(signature = (armature=0.0, damping=0.0, friction=0.0, gear_ratio=1.0, motor_velocity_limit=f64::INFINITY, motor_effort_limit=f64::INFINITY))]
+    fn new(
+        armature: Real,
+        damping: Real,
+        friction: Real,
+        gear_ratio: Real,
+        motor_velocity_limit: Real,
+        motor_effort_limit: Real,
+    ) -> PyResult<Self> {
+        guard(|| {
+            let d = JointDrive {
+                armature,
+                damping,
+                friction,
+                gear_ratio,
+                motor_velocity_limit,
+                motor_effort_limit,
+            };
+            d.validate("JointDrive").py()?;
+            Ok(Self(d))
+        })
+    }
+    /// Reflected rotor inertia G²·Jm (kg·m² or kg).
+    #[getter]
+    fn armature(&self) -> Real {
+        self.0.armature
+    }
+    /// Viscous friction B (N·m·s/rad or N·s/m).
+    #[getter]
+    fn damping(&self) -> Real {
+        self.0.damping
+    }
+    /// Coulomb friction Tc (N·m or N).
+    #[getter]
+    fn friction(&self) -> Real {
+        self.0.friction
+    }
+    /// Gear ratio G.
+    #[getter]
+    fn gear_ratio(&self) -> Real {
+        self.0.gear_ratio
+    }
+    /// Top motor speed (rad/s at the motor).
+    #[getter]
+    fn motor_velocity_limit(&self) -> Real {
+        self.0.motor_velocity_limit
+    }
+    /// Top motor torque (N·m at the motor).
+    #[getter]
+    fn motor_effort_limit(&self) -> Real {
+        self.0.motor_effort_limit
+    }
+    fn __repr__(&self) -> String {
+        let d = &self.0;
+        format!(
+            "JointDrive(armature={}, damping={}, friction={}, gear_ratio={}, motor_velocity_limit={}, \
+             motor_effort_limit={})",
+            fmt_f(d.armature),
+            fmt_f(d.damping),
+            fmt_f(d.friction),
+            fmt_f(d.gear_ratio),
+            fmt_f(d.motor_velocity_limit),
+            fmt_f(d.motor_effort_limit)
         )
     }
 }
@@ -356,7 +445,8 @@ fn segment_field(p: &mut Biped11Params, k: usize) -> &mut Segment {
 /// ``l7``, ``l9``, ``l10`` (the right leg's: each follows its left counterpart unless given too, so the legs
 /// stay symmetric unless asked), ``ankle_height``, ``foot_length``, ``foot_width``,
 /// ``heel_to_ankle`` (float); the segments ``torso``, ``pelvis``, ``hip_link``, ``thigh``, ``shank``,
-/// ``ankle_link``, ``foot`` (`Segment`); ``limits`` (`Biped11Limits`). The result is validated: a bad value
+/// ``ankle_link``, ``foot`` (`Segment`); ``limits`` (`Biped11Limits`); ``drive`` (`JointDrive`, every
+/// joint's). The result is validated: a bad value
 /// raises `InvalidParameter` naming the field, an unknown keyword raises `TypeError`. A set that differs
 /// from the one it started from gets its own name, ``<preset name>-custom``, unless ``name`` is given.
 #[pyclass(frozen, eq, name = "Biped11Params", module = "bipedyn._native")]
@@ -380,6 +470,11 @@ impl PyBiped11Params {
                         crate::errors::type_error("Biped11Params.limits must be a Biped11Limits")
                     })?;
                     p.limits = l.0;
+                } else if key == "drive" {
+                    let d: PyRef<'_, PyJointDrive> = v.extract().map_err(|_| {
+                        crate::errors::type_error("Biped11Params.drive must be a JointDrive")
+                    })?;
+                    p.drive = d.0;
                 } else if let Some(i) = FLOAT_FIELDS.iter().position(|f| *f == key) {
                     *float_field(&mut p, i) = v.extract().map_err(|_| {
                         crate::errors::type_error(format!("Biped11Params.{key} must be a float"))
@@ -391,7 +486,7 @@ impl PyBiped11Params {
                     *segment_field(&mut p, i) = s.0;
                 } else {
                     return Err(crate::errors::type_error(format!(
-                        "Biped11Params: unknown field {}; fields are name, {}, {}, limits",
+                        "Biped11Params: unknown field {}; fields are name, {}, {}, limits, drive",
                         py_str(&key),
                         FLOAT_FIELDS.join(", "),
                         SEGMENT_FIELDS.join(", ")
@@ -424,7 +519,8 @@ impl PyBiped11Params {
     }
 
     /// A 0.33 m, 1.4 kg hobby-servo biped in the style of the paper's acrylic robot (1.5 N·m, 5.2 rad/s
-    /// servos).
+    /// servos), with estimated servo drives (`drive`: gear 200, armature 0.008 kg·m², Coulomb friction
+    /// 0.05 N·m, damping 0.004 N·m·s/rad; see ``bipedyn_core::model::biped11::SERVO_DRIVE``).
     #[staticmethod]
     fn servo_robot() -> PyResult<Self> {
         guard(|| Ok(Self(Biped11Params::servo_robot())))
@@ -564,6 +660,11 @@ impl PyBiped11Params {
     fn limits(&self) -> PyBiped11Limits {
         PyBiped11Limits(self.0.limits)
     }
+    /// The drive of every joint (the servo preset's are estimates; none for the human).
+    #[getter]
+    fn drive(&self) -> PyJointDrive {
+        PyJointDrive(self.0.drive)
+    }
 
     fn __repr__(&self) -> String {
         let mut p = self.0.clone();
@@ -578,6 +679,7 @@ impl PyBiped11Params {
             ));
         }
         parts.push(format!("limits={}", PyBiped11Limits(p.limits).__repr__()));
+        parts.push(format!("drive={}", PyJointDrive(p.drive).__repr__()));
         format!("Biped11Params({})", parts.join(", "))
     }
 }

@@ -12,6 +12,7 @@ __all__ = [
     "__version__",
     "Segment",
     "JointLimits",
+    "JointDrive",
     "Biped11Limits",
     "Biped11Params",
     "Model",
@@ -134,6 +135,52 @@ class JointLimits:
         """Largest effort (N·m or N)."""
 
 @final
+class JointDrive:
+    """The drive of a 1-DOF joint, joint side: armature (reflected rotor inertia G²·Jm), viscous and Coulomb
+    friction, gear ratio and motor-side limits (``bipedyn_core::JointDrive``).
+
+    Parameters
+    ----------
+    armature : float
+        Reflected rotor inertia G²·Jm (kg·m², or kg for a prismatic joint), ≥ 0; on the diagonal of M.
+    damping : float
+        Viscous friction B (N·m·s/rad or N·s/m), ≥ 0.
+    friction : float
+        Coulomb friction Tc (N·m or N), ≥ 0.
+    gear_ratio : float
+        Gear ratio G (motor turns per joint turn), > 0; it does not enter the dynamics.
+    motor_velocity_limit, motor_effort_limit : float
+        Top motor speed (rad/s at the motor) and torque (N·m at the motor), > 0; infinity for none.
+    """
+    def __new__(
+        cls,
+        armature: float = ...,
+        damping: float = ...,
+        friction: float = ...,
+        gear_ratio: float = ...,
+        motor_velocity_limit: float = ...,
+        motor_effort_limit: float = ...,
+    ) -> JointDrive: ...
+    @property
+    def armature(self) -> float:
+        """Reflected rotor inertia G²·Jm (kg·m² or kg)."""
+    @property
+    def damping(self) -> float:
+        """Viscous friction B (N·m·s/rad or N·s/m)."""
+    @property
+    def friction(self) -> float:
+        """Coulomb friction Tc (N·m or N)."""
+    @property
+    def gear_ratio(self) -> float:
+        """Gear ratio G."""
+    @property
+    def motor_velocity_limit(self) -> float:
+        """Top motor speed (rad/s at the motor)."""
+    @property
+    def motor_effort_limit(self) -> float:
+        """Top motor torque (N·m at the motor)."""
+
+@final
 class Biped11Limits:
     """Joint limits of biped11 per joint group (both legs share them).
 
@@ -196,7 +243,8 @@ class Biped11Params:
     ``l7``, ``l9``, ``l10`` (the right leg's: each follows its left counterpart unless given too, so the legs
     stay symmetric unless asked), ``ankle_height``, ``foot_length``, ``foot_width``,
     ``heel_to_ankle`` (float); the segments ``torso``, ``pelvis``, ``hip_link``, ``thigh``, ``shank``,
-    ``ankle_link``, ``foot`` (`Segment`); ``limits`` (`Biped11Limits`). The result is validated: a bad value
+    ``ankle_link``, ``foot`` (`Segment`); ``limits`` (`Biped11Limits`); ``drive`` (`JointDrive`, every
+    joint's). The result is validated: a bad value
     raises `InvalidParameter` naming the field, an unknown keyword raises `TypeError`. A set that differs
     from the one it started from gets its own name, ``<preset name>-custom``, unless ``name`` is given.
     """
@@ -222,6 +270,7 @@ class Biped11Params:
         ankle_link: Segment = ...,
         foot: Segment = ...,
         limits: Biped11Limits = ...,
+        drive: JointDrive = ...,
     ) -> Biped11Params: ...
     @staticmethod
     def human(height: float = 1.75, mass: float = 70.0) -> Biped11Params:
@@ -232,7 +281,8 @@ class Biped11Params:
     @staticmethod
     def servo_robot() -> Biped11Params:
         """A 0.33 m, 1.4 kg hobby-servo biped in the style of the paper's acrylic robot (1.5 N·m, 5.2 rad/s
-        servos).
+        servos), with estimated servo drives (`drive`: gear 200, armature 0.008 kg·m², Coulomb friction
+        0.05 N·m, damping 0.004 N·m·s/rad; see ``bipedyn_core::model::biped11::SERVO_DRIVE``).
         """
     def replace(
         self,
@@ -256,6 +306,7 @@ class Biped11Params:
         ankle_link: Segment = ...,
         foot: Segment = ...,
         limits: Biped11Limits = ...,
+        drive: JointDrive = ...,
     ) -> Biped11Params:
         """A validated copy with some fields replaced (keywords as in the constructor)."""
     def build(self) -> Model:
@@ -322,6 +373,9 @@ class Biped11Params:
     @property
     def limits(self) -> Biped11Limits:
         """Joint limits."""
+    @property
+    def drive(self) -> JointDrive:
+        """The drive of every joint (the servo preset's are estimates; none for the human)."""
 
 @final
 class Model:
@@ -349,6 +403,10 @@ class Model:
         inertias: npt.ArrayLike | None = None,
         name: str = ...,
         base: npt.ArrayLike | None = None,
+        armature: npt.ArrayLike | None = None,
+        damping: npt.ArrayLike | None = None,
+        friction: npt.ArrayLike | None = None,
+        gear_ratio: npt.ArrayLike | None = None,
     ) -> Model:
         """A serial chain from a Denavit–Hartenberg table.
 
@@ -379,6 +437,12 @@ class Model:
             Model name.
         base : array_like, shape (4, 4), optional
             Placement of the D-H frame 0 in the root frame (default identity).
+        armature, damping, friction : array_like, shape (N,), optional
+            The joints' drives, joint side: reflected rotor inertia G²·Jm (kg·m² or kg), viscous damping
+            (N·m·s/rad or N·s/m) and Coulomb friction (N·m or N); default 0. From Robotics Toolbox's
+            motor-side ``Jm, G, B, Tc``: ``armature = G² Jm``, ``damping = G² B``, ``friction = |G| Tc``.
+        gear_ratio : array_like, shape (N,), optional
+            Gear ratios G > 0 (default 1); they do not enter the dynamics.
         """
     @property
     def name(self) -> str:
@@ -434,6 +498,15 @@ class Model:
     def effort_limits(self) -> _FloatArray:
         """Effort limits, shape (nv,)."""
     @property
+    def armature(self) -> _FloatArray:
+        """The drives' armature (reflected rotor inertia G²·Jm, kg·m² or kg) per DOF, shape (nv,)."""
+    @property
+    def damping(self) -> _FloatArray:
+        """The drives' viscous damping B (N·m·s/rad or N·s/m) per DOF, shape (nv,)."""
+    @property
+    def friction(self) -> _FloatArray:
+        """The drives' Coulomb friction Tc (N·m or N) per DOF, shape (nv,)."""
+    @property
     def gravity(self) -> _FloatArray:
         """Gravity acceleration in the root frame (m/s²), shape (3,)."""
     @property
@@ -449,6 +522,16 @@ class Model:
         """The neutral configuration (zeros; identity quaternions for free-flyers), shape (nq,)."""
     def with_gravity(self, g: npt.ArrayLike) -> Model:
         """The same model with another gravity vector ``g`` (root frame, shape (3,))."""
+    def with_drives(
+        self,
+        *,
+        armature: npt.ArrayLike | None = None,
+        damping: npt.ArrayLike | None = None,
+        friction: npt.ArrayLike | None = None,
+    ) -> Model:
+        """The same model with the drives' ``armature`` (kg·m² or kg), viscous ``damping`` (N·m·s/rad or
+        N·s/m) and Coulomb ``friction`` (N·m or N) replaced, each of shape (nv,) (``None`` keeps them).
+        """
     def frame_id(self, name: str) -> int:
         """Index of the frame called ``name``."""
     def joint_id(self, name: str) -> int:
@@ -527,11 +610,32 @@ class Model:
         """Nonlinear effects C(q, q̇) q̇ + g(q), shape (nv,)."""
     def rnea(self, q: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> _FloatArray:
         """Inverse dynamics τ = D(q) q̈ + C(q, q̇) q̇ + g(q) (eq. 25) by recursive Newton–Euler, shape (nv,).
-        ``q``: (nq,), ``v``, ``a``: (nv,).
+        ``q``: (nq,), ``v``, ``a``: (nv,). D includes the drives' `armature`, but no friction (as Pinocchio's
+        ``rnea``; `rnea_with_friction` adds it).
         """
     def aba(self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike) -> _FloatArray:
-        """Forward dynamics q̈ = D⁻¹ (τ − C q̇ − g) by the articulated-body algorithm, shape (nv,). Raises
-        `Singular` when a joint moves a massless subtree.
+        """Forward dynamics q̈ = D⁻¹ (τ − C q̇ − g) by the articulated-body algorithm, shape (nv,), with the
+        drives' `armature` in D and no friction (`aba_with_friction` adds it). Raises `Singular` when a joint
+        moves a massless subtree.
+        """
+    def rnea_with_friction(self, q: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> _FloatArray:
+        """Inverse dynamics with the drives' friction, shape (nv,): `rnea` (armature included) plus the friction
+        torques ``B q̇ + Tc sign(q̇)`` with the set-valued Coulomb law (``sign(0) = 0``, the centre of
+        ``[−Tc, Tc]``), as Robotics Toolbox's ``rne``. ``q``: (nq,), ``v``, ``a``: (nv,).
+        """
+    def aba_with_friction(
+        self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike, *, epsilon: float
+    ) -> _FloatArray:
+        """Forward dynamics with the drives' friction, shape (nv,): `aba` (armature included) under
+        ``τ − B q̇ − Tc tanh(q̇/epsilon)``, the smooth Coulomb law (``epsilon`` > 0, rad/s or m/s) that keeps
+        the equations of motion an ODE.
+        """
+    def friction_torques(
+        self, v: npt.ArrayLike, *, coulomb: Literal["sign", "tanh"] = ..., epsilon: float | None = None
+    ) -> _FloatArray:
+        """The drives' friction torques ``B q̇ + Tc σ(q̇)`` (N·m or N), shape (nv,): ``coulomb="sign"``
+        (default; set-valued, ``σ(0) = 0``) or ``"tanh"`` (smooth, ``σ = tanh(q̇/epsilon)``, ``epsilon``
+        required).
         """
     def forward_dynamics(
         self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike, *, method: Literal["aba", "cholesky"] = ...

@@ -17,6 +17,8 @@
 //! * [`batch`] (std): parallel batches of strides or walks, cancellable.
 //! * [`names`]: the names of the choices (methods, fall kinds) in output and input.
 //! * [`continuation`]: following a gait in the slope, period doubling, bifurcation diagrams.
+//! * [`contact`]: a contact simulator for any free-flyer model (velocity-level time-stepper, Coulomb
+//!   friction on sole or box corners against a flat or sloped floor).
 //!
 //! `#![no_std]` with `alloc` (turn off `std`, turn on `libm`). The stride map allocates nothing; trajectory
 //! recording ([`hybrid::simulate`]) pushes into `Vec`s.
@@ -32,6 +34,7 @@ extern crate alloc;
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("bipedyn-sim needs either the `std` or the `libm` feature for its math functions");
 
+pub mod contact;
 pub mod error;
 pub mod event;
 pub mod hybrid;

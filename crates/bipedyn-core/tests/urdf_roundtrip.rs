@@ -357,3 +357,35 @@ fn round_trip_biped11() {
         assert_equivalent(&a, &b);
     }
 }
+
+#[test]
+fn sole_collision_boxes_are_written_on_the_foot_links_and_ignored_on_import() {
+    use bipedyn_core::urdf::{to_string_with_collisions, CollisionBox};
+    let p = bipedyn_core::model::biped11::Biped11Params::default();
+    let model = p.build().unwrap();
+    let boxes = CollisionBox::biped11_soles(&p, 0.01).unwrap();
+    let text = to_string_with_collisions(&model, &boxes).unwrap();
+    assert_eq!(text.matches("<collision>").count(), 2, "{text}");
+    let size = format!("{} {} 0.01", p.foot_length, p.foot_width);
+    assert_eq!(text.matches(&format!("<box size=\"{size}\"/>")).count(), 2);
+    // Import ignores <collision>: the same model as the plain export.
+    let opts = bipedyn_core::urdf::UrdfOptions::default();
+    let plain =
+        bipedyn_core::urdf::from_str(&bipedyn_core::urdf::to_string(&model).unwrap(), &opts)
+            .unwrap();
+    let with = bipedyn_core::urdf::from_str(&text, &opts).unwrap();
+    assert_eq!(plain, with);
+    // The box's bottom face is the sole: its centre half a thickness below the sole frame, in the foot link.
+    let ankle = model.frame(model.frame_id("left_sole").unwrap()).unwrap();
+    let link = &model.link_names()[ankle.parent];
+    let start = text.find(&format!("<link name=\"{link}\">")).unwrap();
+    assert!(text[start..].find("<collision>").unwrap() < text[start..].find("</link>").unwrap());
+    // Bad boxes: an unknown frame, a non-positive size.
+    let mut bad = boxes.clone();
+    bad[0].frame = "tail".into();
+    assert!(to_string_with_collisions(&model, &bad).is_err());
+    bad = boxes.clone();
+    bad[1].size[2] = -1.0;
+    assert!(to_string_with_collisions(&model, &bad).is_err());
+    assert!(CollisionBox::biped11_soles(&p, 0.0).is_err());
+}

@@ -41,15 +41,29 @@ fn origin(m: &SE3) -> String {
     )
 }
 
-fn write_link(out: &mut String, name: &str, inertia: &Inertia) {
+fn write_link(out: &mut String, name: &str, inertia: &Inertia, collisions: &[(SE3, [Real; 3])]) {
     let name = escape_attr(name);
-    if *inertia == Inertia::zero() {
+    if *inertia == Inertia::zero() && collisions.is_empty() {
         let _ = writeln!(out, "  <link name=\"{name}\"/>");
+        return;
+    }
+    let _ = writeln!(out, "  <link name=\"{name}\">");
+    for (o, size) in collisions {
+        let _ = writeln!(out, "    <collision>");
+        let _ = writeln!(out, "      {}", origin(o));
+        let _ = writeln!(
+            out,
+            "      <geometry><box size=\"{}\"/></geometry>",
+            triple(*size)
+        );
+        let _ = writeln!(out, "    </collision>");
+    }
+    if *inertia == Inertia::zero() {
+        let _ = writeln!(out, "  </link>");
         return;
     }
     let c = inertia.com;
     let i = &inertia.inertia;
-    let _ = writeln!(out, "  <link name=\"{name}\">");
     let _ = writeln!(out, "    <inertial>");
     let _ = writeln!(
         out,
@@ -104,11 +118,78 @@ struct FixedJoint {
     child: String,
 }
 
+/// A collision box to write into an exported URDF ([`to_string_with_collisions`]): a box of edge lengths
+/// `size` (m) centred at `origin` in the frame `frame` of the model. It is written as a `<collision>` of the
+/// link that carries the frame, so that simulators reading URDF collision geometry (MuJoCo) see it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CollisionBox {
+    /// A frame name of the model (a link, a joint or an added frame such as a sole).
+    pub frame: String,
+    /// Edge lengths along the box's x, y, z (m), each > 0.
+    pub size: [Real; 3],
+    /// The box centre and axes in the frame.
+    pub origin: SE3,
+}
+
+impl CollisionBox {
+    /// The two sole boxes of biped11: on each sole frame, a box of the foot's length and width and
+    /// `thickness` (m) whose bottom face is the sole (`z = 0` of the sole frame), from the heel
+    /// (`x = −heel_to_ankle`) to the toe.
+    pub fn biped11_soles(
+        params: &crate::model::biped11::Biped11Params,
+        thickness: Real,
+    ) -> Result<[CollisionBox; 2]> {
+        crate::check::positive("CollisionBox.thickness", thickness)?;
+        let c = Vector3::new(
+            0.5 * params.foot_length - params.heel_to_ankle,
+            0.0,
+            -0.5 * thickness,
+        );
+        let size = [params.foot_length, params.foot_width, thickness];
+        let sole = |frame: &str| CollisionBox {
+            frame: String::from(frame),
+            size,
+            origin: SE3::from_translation(c),
+        };
+        Ok([
+            sole(crate::model::biped11::LEFT_SOLE),
+            sole(crate::model::biped11::RIGHT_SOLE),
+        ])
+    }
+}
+
+/// [`to_string`] with collision boxes on the links of the given frames. Errors as [`to_string`], and
+/// for an unknown frame, a frame on the world of a free-flyer model, or a non-positive size.
+pub fn to_string_with_collisions(model: &Model, boxes: &[CollisionBox]) -> Result<String> {
+    let n = model.joints().len();
+    let mut per_body: Vec<Vec<(SE3, [Real; 3])>> = vec![Vec::new(); n];
+    for b in boxes {
+        let id = model.frame_id(&b.frame)?;
+        let f = model.frame(id)?;
+        for (k, s) in b.size.iter().enumerate() {
+            crate::check::positive(&format!("CollisionBox({}).size[{k}]", b.frame), *s)?;
+        }
+        crate::check::check_placements("CollisionBox.origin", core::slice::from_ref(&b.origin))?;
+        if model.has_free_flyer() && f.parent == 0 {
+            return Err(urdf(format!(
+                "cannot export: collision box on frame '{}' fixed in the world",
+                b.frame
+            )));
+        }
+        per_body[f.parent].push((f.placement * b.origin, b.size));
+    }
+    write_document(model, &per_body)
+}
+
 /// Writes `model` as a URDF document; see [the module docs](super) for how joints, offsets, frames and a
 /// free-flyer root are written. Fails ([`Error::Urdf`]) only for models URDF cannot describe: a free-flyer
 /// that is not the only child of the root, has a non-identity placement, or whose root carries mass or
 /// frames; a joint whose lower limit is +∞ or upper limit −∞.
 pub fn to_string(model: &Model) -> Result<String> {
+    write_document(model, &vec![Vec::new(); model.joints().len()])
+}
+
+fn write_document(model: &Model, collisions: &[Vec<(SE3, [Real; 3])>]) -> Result<String> {
     let joints = model.joints();
     let n = joints.len();
     let names = model.link_names();
@@ -293,9 +374,19 @@ pub fn to_string(model: &Model) -> Result<String> {
         "<robot name=\"{}\"{version}>",
         escape_attr(model.name())
     );
-    write_link(&mut out, &names[root], &model.inertias()[root]);
+    write_link(
+        &mut out,
+        &names[root],
+        &model.inertias()[root],
+        &collisions[root],
+    );
     for (i, m) in movable.iter().enumerate() {
-        write_link(&mut out, &m.child, &model.inertias()[root + 1 + i]);
+        write_link(
+            &mut out,
+            &m.child,
+            &model.inertias()[root + 1 + i],
+            &collisions[root + 1 + i],
+        );
         let _ = writeln!(
             out,
             "  <joint name=\"{}\" type=\"{}\">",
@@ -322,7 +413,7 @@ pub fn to_string(model: &Model) -> Result<String> {
         let _ = writeln!(out, "  </joint>");
     }
     for f in &fixed {
-        write_link(&mut out, &f.child, &Inertia::zero());
+        write_link(&mut out, &f.child, &Inertia::zero(), &[]);
         let _ = writeln!(
             out,
             "  <joint name=\"{}\" type=\"fixed\">",

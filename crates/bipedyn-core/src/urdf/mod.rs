@@ -93,7 +93,7 @@ pub const MAX_DEPTH: usize = 256;
 /// Largest URDF document accepted (bytes).
 pub const MAX_BYTES: usize = 256 << 20;
 
-pub use export::to_string;
+pub use export::{to_string, to_string_with_collisions, CollisionBox};
 pub use import::{from_file, from_str};
 
 /// How the root of a URDF tree is attached to the world.

@@ -16,6 +16,7 @@
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use bipedyn_core::Error;
+use bipedyn_sim::contact::ContactError;
 use bipedyn_sim::Error as SimError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
@@ -390,6 +391,44 @@ error_table! {
     }
 }
 
+error_table! {
+    /// The row of a contact-simulator error (a core error inside: the core's).
+    fn contact_row, const CONTACT_ROWS, fn contact_examples(py, e: &ContactError) {
+        "contact.InvalidParameter": ContactError::InvalidParameter { name, value, reason } =>
+            (Kind::InvalidParameter, attrs![py; name, value, reason]),
+            example ContactError::InvalidParameter {
+                name: "ContactOptions.friction".into(),
+                value: -0.5,
+                reason: "must be finite and ≥ 0",
+            };
+        "contact.TimeStep": ContactError::TimeStep { dt, max, reason } =>
+            (Kind::InvalidParameter, attrs![py; dt, max, reason]),
+            example ContactError::TimeStep { dt: 0.05, max: 0.01, reason: "above the bound" };
+        "contact.UnknownFrame": ContactError::UnknownFrame { contact, frame } =>
+            (Kind::UnknownName, attrs![py; contact, frame]),
+            example ContactError::UnknownFrame { contact: "tail.tip".into(), frame: "tail".into() };
+        "contact.Diverged": ContactError::Diverged { t, what, index, value, contact } =>
+            (Kind::Unstable, attrs![py; t, what, index, value, contact]),
+            example ContactError::Diverged {
+                t: 0.25,
+                what: "v",
+                index: 3,
+                value: f64::NAN,
+                contact: "left_sole.toe_left".into(),
+            };
+        "contact.Core": ContactError::Core(c) => core_row(py, c).1,
+            example ContactError::Core(Error::UnknownName { kind: "frame", name: "tail".into() });
+    }
+}
+
+/// Converts a contact-simulator error into its Python exception (class per variant, fields as attributes).
+pub fn contact_error(e: &ContactError) -> PyErr {
+    Python::attach(|py| {
+        let (_, (kind, attrs)) = contact_row(py, e);
+        make(py, kind, &e.to_string(), &attrs)
+    })
+}
+
 /// Converts a core error into its Python exception (class per variant, fields as attributes).
 pub fn core_error(e: &Error) -> PyErr {
     Python::attach(|py| {
@@ -437,7 +476,12 @@ pub use self::IntoPy as SimPy;
 
 /// The rows of both error tables (core, then simulator), in order: a hidden test hook.
 pub fn example_rows() -> Vec<&'static str> {
-    CORE_ROWS.iter().chain(SIM_ROWS).copied().collect()
+    CORE_ROWS
+        .iter()
+        .chain(SIM_ROWS)
+        .chain(CONTACT_ROWS)
+        .copied()
+        .collect()
 }
 
 /// Raises the example of the table row `row` through the same mapping as every binding (a hidden test hook);
@@ -446,6 +490,18 @@ pub fn raise_example(row: &str) -> PyResult<()> {
     Python::attach(|py| {
         let core = CORE_ROWS.iter().position(|r| *r == row);
         let sim = SIM_ROWS.iter().position(|r| *r == row);
+        if let Some(i) = CONTACT_ROWS.iter().position(|r| *r == row) {
+            let e = contact_examples().swap_remove(i);
+            let (hit, e) = (contact_row(py, &e).0, contact_error(&e));
+            return if hit == row {
+                Err(e)
+            } else {
+                Err(err(
+                    Kind::Base,
+                    format!("the example of row {row} lands in row {hit}"),
+                ))
+            };
+        }
         let (hit, e) = match (core, sim) {
             (Some(i), _) => {
                 let e = core_examples().swap_remove(i);

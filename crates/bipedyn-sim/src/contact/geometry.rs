@@ -40,7 +40,7 @@ impl Floor {
                 .map_err(ContactError::from_check)?;
         }
         let n = normal.norm();
-        if !(n > 1e-12) {
+        if n.is_nan() || n <= 1e-12 {
             return Err(ContactError::InvalidParameter {
                 name: String::from("Floor.normal"),
                 value: n,

@@ -25,6 +25,8 @@ pub const MAX_SPEED: Real = 1e4;
 
 /// Options of [`ContactSimulator`]. Units: s, m.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct ContactOptions {
     /// Time step `h` (s), `0 < h ≤` [`MAX_DT`]. Default 1 ms.
     pub dt: Real,
@@ -554,7 +556,7 @@ impl ContactSimulator {
                 s.sliding = ln > 0.0
                     && (l1 * l1 + l2 * l2).sqrt() >= self.opts.friction * ln * (1.0 - 1e-9);
                 let size = ln.abs() + l1.abs() + l2.abs();
-                if !(size <= best) {
+                if biggest.is_none() || size > best {
                     best = size;
                     biggest = Some(i);
                 }
@@ -611,7 +613,11 @@ impl ContactSimulator {
     }
 
     fn check_velocity(&self, t0: Real, blame: &dyn Fn(&Self) -> String) -> ContactResult<()> {
-        if let Some(k) = self.v_new.iter().position(|x| !(x.abs() <= MAX_SPEED)) {
+        if let Some(k) = self
+            .v_new
+            .iter()
+            .position(|x| x.is_nan() || x.abs() > MAX_SPEED)
+        {
             return Err(ContactError::Diverged {
                 t: t0,
                 what: "v",

@@ -36,6 +36,8 @@ __all__ = [
     "WalkParams",
     "WalkResult",
     "plan_walk",
+    "ContactSimulator",
+    "biped11_urdf_with_soles",
     "_panic_for_tests",
     "_panic_in_thread_for_tests",
     "_raise_for_tests",
@@ -1558,6 +1560,87 @@ def plan_walk(params: WalkParams) -> WalkResult:
     (with ``time``) when the full-model ZMP comes closer than ``params.zmp_margin`` to the edge of the support
     polygon, `Unreachable` when a sole pose is out of reach. Returns a `WalkResult`.
     """
+
+@final
+class ContactSimulator:
+    """A contact simulator (velocity-level time-stepper, Coulomb friction in the circular cone, hard contact;
+    Rust docs of ``bipedyn_sim::contact``) for a model with a free-flyer root, on a flat or sloped floor.
+
+    ``robot`` is a `Biped11Params` (biped11 on a free-flyer, the four corners of each sole as contacts,
+    standing at rest on the floor) or a `Model` whose joint 1 is a free-flyer, with ``points`` a sequence of
+    ``(frame, corner, [x, y, z])`` (m, frame coordinates). The floor passes through ``floor_point`` (m,
+    default the origin) with normal ``floor_normal`` (default +z). Options (keywords): ``dt`` (s, 0 < dt ≤
+    0.01), ``friction`` (≥ 0), ``baumgarte`` (0, 1], ``slop`` (m), ``activation_distance`` (m),
+    ``max_iterations``, ``tolerance``, ``momentum_projection``. Raises `UnknownName` (a contact on an unknown
+    frame, naming it), `InvalidParameter` (a bad option or time step, naming the bound), `Unstable` (a step
+    that blows up, with ``t`` and ``contact``).
+    """
+    def __new__(
+        cls,
+        robot: Biped11Params | Model,
+        *,
+        points: Sequence[tuple[str, str, npt.ArrayLike]] | None = None,
+        floor_normal: npt.ArrayLike | None = None,
+        floor_point: npt.ArrayLike | None = None,
+        **options: float | int | bool,
+    ) -> Self: ...
+    @staticmethod
+    def box(
+        mass: float,
+        size: npt.ArrayLike,
+        *,
+        floor_normal: npt.ArrayLike | None = None,
+        floor_point: npt.ArrayLike | None = None,
+        **options: float | int | bool,
+    ) -> ContactSimulator:
+        """A homogeneous box of ``mass`` (kg) and edge lengths ``size`` (m) on a free-flyer, its eight corners as
+        contacts, centred at the origin at rest."""
+    @property
+    def model(self) -> Model:
+        """The model simulated (a copy)."""
+    @property
+    def options(self) -> dict[str, Any]:
+        """The options, as the constructor's keywords."""
+    @property
+    def q(self) -> _FloatArray:
+        """Configuration (nq): free-flyer ``[x, y, z, qx, qy, qz, qw]`` (m), then the joints (rad)."""
+    @property
+    def v(self) -> _FloatArray:
+        """Velocity (nv): the free-flyer's body-frame twist ``[v, ω]``, then the joints."""
+    @property
+    def t(self) -> float:
+        """Simulation time (s)."""
+    def set_state(self, q: npt.ArrayLike, v: npt.ArrayLike, t: float = 0.0) -> None:
+        """Sets ``q`` (nq), ``v`` (nv) and the time ``t`` (s)."""
+    def set_joint_spring(
+        self, stiffness: float | None, damping: float = 0.0, reference: npt.ArrayLike | None = None
+    ) -> None:
+        """Joint springs ``τ = −K (q − reference) − D v`` on every joint but the free-flyer (N·m/rad, N·m·s/rad;
+        ``reference`` default the current ``q``), integrated implicitly; ``stiffness=None`` removes them."""
+    def step(self, n: int = 1, tau: npt.ArrayLike | None = None) -> None:
+        """Advances ``n`` steps with joint torques ``tau`` (nv − 6, N·m; default zero)."""
+    @property
+    def contact_names(self) -> list[str]:
+        """``frame.corner`` of each contact point."""
+    def contact_forces(self) -> _FloatArray:
+        """(n, 3) force of the floor on each point in the last step (N, world axes)."""
+    def contact_positions(self) -> _FloatArray:
+        """(n, 3) world position of each point at the last step's start (m)."""
+    def normal_forces(self) -> _FloatArray:
+        """(n,) normal force of each point in the last step (N)."""
+    def distances(self) -> _FloatArray:
+        """(n,) signed distance of each point to the floor at the last step's start (m; < 0 inside)."""
+    def sliding(self) -> list[bool]:
+        """Whether each point slid in the last step."""
+    def solver_report(self) -> tuple[int, int, float, bool]:
+        """``(active contacts, Gauss–Seidel sweeps, residual, converged)`` of the last step."""
+    def energy(self) -> float:
+        """Mechanical energy T + V (J)."""
+    def momentum(self) -> tuple[_FloatArray, _FloatArray, _FloatArray]:
+        """``(linear momentum, angular momentum about the centre of mass, centre of mass)``, world, SI."""
+
+def biped11_urdf_with_soles(params: Biped11Params | None = None, thickness: float = 0.01) -> str:
+    """URDF of biped11 with a collision box of ``thickness`` (m) under each sole (bottom face = the sole)."""
 
 def _panic_for_tests(message: str) -> None: ...
 def _panic_in_thread_for_tests(message: str) -> None: ...

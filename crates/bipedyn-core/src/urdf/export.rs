@@ -143,7 +143,7 @@ impl CollisionBox {
         let c = Vector3::new(
             0.5 * params.foot_length - params.heel_to_ankle,
             0.0,
-            -0.5 * thickness,
+            0.5 * thickness,
         );
         let size = [params.foot_length, params.foot_width, thickness];
         let sole = |frame: &str| CollisionBox {

@@ -596,8 +596,10 @@ impl ContactSimulator {
             }
         })?;
         if self.opts.momentum_projection && !any_impulse {
+            // `self.m` becomes M(q⁺): the next step's, if this one is committed.
             self.project_momentum(flight_momentum, mass, h)?;
             self.check_velocity(t0, &blame)?;
+            self.mass_valid = true;
         }
         // Commit.
         self.q.copy_from_slice(&self.q_new);
@@ -807,7 +809,6 @@ impl ContactSimulator {
         let (p0, lc0, _) = before;
         let m = bipedyn_core::crba(&self.model, &mut self.data, &self.q_new)?;
         self.m.copy_from(m);
-        self.mass_valid = true;
         let base = free_flyer_transform(&self.q_new[0..7]);
         let (r, x) = (base.rotation, base.translation);
         let c = x + r * base_com(&self.m, mass);

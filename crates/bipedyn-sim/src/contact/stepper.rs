@@ -210,9 +210,11 @@ pub struct ContactSimulator {
     col: DVector,
     v_new: DVector,
     q_new: Vec<Real>,
-    /// Contact rows (3 per active point), `M̃⁻¹ Jᵀ`, the Delassus operator, `J v_free`, impulses.
-    jc: DMatrix,
-    minv_jt: DMatrix,
+    /// The Delassus operator, `J v_free`, impulses, per-point right-hand sides and friction metrics.
+    /// `Jᵀ` (nv × 3·points, column-major: one contiguous column per contact row) and `Y = L⁻¹ Jᵀ` (so that
+    /// `G = Yᵀ Y`, `M̃ = L Lᵀ`).
+    jt: Vec<Real>,
+    y: Vec<Real>,
     g: DMatrix,
     u0: Vec<Real>,
     lam: Vec<Real>,
@@ -341,8 +343,8 @@ impl ContactSimulator {
             dv: DVector::zeros(nv),
             col: DVector::zeros(nv),
             v_new: DVector::zeros(nv),
-            jc: DMatrix::zeros(3 * np, nv),
-            minv_jt: DMatrix::zeros(nv, 3 * np),
+            jt: vec![0.0; 3 * np * nv],
+            y: vec![0.0; 3 * np * nv],
             g: DMatrix::zeros(3 * np, 3 * np),
             u0: vec![0.0; 3 * np],
             lam: vec![0.0; 3 * np],
@@ -536,14 +538,20 @@ impl ContactSimulator {
             self.solve_contact_problem();
             // v⁺ = v_free + M̃⁻¹ Jᵀ λ.
             let n3 = 3 * na;
+            self.col.fill(0.0);
             for c in 0..n3 {
                 let l = self.lam[c];
                 if l != 0.0 {
                     any_impulse = true;
-                    for k in 0..nv {
-                        self.v_new[k] += self.minv_jt[(k, c)] * l;
+                    let col = &self.jt[c * nv..(c + 1) * nv];
+                    for (w, j) in self.col.iter_mut().zip(col) {
+                        *w += j * l;
                     }
                 }
+            }
+            if any_impulse {
+                cholesky_solve_in_place(&self.l, &mut self.col)?;
+                self.v_new += &self.col;
             }
             let (n, (t1, t2)) = (self.floor.normal, self.tangents);
             let mut best = -1.0;
@@ -656,16 +664,18 @@ impl ContactSimulator {
         let na = self.active.len();
         for (a, &i) in self.active.iter().enumerate() {
             let p = &self.points[i];
-            let jac = &self.jac[p.slot];
+            let jac = self.jac[p.slot].as_slice();
             let o = self.data.frame_placements[p.frame].translation;
             let r = self.states[i].position - o;
+            let base = 3 * a * nv;
             for c in 0..nv {
-                let lin = Vector3::new(jac[(0, c)], jac[(1, c)], jac[(2, c)]);
-                let ang = Vector3::new(jac[(3, c)], jac[(4, c)], jac[(5, c)]);
+                let col = &jac[6 * c..6 * c + 6];
+                let lin = Vector3::new(col[0], col[1], col[2]);
+                let ang = Vector3::new(col[3], col[4], col[5]);
                 let jp = lin + ang.cross(&r);
-                self.jc[(3 * a, c)] = n.dot(&jp);
-                self.jc[(3 * a + 1, c)] = t1.dot(&jp);
-                self.jc[(3 * a + 2, c)] = t2.dot(&jp);
+                self.jt[base + c] = n.dot(&jp);
+                self.jt[base + nv + c] = t1.dot(&jp);
+                self.jt[base + 2 * nv + c] = t2.dot(&jp);
             }
             let d = self.states[i].distance;
             let slop = self.opts.slop;
@@ -678,26 +688,35 @@ impl ContactSimulator {
             };
         }
         let n3 = 3 * na;
+        // Y = L⁻¹ Jᵀ by column-oriented forward substitution (contiguous columns of L and of Y), and
+        // u₀ = J v_free.
+        let l = self.l.as_slice();
         for r in 0..n3 {
+            let jcol = &self.jt[r * nv..(r + 1) * nv];
+            self.u0[r] = jcol
+                .iter()
+                .zip(self.v_new.iter())
+                .map(|(a, b)| a * b)
+                .sum();
+            let ycol = &mut self.y[r * nv..(r + 1) * nv];
+            ycol.copy_from_slice(jcol);
             for k in 0..nv {
-                self.col[k] = self.jc[(r, k)];
-            }
-            cholesky_solve_in_place(&self.l, &mut self.col)?;
-            for k in 0..nv {
-                self.minv_jt[(k, r)] = self.col[k];
-            }
-            let mut u = 0.0;
-            for k in 0..nv {
-                u += self.jc[(r, k)] * self.v_new[k];
-            }
-            self.u0[r] = u;
-        }
-        for a in 0..n3 {
-            for b in a..n3 {
-                let mut s = 0.0;
-                for k in 0..nv {
-                    s += self.jc[(a, k)] * self.minv_jt[(k, b)];
+                let lk = &l[k * nv..(k + 1) * nv];
+                let yk = ycol[k] / lk[k];
+                ycol[k] = yk;
+                if yk != 0.0 {
+                    for i in k + 1..nv {
+                        ycol[i] -= lk[i] * yk;
+                    }
                 }
+            }
+        }
+        // G = Yᵀ Y (symmetric).
+        for a in 0..n3 {
+            let ya = &self.y[a * nv..(a + 1) * nv];
+            for b in a..n3 {
+                let yb = &self.y[b * nv..(b + 1) * nv];
+                let s: Real = ya.iter().zip(yb).map(|(x, z)| x * z).sum();
                 self.g[(a, b)] = s;
                 self.g[(b, a)] = s;
             }

@@ -6,7 +6,6 @@ use alloc::string::String;
 use alloc::vec;
 use alloc::vec::Vec;
 
-use bipedyn_core::algorithm::cholesky::{cholesky_in_place, cholesky_solve_in_place};
 use bipedyn_core::math::{DMatrix, DVector, Matrix3, Matrix6, Matrix6xX, Real, Vector3, Vector6};
 use bipedyn_core::model::free_flyer_transform;
 use bipedyn_core::{Data, FrameIndex, JointKind, Model, ReferenceFrame};
@@ -204,17 +203,30 @@ pub struct ContactSimulator {
     /// `M(q)`, valid for the current `q` when `mass_valid`.
     m: DMatrix,
     mass_valid: bool,
-    mt: DMatrix,
+    /// `M̃`, then its factor `L` (`M̃ = Lᵀ L`) in place.
     l: DMatrix,
     dv: DVector,
     col: DVector,
     v_new: DVector,
     q_new: Vec<Real>,
     /// The Delassus operator, `J v_free`, impulses, per-point right-hand sides and friction metrics.
-    /// `Jᵀ` (nv × 3·points, column-major: one contiguous column per contact row) and `Y = L⁻¹ Jᵀ` (so that
-    /// `G = Yᵀ Y`, `M̃ = L Lᵀ`).
-    jt: Vec<Real>,
-    y: Vec<Real>,
+    /// For each velocity index, the previous one on its path to the root (`NONE` for none): the sparsity of
+    /// the `M̃ = Lᵀ L` factorisation.
+    dof_parent: Vec<usize>,
+    /// For each distinct frame, the velocity indices that move it (ascending), and for each pair of frames the
+    /// indices moving both.
+    paths: Vec<Vec<usize>>,
+    common: Vec<Vec<usize>>,
+    /// `Y_f = L⁻ᵀ J_fᵀ` of each distinct frame (6 columns of length nv each), `J_f v_free`, the blocks
+    /// `Λ_fg = Y_fᵀ Y_g` and the wrench `Σ cᵢ λᵢ` on each frame.
+    yf: Vec<Real>,
+    jv: Vec<Vector6>,
+    blocks: Vec<Matrix6>,
+    wrench: Vec<Vector6>,
+    /// Each active contact row as a combination `c` of its frame's Jacobian rows (`row = cᵀ J_f`), and
+    /// `Λ_{g, f(row)} c` for every frame g.
+    crow: Vec<Vector6>,
+    trow: Vec<Vector6>,
     g: DMatrix,
     u0: Vec<Real>,
     lam: Vec<Real>,
@@ -224,6 +236,68 @@ pub struct ContactSimulator {
     active: Vec<usize>,
     /// Last step's impulse of each point (warm start).
     warm: Vec<[Real; 3]>,
+}
+
+/// No parent velocity index.
+const NONE: usize = usize::MAX;
+
+/// Featherstone's `LᵀL` factorisation of a joint-space inertia matrix in place (R. Featherstone, *Efficient
+/// factorization of the joint-space inertia matrix for branched kinematic trees*, IJRR 24(6), 2005;
+/// *Rigid Body Dynamics Algorithms*, 2008, §6.5): `H = Lᵀ L` with `L` lower triangular and `L_ij ≠ 0` only
+/// for `j` on the path of `i` to the root, so that no fill-in occurs. `h` is column-major nv × nv (entry
+/// `(i, j)` at `j·nv + i`), its lower triangle on the paths is overwritten by `L`. Errors
+/// ([`bipedyn_core::Error::Singular`]) for a pivot that is not positive.
+fn ltl_in_place(h: &mut [Real], parent: &[usize]) -> ContactResult<()> {
+    let nv = parent.len();
+    for k in (0..nv).rev() {
+        let a = h[k * nv + k];
+        if !(a.is_finite() && a > 0.0) {
+            return Err(ContactError::Core(bipedyn_core::Error::Singular {
+                what: format!("LᵀL factorisation of M(q): pivot {k} = {a:e}"),
+            }));
+        }
+        let lkk = a.sqrt();
+        h[k * nv + k] = lkk;
+        let mut i = parent[k];
+        while i != NONE {
+            h[i * nv + k] /= lkk;
+            i = parent[i];
+        }
+        let mut i = parent[k];
+        while i != NONE {
+            let lki = h[i * nv + k];
+            let mut j = i;
+            while j != NONE {
+                h[j * nv + i] -= lki * h[j * nv + k];
+                j = parent[j];
+            }
+            i = parent[i];
+        }
+    }
+    Ok(())
+}
+
+/// `x ← H⁻¹ x = L⁻¹ L⁻ᵀ x` with the factor of [`ltl_in_place`].
+fn ltl_solve(l: &[Real], parent: &[usize], x: &mut [Real]) {
+    let nv = parent.len();
+    for i in (0..nv).rev() {
+        let xi = x[i] / l[i * nv + i];
+        x[i] = xi;
+        let mut j = parent[i];
+        while j != NONE {
+            x[j] -= l[j * nv + i] * xi;
+            j = parent[j];
+        }
+    }
+    for i in 0..nv {
+        let mut s = x[i];
+        let mut j = parent[i];
+        while j != NONE {
+            s -= l[j * nv + i] * x[j];
+            j = parent[j];
+        }
+        x[i] = s / l[i * nv + i];
+    }
 }
 
 /// A tangent basis of the plane of normal `n` (unit).
@@ -316,10 +390,42 @@ impl ContactSimulator {
             }
         }
         let np = pts.len();
+        let mut dof_parent = vec![NONE; nv];
+        let mut last_dof = vec![NONE; model.njoints()];
+        for (i, j) in model.joints().iter().enumerate().skip(1) {
+            let mut prev = last_dof[j.parent];
+            for k in j.idx_v..j.idx_v + j.nv() {
+                dof_parent[k] = prev;
+                prev = k;
+            }
+            last_dof[i] = prev;
+        }
+        let nf = frames.len();
+        let mut paths = Vec::with_capacity(nf);
+        for &f in &frames {
+            let mut path = Vec::new();
+            let mut k = last_dof[model.frames()[f].parent];
+            while k != NONE {
+                path.push(k);
+                k = dof_parent[k];
+            }
+            path.reverse();
+            paths.push(path);
+        }
+        let mut common = Vec::with_capacity(nf * nf);
+        for a in 0..nf {
+            for b in 0..nf {
+                let both: Vec<usize> = paths[a]
+                    .iter()
+                    .copied()
+                    .filter(|k| paths[b].contains(k))
+                    .collect();
+                common.push(both);
+            }
+        }
         let data = Data::try_new(&model)?;
         let q = model.neutral();
         let tangents = tangent_basis(&floor.normal);
-        let nf = frames.len();
         Ok(ContactSimulator {
             data,
             floor,
@@ -338,13 +444,19 @@ impl ContactSimulator {
             t: 0.0,
             m: DMatrix::zeros(nv, nv),
             mass_valid: false,
-            mt: DMatrix::zeros(nv, nv),
             l: DMatrix::zeros(nv, nv),
             dv: DVector::zeros(nv),
             col: DVector::zeros(nv),
             v_new: DVector::zeros(nv),
-            jt: vec![0.0; 3 * np * nv],
-            y: vec![0.0; 3 * np * nv],
+            dof_parent,
+            paths,
+            common,
+            yf: vec![0.0; 6 * nf * nv],
+            jv: vec![Vector6::zeros(); nf],
+            blocks: vec![Matrix6::zeros(); nf * nf],
+            wrench: vec![Vector6::zeros(); nf],
+            crow: vec![Vector6::zeros(); 3 * np],
+            trow: vec![Vector6::zeros(); 3 * np * nf],
             g: DMatrix::zeros(3 * np, 3 * np),
             u0: vec![0.0; 3 * np],
             lam: vec![0.0; 3 * np],
@@ -492,7 +604,7 @@ impl ContactSimulator {
             &self.q,
             self.v.as_slice(),
         )?;
-        self.mt.copy_from(&self.m);
+        self.l.copy_from(&self.m);
         for k in 0..nv {
             let f = if k < 6 { 0.0 } else { tau[k - 6] };
             self.dv[k] = h * (f - nle[k]);
@@ -501,12 +613,12 @@ impl ContactSimulator {
             let (kk, dd) = (s.stiffness, s.damping);
             for k in 6..nv {
                 let iq = self.dof_q[k];
-                self.mt[(k, k)] += h * dd + h * h * kk;
+                self.l[(k, k)] += h * dd + h * h * kk;
                 self.dv[k] -= h * (kk * (self.q[iq] - s.reference[iq]) + dd * self.v[k]);
             }
         }
-        cholesky_in_place(&self.mt, &mut self.l)?;
-        cholesky_solve_in_place(&self.l, &mut self.dv)?;
+        ltl_in_place(self.l.as_mut_slice(), &self.dof_parent)?;
+        ltl_solve(self.l.as_slice(), &self.dof_parent, self.dv.as_mut_slice());
         // v_free, into v_new.
         for k in 0..nv {
             self.v_new[k] = self.v[k] + self.dv[k];
@@ -536,21 +648,29 @@ impl ContactSimulator {
         if na > 0 {
             self.build_contact_problem()?;
             self.solve_contact_problem();
-            // v⁺ = v_free + M̃⁻¹ Jᵀ λ.
+            // v⁺ = v_free + M̃⁻¹ Jᵀ λ, Jᵀ λ = Σ_f J_fᵀ (Σ_{rows of f} c λ).
             let n3 = 3 * na;
-            self.col.fill(0.0);
+            for w in &mut self.wrench {
+                *w = Vector6::zeros();
+            }
             for c in 0..n3 {
                 let l = self.lam[c];
                 if l != 0.0 {
                     any_impulse = true;
-                    let col = &self.jt[c * nv..(c + 1) * nv];
-                    for (w, j) in self.col.iter_mut().zip(col) {
-                        *w += j * l;
-                    }
+                    let slot = self.points[self.active[c / 3]].slot;
+                    self.wrench[slot] += self.crow[c] * l;
                 }
             }
             if any_impulse {
-                cholesky_solve_in_place(&self.l, &mut self.col)?;
+                self.col.fill(0.0);
+                for (slot, w) in self.wrench.iter().enumerate() {
+                    let jac = self.jac[slot].as_slice();
+                    for &k in &self.paths[slot] {
+                        let jc = &jac[6 * k..6 * k + 6];
+                        self.col[k] += jc.iter().zip(w.iter()).map(|(a, b)| a * b).sum::<Real>();
+                    }
+                }
+                ltl_solve(self.l.as_slice(), &self.dof_parent, self.col.as_mut_slice());
                 self.v_new += &self.col;
             }
             let (n, (t1, t2)) = (self.floor.normal, self.tangents);
@@ -639,7 +759,7 @@ impl ContactSimulator {
         Ok(())
     }
 
-    /// The rows of `J`, `M̃⁻¹ Jᵀ`, the Delassus operator `G`, `J v_free` and the right-hand sides.
+    /// The Delassus operator `G = J M̃⁻¹ Jᵀ`, `J v_free` and the right-hand sides.
     fn build_contact_problem(&mut self) -> ContactResult<()> {
         let nv = self.model.nv();
         let h = self.opts.dt;
@@ -660,22 +780,71 @@ impl ContactSimulator {
                 self.jac_done[slot] = true;
             }
         }
+        // Per distinct frame: Y_f = L⁻ᵀ J_fᵀ (supported on the frame's path: Featherstone's branch-induced
+        // sparsity) and J_f v_free.
+        let nf = self.frames.len();
+        let l = self.l.as_slice();
+        for slot in 0..nf {
+            if !self.jac_done[slot] {
+                continue;
+            }
+            let jac = self.jac[slot].as_slice();
+            let path = &self.paths[slot];
+            let mut jv = Vector6::zeros();
+            for &k in path {
+                for r in 0..6 {
+                    jv[r] += jac[6 * k + r] * self.v_new[k];
+                }
+            }
+            self.jv[slot] = jv;
+            for r in 0..6 {
+                let y = &mut self.yf[(6 * slot + r) * nv..(6 * slot + r + 1) * nv];
+                for &k in path {
+                    y[k] = jac[6 * k + r];
+                }
+                for &i in path.iter().rev() {
+                    let yi = y[i] / l[i * nv + i];
+                    y[i] = yi;
+                    let mut j = self.dof_parent[i];
+                    while j != NONE {
+                        y[j] -= l[j * nv + i] * yi;
+                        j = self.dof_parent[j];
+                    }
+                }
+            }
+        }
+        // Λ_fg = Y_fᵀ Y_g over the velocities moving both frames.
+        for fa in 0..nf {
+            for fb in fa..nf {
+                if !(self.jac_done[fa] && self.jac_done[fb]) {
+                    continue;
+                }
+                let both = &self.common[fa * nf + fb];
+                let mut blk = Matrix6::zeros();
+                for r in 0..6 {
+                    let ya = &self.yf[(6 * fa + r) * nv..(6 * fa + r + 1) * nv];
+                    for c in 0..6 {
+                        let yb = &self.yf[(6 * fb + c) * nv..(6 * fb + c + 1) * nv];
+                        blk[(r, c)] = both.iter().map(|&k| ya[k] * yb[k]).sum();
+                    }
+                }
+                self.blocks[fa * nf + fb] = blk;
+                self.blocks[fb * nf + fa] = blk.transpose();
+            }
+        }
+        // Contact rows: normal and tangents of the point velocity v + ω × r, i.e. cᵀ [v; ω] with
+        // c = [d; r × d].
         let (n, (t1, t2)) = (self.floor.normal, self.tangents);
         let na = self.active.len();
         for (a, &i) in self.active.iter().enumerate() {
             let p = &self.points[i];
-            let jac = self.jac[p.slot].as_slice();
             let o = self.data.frame_placements[p.frame].translation;
             let r = self.states[i].position - o;
-            let base = 3 * a * nv;
-            for c in 0..nv {
-                let col = &jac[6 * c..6 * c + 6];
-                let lin = Vector3::new(col[0], col[1], col[2]);
-                let ang = Vector3::new(col[3], col[4], col[5]);
-                let jp = lin + ang.cross(&r);
-                self.jt[base + c] = n.dot(&jp);
-                self.jt[base + nv + c] = t1.dot(&jp);
-                self.jt[base + 2 * nv + c] = t2.dot(&jp);
+            for (k, d) in [n, t1, t2].iter().enumerate() {
+                let rd = r.cross(d);
+                let c = Vector6::new(d.x, d.y, d.z, rd.x, rd.y, rd.z);
+                self.crow[3 * a + k] = c;
+                self.u0[3 * a + k] = c.dot(&self.jv[p.slot]);
             }
             let d = self.states[i].distance;
             let slop = self.opts.slop;
@@ -687,36 +856,22 @@ impl ContactSimulator {
                 -self.opts.baumgarte * (d + slop) / h
             };
         }
+        // G_ab = c_aᵀ Λ_{f(a) f(b)} c_b, through T_b = Λ_{g f(b)} c_b for each frame g.
         let n3 = 3 * na;
-        // Y = L⁻¹ Jᵀ by column-oriented forward substitution (contiguous columns of L and of Y), and
-        // u₀ = J v_free.
-        let l = self.l.as_slice();
-        for r in 0..n3 {
-            let jcol = &self.jt[r * nv..(r + 1) * nv];
-            self.u0[r] = jcol
-                .iter()
-                .zip(self.v_new.iter())
-                .map(|(a, b)| a * b)
-                .sum();
-            let ycol = &mut self.y[r * nv..(r + 1) * nv];
-            ycol.copy_from_slice(jcol);
-            for k in 0..nv {
-                let lk = &l[k * nv..(k + 1) * nv];
-                let yk = ycol[k] / lk[k];
-                ycol[k] = yk;
-                if yk != 0.0 {
-                    for i in k + 1..nv {
-                        ycol[i] -= lk[i] * yk;
-                    }
-                }
+        for b in 0..n3 {
+            let fb = self.points[self.active[b / 3]].slot;
+            for g in 0..nf {
+                self.trow[b * nf + g] = if self.jac_done[g] {
+                    self.blocks[g * nf + fb] * self.crow[b]
+                } else {
+                    Vector6::zeros()
+                };
             }
         }
-        // G = Yᵀ Y (symmetric).
         for a in 0..n3 {
-            let ya = &self.y[a * nv..(a + 1) * nv];
+            let fa = self.points[self.active[a / 3]].slot;
             for b in a..n3 {
-                let yb = &self.y[b * nv..(b + 1) * nv];
-                let s: Real = ya.iter().zip(yb).map(|(x, z)| x * z).sum();
+                let s = self.crow[a].dot(&self.trow[b * nf + fa]);
                 self.g[(a, b)] = s;
                 self.g[(b, a)] = s;
             }
@@ -873,4 +1028,35 @@ fn momentum_of(m: &DMatrix, q: &[Real], v: &[Real], mass: Real) -> (Vector3, Vec
     let lo = x.cross(&p) + r * Vector3::new(pb[3], pb[4], pb[5]);
     let c = x + r * base_com(m, mass);
     (p, lo - c.cross(&p), c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_ltl_solve_inverts_the_mass_matrix() {
+        let p = bipedyn_core::model::biped11::Biped11Params::default();
+        let model = bipedyn_core::add_free_flyer(&p.build().unwrap(), "root_joint").unwrap();
+        let mut rng = bipedyn_core::testing::SplitMix64::new(3);
+        let q = bipedyn_core::testing::random_configuration(&model, &mut rng);
+        let mut data = Data::new(&model);
+        let m = bipedyn_core::crba(&model, &mut data, &q).unwrap().clone();
+        let sim = ContactSimulator::new(
+            model.clone(),
+            Floor::flat(0.0).unwrap(),
+            &super::super::sole_contact_points(&p),
+            ContactOptions::default(),
+        )
+        .unwrap();
+        let mut l = m.clone();
+        ltl_in_place(l.as_mut_slice(), &sim.dof_parent).unwrap();
+        let b = bipedyn_core::testing::random_vector(model.nv(), 1.0, &mut rng);
+        let mut x = b.clone();
+        ltl_solve(l.as_slice(), &sim.dof_parent, &mut x);
+        let mx = &m * DVector::from_column_slice(&x);
+        for k in 0..model.nv() {
+            assert!((mx[k] - b[k]).abs() < 1e-10, "{k}: {} vs {}", mx[k], b[k]);
+        }
+    }
 }

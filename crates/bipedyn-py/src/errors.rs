@@ -17,6 +17,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use bipedyn_control::Error as ControlError;
 use bipedyn_core::Error;
+use bipedyn_sim::contact::ContactError;
 use bipedyn_sim::Error as SimError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
@@ -437,6 +438,44 @@ pub fn control_error(e: &ControlError) -> PyErr {
     })
 }
 
+error_table! {
+    /// The row of a contact-simulator error (a core error inside: the core's).
+    fn contact_row, const CONTACT_ROWS, fn contact_examples(py, e: &ContactError) {
+        "contact.InvalidParameter": ContactError::InvalidParameter { name, value, reason } =>
+            (Kind::InvalidParameter, attrs![py; name, value, reason]),
+            example ContactError::InvalidParameter {
+                name: "ContactOptions.friction".into(),
+                value: -0.5,
+                reason: "must be finite and ≥ 0",
+            };
+        "contact.TimeStep": ContactError::TimeStep { dt, max, reason } =>
+            (Kind::InvalidParameter, attrs![py; dt, max, reason]),
+            example ContactError::TimeStep { dt: 0.05, max: 0.01, reason: "above the bound" };
+        "contact.UnknownFrame": ContactError::UnknownFrame { contact, frame } =>
+            (Kind::UnknownName, attrs![py; contact, frame]),
+            example ContactError::UnknownFrame { contact: "tail.tip".into(), frame: "tail".into() };
+        "contact.Diverged": ContactError::Diverged { t, what, index, value, contact } =>
+            (Kind::Unstable, attrs![py; t, what, index, value, contact]),
+            example ContactError::Diverged {
+                t: 0.25,
+                what: "v",
+                index: 3,
+                value: f64::NAN,
+                contact: "left_sole.toe_left".into(),
+            };
+        "contact.Core": ContactError::Core(c) => core_row(py, c).1,
+            example ContactError::Core(Error::UnknownName { kind: "frame", name: "tail".into() });
+    }
+}
+
+/// Converts a contact-simulator error into its Python exception (class per variant, fields as attributes).
+pub fn contact_error(e: &ContactError) -> PyErr {
+    Python::attach(|py| {
+        let (_, (kind, attrs)) = contact_row(py, e);
+        make(py, kind, &e.to_string(), &attrs)
+    })
+}
+
 /// Converts a core error into its Python exception (class per variant, fields as attributes).
 pub fn core_error(e: &Error) -> PyErr {
     Python::attach(|py| {
@@ -494,6 +533,7 @@ pub fn example_rows() -> Vec<&'static str> {
         .iter()
         .chain(SIM_ROWS)
         .chain(CONTROL_ROWS)
+        .chain(CONTACT_ROWS)
         .copied()
         .collect()
 }
@@ -502,25 +542,16 @@ pub fn example_rows() -> Vec<&'static str> {
 /// an example that lands in another row than its own is reported as such.
 pub fn raise_example(row: &str) -> PyResult<()> {
     Python::attach(|py| {
-        let core = CORE_ROWS.iter().position(|r| *r == row);
-        let sim = SIM_ROWS.iter().position(|r| *r == row);
-        let control = CONTROL_ROWS.iter().position(|r| *r == row);
-        let (hit, e) = match (core, sim, control) {
-            (Some(i), _, _) => {
-                let e = core_examples().swap_remove(i);
-                (core_row(py, &e).0, core_error(&e))
-            }
-            (None, Some(i), _) => {
-                let e = sim_examples().swap_remove(i);
-                (sim_row(py, &e).0, sim_error(&e))
-            }
-            (None, None, Some(i)) => {
-                let e = control_examples().swap_remove(i);
-                (control_row(py, &e).0, control_error(&e))
-            }
-            (None, None, None) => {
-                return Err(err(Kind::ArgumentValue, format!("no error row {row:?}")))
-            }
+        let found = table_example(row, CORE_ROWS, core_examples, |e| core_row(py, e).0, core_error)
+            .or_else(|| table_example(row, SIM_ROWS, sim_examples, |e| sim_row(py, e).0, sim_error))
+            .or_else(|| {
+                table_example(row, CONTROL_ROWS, control_examples, |e| control_row(py, e).0, control_error)
+            })
+            .or_else(|| {
+                table_example(row, CONTACT_ROWS, contact_examples, |e| contact_row(py, e).0, contact_error)
+            });
+        let Some((hit, e)) = found else {
+            return Err(err(Kind::ArgumentValue, format!("no error row {row:?}")));
         };
         if hit == row {
             Err(e)
@@ -531,6 +562,20 @@ pub fn raise_example(row: &str) -> PyResult<()> {
             ))
         }
     })
+}
+
+/// The example of `row` in one error table (`rows`, `examples`) with the row it maps to (`row_of`) and its
+/// exception (`to_err`), or `None` when the row is another table's.
+fn table_example<E>(
+    row: &str,
+    rows: &[&'static str],
+    examples: fn() -> Vec<E>,
+    row_of: impl Fn(&E) -> &'static str,
+    to_err: fn(&E) -> PyErr,
+) -> Option<(&'static str, PyErr)> {
+    let i = rows.iter().position(|r| *r == row)?;
+    let e = examples().swap_remove(i);
+    Some((row_of(&e), to_err(&e)))
 }
 
 /// The message of a panic payload.

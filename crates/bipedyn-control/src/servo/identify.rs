@@ -30,8 +30,9 @@
 //!
 //! # Uncertainty and identifiability
 //!
-//! At the optimum, with `m` residuals and `n` parameters, `s² = S/(m − n)` and the covariance of the fitted
-//! coordinates is `s²·(JᵀJ)⁻¹` (the Gauss–Newton approximation); the standard errors follow (for a
+//! At the optimum, with `m` residuals and `n` coordinates (the parameters and the initial angles),
+//! `s² = S/(m − n)` and the covariance of the coordinates is `s²·(JᵀJ)⁻¹` (the Gauss–Newton approximation,
+//! which assumes independent noise of equal variance); the standard errors follow (for a
 //! logarithm, `σ_p = p·σ_ln p`). If the column-normalised Jacobian has a singular value below
 //! [`UNIDENTIFIABLE_RATIO`] times its largest, a combination of parameters leaves the response unchanged and
 //! the fit is [`Error::Unidentifiable`], naming them. Two such combinations are structural in this model:
@@ -184,7 +185,7 @@ pub struct FitOptions {
     /// Convergence: an accepted step that lowers the cost by less than this fraction, or a scaled step shorter
     /// than this.
     pub tolerance: Real,
-    /// Initial damping `λ₀` relative to the largest diagonal entry of `JᵀJ`.
+    /// Initial damping `λ₀`: the first step solves `(JᵀJ + λ₀·D²) δ = −Jᵀr`, `D²` the diagonal of `JᵀJ`.
     pub initial_damping: Real,
 }
 

@@ -178,6 +178,9 @@ fn bad_calibrations_and_inputs_are_typed_errors() {
     )
     .unwrap_err();
     assert_eq!(name(e), "ServoBank[b].pulse_min");
+    // An unlimited joint has no range to centre the servo on.
+    let e = ServoCalibration::for_joint(&bipedyn_core::JointLimits::unlimited(), Direction::Normal);
+    assert_eq!(name(e.unwrap_err()), "limits.lower");
     let bank = ServoBank::new(vec!["a".into(), "b".into()], vec![c, c]).unwrap();
     let mut report = bank.new_report();
     let mut pulses = [0.0; 2];

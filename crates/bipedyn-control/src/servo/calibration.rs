@@ -151,6 +151,8 @@ impl ServoCalibration {
     /// that the middle of the range is at the centre pulse (`φ₀ = −s·(lower + upper)/2`): a range of up to
     /// 180° fits the servo's travel. Errors if the limits are not finite or not increasing.
     pub fn for_joint(limits: &JointLimits, direction: Direction) -> Result<Self> {
+        finite("limits.lower", limits.lower)?;
+        finite("limits.upper", limits.upper)?;
         let mid = 0.5 * (limits.lower + limits.upper);
         let c = Self {
             zero_offset: -direction.sign() * mid,

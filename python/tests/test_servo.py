@@ -115,6 +115,17 @@ def test_servo_model_steps_and_simulates() -> None:
         bd.HobbyServo().simulate(t, u[:-1])
 
 
+def test_the_command_is_held_between_samples_and_quantised() -> None:
+    s = bd.HobbyServo(bd.ServoParams(command_quantum=0.01))  # 50 Hz PWM
+    s.step(5e-4)
+    s.set_command(0.123)
+    for _ in range(38):  # up to 19.5 ms: the servo has not sampled the new command yet
+        s.step(5e-4)
+        assert s.held_command == 0.0 and s.angle == 0.0
+    s.step(5e-4)  # 20 ms: sampled, quantised to 0.01 rad
+    assert math.isclose(s.held_command, 0.12) and s.state["until_sample"] > 0.0
+
+
 # ---------------------------------------------------------------------------------------------------------
 # Identification.
 
@@ -210,6 +221,12 @@ def test_bad_logs_are_invalid_log_errors_naming_the_field_and_index() -> None:
         assert isinstance(e.value, ValueError)
     with pytest.raises(bd.SizeMismatch):
         bd.fit_servo([t, t], [u], [y, y])
+    with pytest.raises(bd.InvalidLog) as e:
+        bd.fit_servo([], [], [])
+    assert (e.value.field, e.value.index) == ("time", 0)
+    with pytest.raises(bd.InvalidLog) as e:  # plain lists are one log; the load's NaN is named too
+        bd.fit_servo(list(t), list(u), list(y), [[math.nan] * t.size], initial=GUESS, parameters=["kp"])
+    assert (e.value.field, e.value.index) == ("load", 0)
     with pytest.raises(bd.InvalidParameter, match="parameters"):
         bd.fit_servo(t, u, y, parameters=["gain"])  # type: ignore[list-item]
 

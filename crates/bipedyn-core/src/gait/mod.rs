@@ -8,9 +8,11 @@ pub mod planner;
 pub mod preview;
 pub mod sample;
 pub mod spline;
+pub mod stream;
 pub mod support;
 pub mod supported;
 pub mod walk;
 
 pub use planner::GaitPlanner;
 pub use sample::GaitSample;
+pub use stream::StreamingPlanner;

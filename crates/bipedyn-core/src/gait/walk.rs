@@ -20,8 +20,8 @@ use crate::spatial::SE3;
 
 /// Number of joints of biped11.
 pub const NQ: usize = 11;
-/// Bound on the torso-correction iterations per sample.
-const MAX_COM_ITERATIONS: usize = 20;
+/// Bound on the torso-correction iterations (CoM evaluations) per sample and route.
+pub const MAX_COM_ITERATIONS: usize = 20;
 /// Weights of the polynomial extrapolation `x(k) ≈ Σ_j w_j x(k − 1 − j)` through the last `d + 1` samples,
 /// degree `d` = 0…7 (row d: binomial coefficients C(d + 1, j + 1) with alternating signs). The planner uses
 /// degree 7 once eight samples of the walk exist and lower degrees before: the history starts as copies of the
@@ -251,22 +251,20 @@ struct CorrectionSample<'a> {
 /// checks a followed branch (within limits, provably the nearest to the last sample), and an angle clamped
 /// onto a limit (whose sine and cosine then differ from those the CoM used) is refused too; on any refusal
 /// or error the caller redoes the sample by the reference route.
-struct FastRoute<'m> {
+pub(crate) struct FastRoute {
     fixed: [FixedSoleOrientation; 2],
-    com: &'m mut TrigCom,
     lower: [Real; NQ],
     upper: [Real; NQ],
     /// The two legs at the last evaluation (workspace).
     solved: [LegBranch; 2],
 }
 
-impl<'m> FastRoute<'m> {
+impl FastRoute {
     /// The fast route for the soles of `task` under a torso of orientation `rot`, if it applies: flat soles
     /// (the task plan's) and a torso of constant orientation give every leg target the same orientation;
     /// only the positions change. `limits` are the joint limits (none: the route does not apply).
     fn prepare(
         legs: &[LegIk; 2],
-        com: &'m mut TrigCom,
         limits: Option<([Real; NQ], [Real; NQ])>,
         task: &TaskPlan,
         rot: &Matrix3,
@@ -276,7 +274,19 @@ impl<'m> FastRoute<'m> {
             .iter()
             .chain(&task.right_sole)
             .all(|s| s.rotation == Matrix3::identity());
-        let Some((lower, upper)) = limits.filter(|_| flat_soles) else {
+        if !flat_soles {
+            return Ok(None);
+        }
+        Self::for_flat_soles(legs, limits, rot)
+    }
+
+    /// [`FastRoute::prepare`] for soles known to be flat (the streaming planner's).
+    pub(crate) fn for_flat_soles(
+        legs: &[LegIk; 2],
+        limits: Option<([Real; NQ], [Real; NQ])>,
+        rot: &Matrix3,
+    ) -> Result<Option<Self>> {
+        let Some((lower, upper)) = limits else {
             return Ok(None);
         };
         let tr = rot.transpose();
@@ -287,28 +297,31 @@ impl<'m> FastRoute<'m> {
         Ok(Some(FastRoute {
             fixed,
             solved: [LegBranch::new(); 2],
-            com,
             lower,
             upper,
         }))
     }
 
     /// One sample's correction from `at.p0` on the followed `branches`, or `None` (see the type docs).
+    /// `evaluations` counts the CoM evaluations.
     fn correct(
         &mut self,
         legs: &[LegIk; 2],
+        trig_com: &mut TrigCom,
         at: &CorrectionSample<'_>,
         branches: [usize; 2],
         jac: &mut [[Real; 2]; 2],
+        evaluations: &mut usize,
     ) -> Option<(Vector3, [Real; NQ], Vector3)> {
         let (lower, upper) = (&self.lower, &self.upper);
         let (rot, soles, q_prev) = (at.rot, &at.soles, at.q_prev);
         let rot_t = rot.transpose();
         let mut sin = [0.0; NQ];
         let mut cos = [1.0; NQ];
-        let (fixed, trig_com, solved) = (&self.fixed, &mut *self.com, &mut self.solved);
+        let (fixed, solved) = (&self.fixed, &mut self.solved);
         let mut complete = false;
         let (p, com) = broyden(jac, at.target, at.p0, |p| {
+            *evaluations += 1;
             complete = false;
             for k in 0..2 {
                 // The sole position in the torso frame: Rᵀ (s − p).
@@ -386,25 +399,26 @@ pub(crate) struct WalkModel {
     pub(crate) model: Model,
     /// Its data (shared with the dynamics replay).
     pub(crate) data: Data,
-    legs: [LegIk; 2],
+    pub(crate) legs: [LegIk; 2],
     trig_com: TrigCom,
     /// Joint limits as arrays, if the model has the `NQ` joints of biped11.
-    limits: Option<([Real; NQ], [Real; NQ])>,
+    pub(crate) limits: Option<([Real; NQ], [Real; NQ])>,
     /// Torso positions, for their spline (workspace).
     position: Vec<[Real; 3]>,
     task: TaskWorkspace,
 }
 
 /// The nominal posture of a walk: standing upright with the feet at their initial places.
-struct Nominal {
+#[derive(Clone, Debug)]
+pub(crate) struct Nominal {
     /// Torso orientation (pitched by `WalkParams::torso_pitch`).
-    rot: Matrix3,
-    pitched: bool,
+    pub(crate) rot: Matrix3,
+    pub(crate) pitched: bool,
     torso: SE3,
     feet: [SE3; 2],
-    q: [Real; NQ],
+    pub(crate) q: [Real; NQ],
     /// The full model's CoM (world).
-    com: Vector3,
+    pub(crate) com: Vector3,
 }
 
 impl WalkModel {
@@ -448,7 +462,7 @@ impl WalkModel {
     }
 
     /// The nominal posture for `params` (its CoM height is the cart-table model's).
-    fn nominal(&mut self, biped: &Biped11Params, params: &WalkParams) -> Result<Nominal> {
+    pub(crate) fn nominal(&mut self, biped: &Biped11Params, params: &WalkParams) -> Result<Nominal> {
         let rot = SE3::rot_y(params.torso_pitch).rotation;
         let pitched = params.torso_pitch != 0.0;
         let torso = SE3::new(rot, Vector3::new(0.0, 0.0, params.pelvis_height));
@@ -478,7 +492,7 @@ impl WalkModel {
     /// posture. The planner then keeps it current by Broyden's update from every correction step: it varies
     /// by a few per cent along a walk, and the updated matrix makes the Newton-like step `p += jac⁻¹ e`
     /// converge in one step almost always.
-    fn initial_jacobian(&mut self, biped: &Biped11Params, n0: &Nominal) -> Result<[[Real; 2]; 2]> {
+    pub(crate) fn initial_jacobian(&mut self, biped: &Biped11Params, n0: &Nominal) -> Result<[[Real; 2]; 2]> {
         let mut jac = [[0.0; 2]; 2];
         for k in 0..2 {
             let mut com_at = |delta: Real| -> Result<Vector3> {
@@ -569,18 +583,13 @@ impl WalkModel {
         qs.reserve(n);
         coms.clear();
         coms.reserve(n);
-        let (rot, pitched, h) = (n0.rot, n0.pitched, params.pelvis_height);
-        let mut q_prev = n0.q;
-        // CoM-to-torso offsets of the last eight samples (floor plane), newest first.
-        let mut offsets = [[n0.com.x, n0.com.y]; 8];
+        let mut state = CorrectionState::new(n0, *jac);
         let mut worst_track: Real = 0.0;
-        let mut branches = [usize::MAX; 2];
-        let mut fast = if fast_route && !pitched {
-            FastRoute::prepare(&self.legs, &mut self.trig_com, self.limits, task, &rot)?
+        let mut fast = if fast_route && !n0.pitched {
+            FastRoute::prepare(&self.legs, self.limits, task, &n0.rot)?
         } else {
             None
         };
-        let (legs, model, data) = (&self.legs, &self.model, &mut self.data);
         for i in 0..n {
             if params.interrupt.is_raised() {
                 return Err(Error::Interrupted {
@@ -588,70 +597,165 @@ impl WalkModel {
                 });
             }
             let target = task.com[i];
-            let guess = warm_start(&offsets, i);
-            let sample = CorrectionSample {
-                rot: &rot,
-                soles: [&task.left_sole[i], &task.right_sole[i]],
-                q_prev: &q_prev,
-                target: [target[0], target[1]],
-                p0: Vector3::new(target[0] - guess[0], target[1] - guess[1], h),
-            };
-            let jac_before = *jac;
-            let fast_result = match &mut fast {
-                Some(route) if branches[0] < 4 && branches[1] < 4 => {
-                    route.correct(legs, &sample, branches, jac)
-                }
-                _ => None,
-            };
-            let (p, q, com) = match fast_result {
-                Some(r) => r,
-                None => {
-                    // The reference route, from the same state.
-                    *jac = jac_before;
-                    let mut q = q_prev;
-                    let (p, com) = broyden(jac, sample.target, sample.p0, |p| {
-                        let t = SE3::new(rot, *p);
-                        let at = LegTargets {
-                            torso: &t,
-                            soles: sample.soles,
-                            q_prev: &q_prev,
-                            time: task.time[i],
-                        };
-                        q = solve_legs(legs, &at, pitched, &mut branches)?;
-                        Ok(Some(t.act_point(&crate::center_of_mass(model, data, &q)?)))
-                    })?
-                    .ok_or(Error::NotConverged {
-                        iterations: 0,
-                        residual: Real::NAN,
-                        stopped_by: "no sample of the walk to start from",
-                    })?;
-                    (p, q, com)
-                }
-            };
-            let t = SE3::new(rot, p);
-            let (ex, ey) = (sample.target[0] - com.x, sample.target[1] - com.y);
-            worst_track = worst_track.max(crate::math::sqrt(ex * ex + ey * ey));
-            // The offset at the exact solution p* rather than at p (they differ by (J − I) J⁻¹ e, up to about
-            // the tolerance, which the extrapolation would amplify a hundredfold):
-            // o(p*) = target − p* ≈ o(p) + e − J⁻¹ e.
-            let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
-            let step = [
-                (jac[1][1] * ex - jac[0][1] * ey) / det,
-                (jac[0][0] * ey - jac[1][0] * ex) / det,
-            ];
-            offsets.rotate_right(1);
-            offsets[0] = [
-                com.x - t.translation.x + ex - step[0],
-                com.y - t.translation.y + ey - step[1],
-            ];
-            torso.push(t);
-            qs.push(q);
-            coms.push([com.x, com.y, com.z]);
-            q_prev = q;
+            let c = self.correct_sample(
+                n0,
+                fast.as_mut(),
+                &mut state,
+                params.pelvis_height,
+                [target[0], target[1]],
+                [&task.left_sole[i], &task.right_sole[i]],
+                task.time[i],
+            )?;
+            worst_track = worst_track.max(c.error);
+            torso.push(c.torso);
+            qs.push(c.q);
+            coms.push([c.com.x, c.com.y, c.com.z]);
         }
+        *jac = state.jac;
         out.com_tracking_error = worst_track;
         Ok(())
     }
+
+    /// One sample of the torso correction (see [`plan_walk`]): the torso at height `h` placed so that the
+    /// full model's CoM lies on the floor-plane `target`, the legs solved for `soles`, continuing from
+    /// `state` (updated) by the fast route where it applies (`fast`), else by the reference route. Bounded
+    /// work: at most [`MAX_COM_ITERATIONS`] CoM evaluations by the fast route, then as many by the reference
+    /// route; no allocation (an error's message allocates). `time` is for error messages only.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn correct_sample(
+        &mut self,
+        n0: &Nominal,
+        fast: Option<&mut FastRoute>,
+        state: &mut CorrectionState,
+        h: Real,
+        target: [Real; 2],
+        soles: [&SE3; 2],
+        time: Real,
+    ) -> Result<Corrected> {
+        let (rot, pitched) = (n0.rot, n0.pitched);
+        let (legs, model, data) = (&self.legs, &self.model, &mut self.data);
+        let q_prev = state.q_prev;
+        let guess = warm_start(&state.offsets, state.samples);
+        let sample = CorrectionSample {
+            rot: &rot,
+            soles,
+            q_prev: &q_prev,
+            target,
+            p0: Vector3::new(target[0] - guess[0], target[1] - guess[1], h),
+        };
+        let jac = &mut state.jac;
+        let branches = &mut state.branches;
+        let jac_before = *jac;
+        let fast_result = match fast {
+            Some(route) if branches[0] < 4 && branches[1] < 4 => route.correct(
+                legs,
+                &mut self.trig_com,
+                &sample,
+                *branches,
+                jac,
+                &mut state.fast_evaluations,
+            ),
+            _ => None,
+        };
+        let (p, q, com) = match fast_result {
+            Some(r) => r,
+            None => {
+                // The reference route, from the same state.
+                *jac = jac_before;
+                state.fallbacks += 1;
+                let evaluations = &mut state.reference_evaluations;
+                let mut q = q_prev;
+                let (p, com) = broyden(jac, sample.target, sample.p0, |p| {
+                    *evaluations += 1;
+                    let t = SE3::new(rot, *p);
+                    let at = LegTargets {
+                        torso: &t,
+                        soles: sample.soles,
+                        q_prev: &q_prev,
+                        time,
+                    };
+                    q = solve_legs(legs, &at, pitched, branches)?;
+                    Ok(Some(t.act_point(&crate::center_of_mass(model, data, &q)?)))
+                })?
+                .ok_or(Error::NotConverged {
+                    iterations: 0,
+                    residual: Real::NAN,
+                    stopped_by: "no sample of the walk to start from",
+                })?;
+                (p, q, com)
+            }
+        };
+        let t = SE3::new(rot, p);
+        let (ex, ey) = (sample.target[0] - com.x, sample.target[1] - com.y);
+        let error = crate::math::sqrt(ex * ex + ey * ey);
+        // The offset at the exact solution p* rather than at p (they differ by (J − I) J⁻¹ e, up to about
+        // the tolerance, which the extrapolation would amplify a hundredfold):
+        // o(p*) = target − p* ≈ o(p) + e − J⁻¹ e.
+        let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
+        let step = [
+            (jac[1][1] * ex - jac[0][1] * ey) / det,
+            (jac[0][0] * ey - jac[1][0] * ex) / det,
+        ];
+        state.offsets.rotate_right(1);
+        state.offsets[0] = [
+            com.x - t.translation.x + ex - step[0],
+            com.y - t.translation.y + ey - step[1],
+        ];
+        state.q_prev = q;
+        state.samples += 1;
+        Ok(Corrected {
+            torso: t,
+            q,
+            com,
+            error,
+        })
+    }
+}
+
+/// What the torso correction carries from one sample to the next ([`WalkModel::correct_sample`]).
+#[derive(Clone, Debug)]
+pub(crate) struct CorrectionState {
+    /// The joint angles of the last sample.
+    pub(crate) q_prev: [Real; NQ],
+    /// CoM-to-torso offsets of the last eight samples (floor plane), newest first.
+    offsets: [[Real; 2]; 8],
+    /// The Broyden estimate of the CoM-to-torso Jacobian.
+    pub(crate) jac: [[Real; 2]; 2],
+    /// The leg IK branch each leg followed last (`usize::MAX`: unknown).
+    branches: [usize; 2],
+    /// Samples corrected so far.
+    pub(crate) samples: usize,
+    /// CoM evaluations so far by the fast route and by the reference route, and the samples that fell back
+    /// to the reference route.
+    pub(crate) fast_evaluations: usize,
+    pub(crate) reference_evaluations: usize,
+    pub(crate) fallbacks: usize,
+}
+
+impl CorrectionState {
+    /// The state before the first sample of a walk from the nominal posture `n0`, with the Jacobian `jac`.
+    pub(crate) fn new(n0: &Nominal, jac: [[Real; 2]; 2]) -> Self {
+        Self {
+            q_prev: n0.q,
+            offsets: [[n0.com.x, n0.com.y]; 8],
+            jac,
+            branches: [usize::MAX; 2],
+            samples: 0,
+            fast_evaluations: 0,
+            reference_evaluations: 0,
+            fallbacks: 0,
+        }
+    }
+}
+
+/// One corrected sample: the torso pose, the joint angles, the full model's CoM (world) and its distance
+/// from the target in the floor plane (m).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Corrected {
+    pub(crate) torso: SE3,
+    pub(crate) q: [Real; NQ],
+    pub(crate) com: Vector3,
+    pub(crate) error: Real,
 }
 
 /// Every interval where a joint is outside its range, with the worst excess.

@@ -1,6 +1,7 @@
 //! Instruction-count harness (benches/icount/run.sh): `bipedyn-icount OP N` runs OP N times; callgrind totals
 //! of N and 0 runs give the instructions per call. OPs: fk, rnea, crba, aba (biped11), h31_rnea, h31_crba,
-//! h31_aba (the seeded 31-DOF humanoid tree), stride_simplest, stride_biped, stride_powered.
+//! h31_aba (the seeded 31-DOF humanoid tree), stride_simplest, stride_biped, stride_powered, stream (one tick
+//! of the streaming gait planner of the servo robot, walking), stream_human (of the human-scale biped).
 use bipedyn::model::biped11;
 use bipedyn::sim::math::SVec;
 use bipedyn::sim::stride::{fixed_point, stride, FixedPointOptions, StrideOptions};
@@ -72,6 +73,35 @@ fn main() {
             let g = fixed_point(&w, &w.guess(), &FixedPointOptions::default(), &opts).unwrap();
             for _ in 0..n {
                 stride(&w, black_box(&g.x), &opts).unwrap();
+            }
+        }
+        "stream" | "stream_human" => {
+            // One tick of the streaming gait planner while walking (steps kept queued), primed in the set-up.
+            let biped = if op == "stream" {
+                biped11::Biped11Params::servo_robot()
+            } else {
+                biped11::Biped11Params::default()
+            };
+            let params = bipedyn::gait::plan::WalkParams::for_biped(&biped);
+            let mut s = bipedyn::gait::stream::StreamingPlanner::new(
+                &biped,
+                &params,
+                &bipedyn::gait::stream::StreamOptions::default(),
+            )
+            .unwrap();
+            let mut k = 0;
+            let mut push = |s: &mut bipedyn::gait::StreamingPlanner| {
+                while s.queued_steps() < 4 {
+                    k += 1;
+                    let y = if k % 2 == 1 { -biped.l7 } else { biped.l2 };
+                    s.push_step([k as f64 * params.step_length, y]).unwrap();
+                }
+            };
+            push(&mut s);
+            s.start().unwrap();
+            for _ in 0..n {
+                push(&mut s);
+                black_box(s.next().unwrap());
             }
         }
         other => {

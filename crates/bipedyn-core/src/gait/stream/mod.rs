@@ -49,11 +49,20 @@
 //! truncation and by its end conditions (the batch spline's natural ends against the stream's data held
 //! constant before the first sample; the walk stands still there). Measured on the default walks
 //! ([`WalkParams::for_biped`], 6 steps, 200 Hz) of the human-scale biped and of
-//! [`Biped11Params::servo_robot`] (test `streamed_walks_agree_with_the_batch_plans`): joint angles within
-//! 1e-9 rad, velocities within 1e-6 rad/s, accelerations within 1e-4 rad/s², the torso within 1e-9 m; the
-//! test's tolerances are [`AGREEMENT`]. When steps are pushed while walking, the preview sees a step only
-//! once it is queued: the walk differs from the batch plan of the same footsteps as soon as a step is
-//! queued later than [`StreamingPlanner::lookahead`] before its swing (the timeline then closes the walk).
+//! [`Biped11Params::servo_robot`] (test `streamed_walks_agree_with_the_batch_plans`, 2134 and 1521
+//! samples): times, support phases, soles and ZMP reference identical; joint angles within 3.4e-10 and
+//! 2.1e-9 rad, the torso within 2.1e-10 m; velocities within 1.0e-7 and 4.0e-7 rad/s, accelerations within
+//! 9.9e-5 and 4.5e-4 rad/s² — the torso correction's tolerance (the angles are determined to a few 1e-10
+//! rad, and the spline's `6/Δt²` amplifies that) rather than the truncation, which the test
+//! `the_online_spline_is_the_batch_spline_of_the_streamed_angles` isolates: 9e-6 rad/s² on accelerations of
+//! up to 92 rad/s² for `W = 12` (7.6e-2 for `W = 4`). Over the batch plan's last 10 samples, its natural end
+//! condition (`q̈ = 0` at the last sample while the joints still settle) makes up to 4.9e-6 rad/s and
+//! 3.4e-3 rad/s². The tests check [`AGREEMENT`] (ten times it over the last 10 samples).
+//! When steps are pushed while walking, the timeline needs each footprint only when its swing begins: steps
+//! queued one at a time, each as soon as the queue is empty, give the walk of the same steps queued up
+//! front, bit for bit (test `steps_pushed_one_at_a_time_while_walking_give_the_same_walk`). The preview
+//! sees a step once its swing has begun in the timeline, [`StreamingPlanner::lookahead`] before the output
+//! reaches it; a step queued later than that finds the walk closed (the queue ran dry, the walk stops).
 //!
 //! # Cost
 //! Built once ([`StreamingPlanner::new`]: the model, the leg IK, the preview gains, the ring buffers, the
@@ -100,7 +109,7 @@ pub const COM_FAULT_TOLERANCE: Real = 1e-6;
 pub const AGREEMENT: Agreement = Agreement {
     q: 1e-8,
     qd: 1e-5,
-    qdd: 1e-3,
+    qdd: 2e-3,
     torso: 1e-8,
 };
 

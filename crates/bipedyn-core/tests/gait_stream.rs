@@ -25,7 +25,10 @@ struct Diff {
 }
 
 fn max_abs(a: &[Real], b: &[Real]) -> Real {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, Real::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, Real::max)
 }
 
 fn compare(s: &GaitSample, b: &GaitSample, d: &mut Diff) {
@@ -38,9 +41,10 @@ fn compare(s: &GaitSample, b: &GaitSample, d: &mut Diff) {
     d.q = d.q.max(max_abs(&s.q, &b.q));
     d.qd = d.qd.max(max_abs(&s.qd, &b.qd));
     d.qdd = d.qdd.max(max_abs(&s.qdd, &b.qdd));
-    d.torso = d
-        .torso
-        .max(max_abs(s.torso.translation.as_slice(), b.torso.translation.as_slice()));
+    d.torso = d.torso.max(max_abs(
+        s.torso.translation.as_slice(),
+        b.torso.translation.as_slice(),
+    ));
     d.torso_velocity = d
         .torso_velocity
         .max(max_abs(&s.torso_velocity, &b.torso_velocity));
@@ -106,11 +110,22 @@ fn streamed_walks_agree_with_the_batch_plans() {
         assert!(d.q <= AGREEMENT.q, "{}: q {:e}", biped.name, d.q);
         assert!(d.qd <= AGREEMENT.qd, "{}: qd {:e}", biped.name, d.qd);
         assert!(d.qdd <= AGREEMENT.qdd, "{}: qdd {:e}", biped.name, d.qdd);
-        assert!(d.torso <= AGREEMENT.torso, "{}: torso {:e}", biped.name, d.torso);
+        assert!(
+            d.torso <= AGREEMENT.torso,
+            "{}: torso {:e}",
+            biped.name,
+            d.torso
+        );
         assert!(d.torso_velocity <= AGREEMENT.qd && d.torso_acceleration <= AGREEMENT.qdd);
         // At the end: the angles as everywhere, the derivatives within the batch spline's end effect.
-        assert!(tail.q <= AGREEMENT.q && tail.torso <= AGREEMENT.torso, "{tail:?}");
-        assert!(tail.qd <= 10.0 * AGREEMENT.qd && tail.qdd <= 10.0 * AGREEMENT.qdd, "{tail:?}");
+        assert!(
+            tail.q <= AGREEMENT.q && tail.torso <= AGREEMENT.torso,
+            "{tail:?}"
+        );
+        assert!(
+            tail.qd <= 10.0 * AGREEMENT.qd && tail.qdd <= 10.0 * AGREEMENT.qdd,
+            "{tail:?}"
+        );
         // Then standing where the walk ended, for as long as asked, the CoM settling (the batch plan ends
         // while it still moves by a few 1e-4 rad in the joints).
         let last = plan.sample(plan.len() - 1).unwrap();
@@ -119,10 +134,17 @@ fn streamed_walks_agree_with_the_batch_plans() {
         for _ in 0..1000 {
             s = stream.next().unwrap();
             assert_eq!(s.support, Support::Double);
-            assert_eq!((s.left_sole, s.right_sole), (last.left_sole, last.right_sole));
+            assert_eq!(
+                (s.left_sole, s.right_sole),
+                (last.left_sole, last.right_sole)
+            );
             assert!(max_abs(&s.q, &last.q) < 1e-3, "{:?} vs {:?}", s.q, last.q);
         }
-        assert!(max_abs(&s.qd, &[0.0; 11]) < 1e-5, "still moving: {:?}", s.qd);
+        assert!(
+            max_abs(&s.qd, &[0.0; 11]) < 1e-5,
+            "still moving: {:?}",
+            s.qd
+        );
         let st = stream.stats();
         assert!(st.max_evaluations <= 2 * MAX_COM_ITERATIONS);
         assert!(st.worst_com_error < 1e-9);
@@ -170,7 +192,9 @@ fn the_online_spline_is_the_batch_spline_of_the_streamed_angles() {
             e2 = Real::max(e2, max_abs(&samples[i].qdd, &qdd[i]));
             scale = Real::max(scale, max_abs(&qdd[i], &[0.0; 11]));
         }
-        eprintln!("W = {window}: |Δq̇| {e1:.2e} rad/s, |Δq̈| {e2:.2e} rad/s² (|q̈| up to {scale:.1} rad/s²)");
+        eprintln!(
+            "W = {window}: |Δq̇| {e1:.2e} rad/s, |Δq̈| {e2:.2e} rad/s² (|q̈| up to {scale:.1} rad/s²)"
+        );
         // The truncation error bound |λ|^{W+1} / (1 − |λ|) relative to the largest r = 6 q̈-like term.
         let lambda: Real = 2.0 - (3.0 as Real).sqrt();
         let bound = 6.0 * scale * lambda.powi(window as i32 + 1) / (1.0 - lambda);
@@ -229,7 +253,10 @@ fn a_dry_queue_closes_the_walk_and_new_steps_start_another() {
     assert_eq!(supports, [D, L, D, R, D, L, D]);
     assert!(closing_seen && s.starved() && s.phase() == PlannerPhase::Standing);
     let x = 2.0 * params.step_length;
-    assert_eq!((last.left_sole.translation.x, last.right_sole.translation.x), (x, x));
+    assert_eq!(
+        (last.left_sole.translation.x, last.right_sole.translation.x),
+        (x, x)
+    );
     assert_eq!(last.left_sole.translation.y, biped.l2);
     // Pushed again while standing: a new walk, from the right foot.
     for p in straight_steps(&biped, 3, params.step_length, x) {
@@ -249,7 +276,10 @@ fn a_dry_queue_closes_the_walk_and_new_steps_start_another() {
     assert!(!s.starved());
     // The last footprint (2L + 3L) and the closing one beside it.
     let x = straight_steps(&biped, 3, params.step_length, x)[2][0];
-    assert_eq!((last.left_sole.translation.x, last.right_sole.translation.x), (x, x));
+    assert_eq!(
+        (last.left_sole.translation.x, last.right_sole.translation.x),
+        (x, x)
+    );
 }
 
 #[test]
@@ -273,7 +303,10 @@ fn clearing_the_queue_then_stopping_ends_the_walk_at_the_next_swing() {
     }
     // Two steps walked, then the closing one.
     let x = 2.0 * params.step_length;
-    assert_eq!((t.left_sole.translation.x, t.right_sole.translation.x), (x, x));
+    assert_eq!(
+        (t.left_sole.translation.x, t.right_sole.translation.x),
+        (x, x)
+    );
     assert_eq!(s.phase(), PlannerPhase::Standing);
 }
 
@@ -287,12 +320,21 @@ fn bad_steps_are_typed_errors() {
     };
     let mut s = StreamingPlanner::new(&biped, &params, &options).unwrap();
     let l = params.step_length;
-    assert_eq!(s.push_step([Real::NAN, -biped.l7]), Err(StreamError::NonFiniteStep { index: 0 }));
-    assert_eq!(s.push_step([l, Real::INFINITY]), Err(StreamError::NonFiniteStep { index: 1 }));
+    assert_eq!(
+        s.push_step([Real::NAN, -biped.l7]),
+        Err(StreamError::NonFiniteStep { index: 0 })
+    );
+    assert_eq!(
+        s.push_step([l, Real::INFINITY]),
+        Err(StreamError::NonFiniteStep { index: 1 })
+    );
     // The first step is the right foot's: on the left of the left foot it crosses; on top of it, overlaps.
     assert!(matches!(
         s.push_step([l, biped.l2 + 0.01]),
-        Err(StreamError::StepOverlap { foot: Support::Right, .. })
+        Err(StreamError::StepOverlap {
+            foot: Support::Right,
+            ..
+        })
     ));
     assert!(matches!(
         s.push_step([0.0, biped.l2 - 0.5 * biped.foot_width]),
@@ -300,7 +342,10 @@ fn bad_steps_are_typed_errors() {
     ));
     assert!(matches!(
         s.push_step([10.0 * l, -biped.l7]),
-        Err(StreamError::StepOutOfReach { foot: Support::Right, .. })
+        Err(StreamError::StepOutOfReach {
+            foot: Support::Right,
+            ..
+        })
     ));
     assert!(matches!(
         s.push_step([l, -biped.l7 - 1.0]),
@@ -310,7 +355,10 @@ fn bad_steps_are_typed_errors() {
     for p in straight_steps(&biped, 3, l, 0.0) {
         s.push_step(p).unwrap();
     }
-    assert_eq!(s.push_step([4.0 * l, biped.l2]), Err(StreamError::QueueFull { capacity: 3 }));
+    assert_eq!(
+        s.push_step([4.0 * l, biped.l2]),
+        Err(StreamError::QueueFull { capacity: 3 })
+    );
     s.stop().unwrap();
     assert_eq!(s.stop(), Err(StreamError::StopAlreadyRequested));
     assert_eq!(s.push_step([4.0 * l, biped.l2]), Err(StreamError::Stopping));
@@ -322,21 +370,40 @@ fn bad_steps_are_typed_errors() {
         StreamError::StopAlreadyRequested,
         StreamError::NotWalking,
         StreamError::Unreachable { time: 1.0 },
-        StreamError::JointLimit { time: 1.0, joint: 3, value: 2.0 },
-        StreamError::NotConverged { time: 1.0, residual: 1e-3 },
+        StreamError::JointLimit {
+            time: 1.0,
+            joint: 3,
+            value: 2.0,
+        },
+        StreamError::NotConverged {
+            time: 1.0,
+            residual: 1e-3,
+        },
         StreamError::NonFiniteResult { time: 1.0 },
     ] {
         assert!(!e.to_string().is_empty());
     }
     // Bad options and parameters are errors of the constructor.
     for bad in [
-        StreamOptions { queue_capacity: 0, ..StreamOptions::default() },
-        StreamOptions { spline_window: 0, ..StreamOptions::default() },
-        StreamOptions { spline_window: 65, ..StreamOptions::default() },
+        StreamOptions {
+            queue_capacity: 0,
+            ..StreamOptions::default()
+        },
+        StreamOptions {
+            spline_window: 0,
+            ..StreamOptions::default()
+        },
+        StreamOptions {
+            spline_window: 65,
+            ..StreamOptions::default()
+        },
     ] {
         assert!(StreamingPlanner::new(&biped, &params, &bad).is_err());
     }
-    let nan = WalkParams { step_period: Real::NAN, ..params.clone() };
+    let nan = WalkParams {
+        step_period: Real::NAN,
+        ..params.clone()
+    };
     assert!(StreamingPlanner::new(&biped, &nan, &StreamOptions::default()).is_err());
 }
 
@@ -357,7 +424,11 @@ fn a_long_stream_allocates_nothing_per_tick() {
         for tick in 0..20_000 {
             // Walk for 80 s, then stop, stand, and walk again.
             let walking = !(16_000..17_000).contains(&tick);
-            if walking && s.queued_steps() < 4 && !s.stop_requested() && s.phase() != PlannerPhase::Closing {
+            if walking
+                && s.queued_steps() < 4
+                && !s.stop_requested()
+                && s.phase() != PlannerPhase::Closing
+            {
                 if s.phase() == PlannerPhase::Standing {
                     k = 0;
                     walks += 1;
@@ -405,8 +476,15 @@ fn random_footsteps_never_panic() {
                 let wild = rng.below(6) == 0;
                 let spread = if wild { 1.0 } else { 0.3 * l };
                 let y0 = if foot_right { -biped.l7 } else { biped.l2 };
-                let p = [x + l + rng.uniform(-spread, spread), y0 + rng.uniform(-spread, spread)];
-                let p = if rng.below(40) == 0 { [Real::NAN, p[1]] } else { p };
+                let p = [
+                    x + l + rng.uniform(-spread, spread),
+                    y0 + rng.uniform(-spread, spread),
+                ];
+                let p = if rng.below(40) == 0 {
+                    [Real::NAN, p[1]]
+                } else {
+                    p
+                };
                 match s.push_step(p) {
                     Ok(()) => {
                         foot_right = !foot_right;

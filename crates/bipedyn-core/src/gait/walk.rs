@@ -462,7 +462,11 @@ impl WalkModel {
     }
 
     /// The nominal posture for `params` (its CoM height is the cart-table model's).
-    pub(crate) fn nominal(&mut self, biped: &Biped11Params, params: &WalkParams) -> Result<Nominal> {
+    pub(crate) fn nominal(
+        &mut self,
+        biped: &Biped11Params,
+        params: &WalkParams,
+    ) -> Result<Nominal> {
         let rot = SE3::rot_y(params.torso_pitch).rotation;
         let pitched = params.torso_pitch != 0.0;
         let torso = SE3::new(rot, Vector3::new(0.0, 0.0, params.pelvis_height));
@@ -492,7 +496,11 @@ impl WalkModel {
     /// posture. The planner then keeps it current by Broyden's update from every correction step: it varies
     /// by a few per cent along a walk, and the updated matrix makes the Newton-like step `p += jac⁻¹ e`
     /// converge in one step almost always.
-    pub(crate) fn initial_jacobian(&mut self, biped: &Biped11Params, n0: &Nominal) -> Result<[[Real; 2]; 2]> {
+    pub(crate) fn initial_jacobian(
+        &mut self,
+        biped: &Biped11Params,
+        n0: &Nominal,
+    ) -> Result<[[Real; 2]; 2]> {
         let mut jac = [[0.0; 2]; 2];
         for k in 0..2 {
             let mut com_at = |delta: Real| -> Result<Vector3> {

@@ -360,7 +360,11 @@ impl StreamingPlanner {
     /// [`StreamingPlanner::push_step`], and `params.interrupt` is not looked at), standing at the batch
     /// planner's initial footprints (the sole frames at `(0, l2)` and `(0, −l7)`), a walk possible from
     /// `params.settle_time` on. Allocates everything the stream needs.
-    pub fn new(biped: &Biped11Params, params: &WalkParams, options: &StreamOptions) -> Result<Self> {
+    pub fn new(
+        biped: &Biped11Params,
+        params: &WalkParams,
+        options: &StreamOptions,
+    ) -> Result<Self> {
         params.validate(biped)?;
         if !(1..=10_000).contains(&options.queue_capacity) {
             return Err(Error::InvalidParameter {
@@ -633,7 +637,8 @@ impl StreamingPlanner {
         st.fast_evaluations = self.correction.fast_evaluations as u64;
         st.reference_evaluations = self.correction.reference_evaluations as u64;
         st.fallbacks = self.correction.fallbacks as u64;
-        let used = self.correction.fast_evaluations + self.correction.reference_evaluations - before;
+        let used =
+            self.correction.fast_evaluations + self.correction.reference_evaluations - before;
         st.max_evaluations = st.max_evaluations.max(used);
         if !(c.torso.translation.iter().all(|x| x.is_finite()) && c.q.iter().all(|x| x.is_finite()))
         {
@@ -650,7 +655,7 @@ impl StreamingPlanner {
                 }
             }
         }
-        if !(c.error <= COM_FAULT_TOLERANCE) {
+        if c.error.is_nan() || c.error > COM_FAULT_TOLERANCE {
             return Err(StreamError::NotConverged {
                 time,
                 residual: c.error,

@@ -250,11 +250,13 @@ impl Timeline {
             _ => stance[1] - position[1],
         };
         if side <= 0.0 || (side < self.foot[1] && dx.abs() < self.foot[0]) {
-            return Err(StreamError::StepOverlap { foot, lateral: side });
+            return Err(StreamError::StepOverlap {
+                foot,
+                lateral: side,
+            });
         }
         let dy = side - self.hip_spacing;
-        let stretch =
-            sqrt(self.hip_to_ankle * self.hip_to_ankle + 0.25 * (dx * dx + dy * dy));
+        let stretch = sqrt(self.hip_to_ankle * self.hip_to_ankle + 0.25 * (dx * dx + dy * dy));
         if stretch > self.longest * 0.999 {
             return Err(StreamError::StepOutOfReach {
                 foot,

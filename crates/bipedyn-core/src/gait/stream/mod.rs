@@ -43,8 +43,8 @@
 //! # Agreement with the batch planner
 //! Given the footsteps of a batch plan (and a stop request), the stream reproduces its samples: the same
 //! times and support phases, the same soles and ZMP reference (bit for bit: the same formulas in the same
-//! order), the cart-table CoM to rounding (the preview sum taken directly instead of by the backward
-//! recursion), hence the joint angles to the torso correction's tolerance
+//! order), the cart-table CoM to rounding (the same controller and the same `N`-sample horizon — the batch
+//! planner too previews only `N` samples — the sum taken directly instead of by the backward recursion), hence the joint angles to the torso correction's tolerance
 //! ([`COM_TOLERANCE`](super::walk::COM_TOLERANCE)); the velocities and accelerations differ by the spline's
 //! truncation and by its end conditions (the batch spline's natural ends against the stream's data held
 //! constant before the first sample; the walk stands still there). Measured on the default walks
@@ -70,8 +70,12 @@
 //! long stream), never panics and does bounded work: one timeline sample, `2N` multiply-adds of the
 //! preview, one torso correction (at most `2 ×` [`MAX_COM_ITERATIONS`] CoM evaluations: the counts are
 //! kept in [`StreamStats`]), `14 (2W + 1)` multiply-adds of the spline. The first call primes the pipeline
-//! (`N + W + 2` samples: about as much work as that many ticks). Instructions per tick (callgrind,
-//! `benches/icount`, op `stream`): see the README's performance table.
+//! (`N + W + 2` samples: about as much work as that many ticks). Measured while walking (callgrind,
+//! `benches/icount/run.sh`, ops `stream` and `stream_human`, 23 Dec 2026): 10,400 instructions per tick
+//! for the servo robot and 9,800 for the human-scale biped at 200 Hz (`N` = 320, `W` = 12), of which the
+//! torso correction (leg IK and CoM by sines and cosines, 1.5 CoM evaluations per sample on average, 4 at
+//! most in the tests) takes about half and the preview sum most of the rest; the CoM evaluations per
+//! sample stayed at most 4 over the tests' walks (the bound is `2 ×` [`MAX_COM_ITERATIONS`]).
 //!
 //! # Errors
 //! Every failure is a [`StreamError`] value (`Copy`, no allocation); after a failure of
@@ -336,6 +340,8 @@ pub struct StreamingPlanner {
     window: usize,
     /// The timeline's samples `P − N − W − 2 ..= P` (ring, by sample index modulo its length).
     task: Vec<TaskSample>,
+    /// Their ZMP references, contiguous for the preview sum (the same ring indices).
+    zref: Vec<Point2>,
     /// The cart-table states of the two axes and their summed ZMP errors.
     cart: [Vector3; 2],
     sum_e: [Real; 2],
@@ -426,6 +432,7 @@ impl StreamingPlanner {
             horizon,
             window,
             task: alloc::vec![TaskSample::STANDING; horizon + window + 3],
+            zref: alloc::vec![[0.0; 2]; horizon + window + 3],
             cart: [Vector3::zeros(); 2],
             sum_e: [0.0; 2],
             joints: alloc::vec![
@@ -560,7 +567,9 @@ impl StreamingPlanner {
         let p = self.produced;
         let t = p as Real * self.dt;
         let ct = self.task.len();
-        self.task[p % ct] = self.timeline.sample(t);
+        let ts = self.timeline.sample(t);
+        self.task[p % ct] = ts;
+        self.zref[p % ct] = ts.zmp;
         self.produced += 1;
         let Some(k) = p.checked_sub(self.horizon) else {
             return Ok(None);
@@ -578,19 +587,19 @@ impl StreamingPlanner {
     fn preview_step(&mut self, k: usize) -> [Real; 2] {
         let ctl = &self.preview;
         let ct = self.task.len();
-        let zk = self.task[k % ct].zmp;
+        let zk = self.zref[k % ct];
         // Σ_{j=1}^{N} G_p(j) p_ref(k + j) over the ring (two runs: up to its end, then from its start).
         let mut sum = [0.0; 2];
         let first = (k + 1) % ct;
         let n1 = self.horizon.min(ct - first);
         let (g1, g2) = ctl.gain_preview.split_at(n1);
-        for (g, s) in g1.iter().zip(&self.task[first..first + n1]) {
-            sum[0] += g * s.zmp[0];
-            sum[1] += g * s.zmp[1];
+        for (g, z) in g1.iter().zip(&self.zref[first..first + n1]) {
+            sum[0] += g * z[0];
+            sum[1] += g * z[1];
         }
-        for (g, s) in g2.iter().zip(&self.task[..g2.len()]) {
-            sum[0] += g * s.zmp[0];
-            sum[1] += g * s.zmp[1];
+        for (g, z) in g2.iter().zip(&self.zref[..g2.len()]) {
+            sum[0] += g * z[0];
+            sum[1] += g * z[1];
         }
         let mut com = [0.0; 2];
         for a in 0..2 {

@@ -35,6 +35,7 @@ __all__ = [
     "StrideBatch",
     "WalkParams",
     "WalkResult",
+    "StreamingPlanner",
     "plan_walk",
     "_panic_for_tests",
     "_panic_in_thread_for_tests",
@@ -1551,6 +1552,61 @@ class WalkResult:
     @property
     def params(self) -> WalkParams:
         """The parameters of the walk."""
+
+@final
+class StreamingPlanner:
+    """The streaming gait planner of biped11 (`bipedyn.gait.StreamingPlanner`): the walk one tick at a time,
+    the next steps queued while walking (Kajita et al. 2003 preview control run online; the Rust docs of
+    ``bipedyn_core::gait::stream`` give the method and its agreement with `plan_walk`).
+    ``StreamingPlanner(params, *, queue_capacity=16, spline_window=12)``: the biped and walking parameters of
+    ``params`` (its ``steps`` and ``step_length`` are not used: footprints come from `push_step`). The samples
+    run ``lookahead`` seconds behind the planner's timeline: a step must be queued that long before its swing,
+    or the walk closes (the feet side by side) instead.
+    """
+    def __new__(cls, params: WalkParams, *, queue_capacity: int = 16, spline_window: int = 12) -> StreamingPlanner: ...
+    def push_step(self, x: float, y: float) -> None:
+        """Queues the footprint ``(x, y)`` (m, world) of the next swing; the feet alternate, the right one first
+        after standing. Raises `NonFinite`, `TooLarge` (queue full), `BipedynError` (stopping),
+        `InvalidParameter` (the feet would cross or overlap), `Unreachable` (too far for the legs).
+        """
+    def stop(self) -> None:
+        """Requests the end of the walk once the queued steps are walked (raises `BipedynError` when a stop was
+        already requested, the walk is closing, or there is nothing to stop).
+        """
+    def clear_steps(self) -> int:
+        """Drops the queued steps whose swing has not begun; returns how many."""
+    def take(self, n: int) -> dict[str, Any]:
+        """The next ``n`` samples: ``t`` (n,), ``support`` (n,) int8 (0 double, 1 left, 2 right), ``q``, ``qd``,
+        ``qdd`` (n, 11), ``torso``, ``left_sole``, ``right_sole`` (n, 4, 4), ``torso_velocity``,
+        ``torso_acceleration`` (n, 3), ``zmp_ref`` (n, 2). A failure raises its error and the planner stays
+        faulted.
+        """
+    @property
+    def phase(self) -> Literal["standing", "walking", "closing"]:
+        """The timeline's phase (``lookahead`` ahead of the samples)."""
+    @property
+    def queued_steps(self) -> int:
+        """Steps queued and not begun."""
+    @property
+    def queue_capacity(self) -> int:
+        """The queue's capacity."""
+    @property
+    def stop_requested(self) -> bool:
+        """Whether a stop is pending."""
+    @property
+    def starved(self) -> bool:
+        """Whether the last walk closed because the queue ran dry."""
+    @property
+    def lookahead(self) -> float:
+        """How far the timeline runs ahead of the samples (s)."""
+    @property
+    def dt(self) -> float:
+        """The sample period (s)."""
+    @property
+    def stats(self) -> dict[str, Any]:
+        """Counts of the work done: ``samples``, ``corrected``, ``fast_evaluations``, ``reference_evaluations``,
+        ``fallbacks``, ``max_evaluations``, ``worst_com_error`` (m).
+        """
 
 def plan_walk(params: WalkParams) -> WalkResult:
     """Plans a walk of biped11 and checks it under the ZMP criterion (`bipedyn.gait.plan` wraps this).

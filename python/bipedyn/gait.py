@@ -17,9 +17,9 @@ from __future__ import annotations
 from typing import Any
 
 from ._errors import ArgumentTypeError
-from ._native import Biped11Params, WalkParams, WalkResult, plan_walk
+from ._native import Biped11Params, StreamingPlanner, WalkParams, WalkResult, plan_walk
 
-__all__ = ["WalkParams", "WalkResult", "plan", "SUPPORT_NAMES"]
+__all__ = ["WalkParams", "WalkResult", "StreamingPlanner", "plan", "SUPPORT_NAMES"]
 
 #: The meaning of the codes in ``WalkResult.support``.
 SUPPORT_NAMES = ("double", "left", "right")

@@ -128,6 +128,34 @@ EXPECTED: dict[str, tuple[type[bd.BipedynError], str, dict[str, Any]]] = {
         {"what": "recorded samples", "requested": 2**40, "limit": None},
     ),
     "sim.Core": (bd.UnknownName, "unknown joint 'tail'", {"kind": "joint", "name": "tail"}),
+    # The streaming gait planner (bipedyn.gait.StreamingPlanner).
+    "stream.NonFiniteStep": (bd.NonFinite, "footstep coordinate 1 is not finite", {"index": 1}),
+    "stream.QueueFull": (bd.TooLarge, "the footstep queue is full (16 steps)", {"capacity": 16}),
+    "stream.StepOverlap": (
+        bd.InvalidParameter,
+        "the left footprint would cross or overlap the other foot (lateral distance 0.01 m)",
+        {"foot": "left", "lateral": 0.01},
+    ),
+    "stream.StepOutOfReach": (
+        bd.Unreachable,
+        "the right footprint is out of reach: the legs would need 0.25 m, at most 0.125 m",
+        {"foot": "right", "stretch": 0.25, "limit": 0.125},
+    ),
+    "stream.Stopping": (bd.BipedynError, "the walk is closing: no step accepted until standing", {}),
+    "stream.StopAlreadyRequested": (bd.BipedynError, "a stop was already requested", {}),
+    "stream.NotWalking": (bd.BipedynError, "nothing to stop: standing with no step queued", {}),
+    "stream.Unreachable": (bd.Unreachable, "at t = 2.5 s: the legs cannot reach the soles", {"time": 2.5}),
+    "stream.JointLimit": (
+        bd.JointLimit,
+        "at t = 2.5 s: joint 'left_knee' = 2.25 rad outside its range",
+        {"time": 2.5, "joint": 3, "value": 2.25},
+    ),
+    "stream.NotConverged": (
+        bd.NotConverged,
+        "at t = 2.5 s: the torso correction left the CoM 0.001 m from its target",
+        {"time": 2.5, "residual": 0.001},
+    ),
+    "stream.NonFiniteResult": (bd.NonFinite, "at t = 2.5 s: a planned value is not finite", {"time": 2.5}),
 }
 
 

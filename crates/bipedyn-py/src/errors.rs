@@ -390,6 +390,59 @@ error_table! {
     }
 }
 
+// The streaming gait planner's errors (`bipedyn_core::gait::stream`).
+use bipedyn_core::gait::stream::StreamError;
+
+impl Attr for bipedyn_core::gait::plan::Support {
+    fn attr(&self, py: Python<'_>) -> Py<PyAny> {
+        obj(py, bipedyn_core::names::Named::as_str(*self))
+    }
+}
+
+error_table! {
+    /// The row of a streaming planner error: its exception class and attributes.
+    fn stream_row, const STREAM_ROWS, fn stream_examples(py, e: &StreamError) {
+        "stream.NonFiniteStep": StreamError::NonFiniteStep { index } => (Kind::NonFinite, attrs![py; index]),
+            example StreamError::NonFiniteStep { index: 1 };
+        "stream.QueueFull": StreamError::QueueFull { capacity } => (Kind::TooLarge, attrs![py; capacity]),
+            example StreamError::QueueFull { capacity: 16 };
+        "stream.StepOverlap": StreamError::StepOverlap { foot, lateral } =>
+            (Kind::InvalidParameter, attrs![py; foot, lateral]),
+            example StreamError::StepOverlap { foot: bipedyn_core::gait::plan::Support::Left, lateral: 0.01 };
+        "stream.StepOutOfReach": StreamError::StepOutOfReach { foot, stretch, limit } =>
+            (Kind::Unreachable, attrs![py; foot, stretch, limit]),
+            example StreamError::StepOutOfReach {
+                foot: bipedyn_core::gait::plan::Support::Right,
+                stretch: 0.25,
+                limit: 0.125,
+            };
+        "stream.Stopping": StreamError::Stopping => (Kind::Base, vec![]),
+            example StreamError::Stopping;
+        "stream.StopAlreadyRequested": StreamError::StopAlreadyRequested => (Kind::Base, vec![]),
+            example StreamError::StopAlreadyRequested;
+        "stream.NotWalking": StreamError::NotWalking => (Kind::Base, vec![]),
+            example StreamError::NotWalking;
+        "stream.Unreachable": StreamError::Unreachable { time } => (Kind::Unreachable, attrs![py; time]),
+            example StreamError::Unreachable { time: 2.5 };
+        "stream.JointLimit": StreamError::JointLimit { time, joint, value } =>
+            (Kind::JointLimit, attrs![py; time, joint, value]),
+            example StreamError::JointLimit { time: 2.5, joint: 3, value: 2.25 };
+        "stream.NotConverged": StreamError::NotConverged { time, residual } =>
+            (Kind::NotConverged, attrs![py; time, residual]),
+            example StreamError::NotConverged { time: 2.5, residual: 0.001 };
+        "stream.NonFiniteResult": StreamError::NonFiniteResult { time } => (Kind::NonFinite, attrs![py; time]),
+            example StreamError::NonFiniteResult { time: 2.5 };
+    }
+}
+
+/// Converts a streaming planner error into its Python exception (class per variant, fields as attributes).
+pub fn stream_error(e: &StreamError) -> PyErr {
+    Python::attach(|py| {
+        let (_, (kind, attrs)) = stream_row(py, e);
+        make(py, kind, &e.to_string(), &attrs)
+    })
+}
+
 /// Converts a core error into its Python exception (class per variant, fields as attributes).
 pub fn core_error(e: &Error) -> PyErr {
     Python::attach(|py| {
@@ -437,7 +490,12 @@ pub use self::IntoPy as SimPy;
 
 /// The rows of both error tables (core, then simulator), in order: a hidden test hook.
 pub fn example_rows() -> Vec<&'static str> {
-    CORE_ROWS.iter().chain(SIM_ROWS).copied().collect()
+    CORE_ROWS
+        .iter()
+        .chain(SIM_ROWS)
+        .chain(STREAM_ROWS)
+        .copied()
+        .collect()
 }
 
 /// Raises the example of the table row `row` through the same mapping as every binding (a hidden test hook);
@@ -446,16 +504,23 @@ pub fn raise_example(row: &str) -> PyResult<()> {
     Python::attach(|py| {
         let core = CORE_ROWS.iter().position(|r| *r == row);
         let sim = SIM_ROWS.iter().position(|r| *r == row);
-        let (hit, e) = match (core, sim) {
-            (Some(i), _) => {
+        let stream = STREAM_ROWS.iter().position(|r| *r == row);
+        let (hit, e) = match (core, sim, stream) {
+            (Some(i), _, _) => {
                 let e = core_examples().swap_remove(i);
                 (core_row(py, &e).0, core_error(&e))
             }
-            (None, Some(i)) => {
+            (None, Some(i), _) => {
                 let e = sim_examples().swap_remove(i);
                 (sim_row(py, &e).0, sim_error(&e))
             }
-            (None, None) => return Err(err(Kind::ArgumentValue, format!("no error row {row:?}"))),
+            (None, None, Some(i)) => {
+                let e = stream_examples().swap_remove(i);
+                (stream_row(py, &e).0, stream_error(&e))
+            }
+            (None, None, None) => {
+                return Err(err(Kind::ArgumentValue, format!("no error row {row:?}")))
+            }
         };
         if hit == row {
             Err(e)

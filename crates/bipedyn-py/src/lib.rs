@@ -13,6 +13,7 @@ mod gait;
 mod ik;
 mod model;
 mod params;
+mod stream;
 mod urdf;
 mod walkers;
 mod watch;
@@ -108,6 +109,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<gait::PyWalkParams>()?;
     m.add_class::<gait::PyWalkResult>()?;
     m.add_function(wrap_pyfunction!(gait::plan_walk, m)?)?;
+    m.add_class::<stream::PyStreamingPlanner>()?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(_raise_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(_error_kinds_for_tests, m)?)?;

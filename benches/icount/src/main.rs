@@ -1,7 +1,8 @@
 //! Instruction-count harness (benches/icount/run.sh): `bipedyn-icount OP N` runs OP N times; callgrind totals
 //! of N and 0 runs give the instructions per call. OPs: fk, rnea, crba, aba (biped11), h31_rnea, h31_crba,
 //! h31_aba (the seeded 31-DOF humanoid tree), stride_simplest, stride_biped, stride_powered, stream (one tick
-//! of the streaming gait planner of the servo robot, walking), stream_human (of the human-scale biped).
+//! of the streaming gait planner of the servo robot, walking), stream_human (of the human-scale biped),
+//! stream_pitched (the servo robot with its torso leaning by 0.1 rad: the reference route of the correction).
 use bipedyn::model::biped11;
 use bipedyn::sim::math::SVec;
 use bipedyn::sim::stride::{fixed_point, stride, FixedPointOptions, StrideOptions};
@@ -75,14 +76,18 @@ fn main() {
                 stride(&w, black_box(&g.x), &opts).unwrap();
             }
         }
-        "stream" | "stream_human" => {
+        "stream" | "stream_human" | "stream_pitched" => {
             // One tick of the streaming gait planner while walking (steps kept queued), primed in the set-up.
-            let biped = if op == "stream" {
+            let biped = if op != "stream_human" {
                 biped11::Biped11Params::servo_robot()
             } else {
                 biped11::Biped11Params::default()
             };
-            let params = bipedyn::gait::plan::WalkParams::for_biped(&biped);
+            let params = bipedyn::gait::plan::WalkParams {
+                // A leaning torso: the torso correction by its reference route at every sample.
+                torso_pitch: if op == "stream_pitched" { 0.1 } else { 0.0 },
+                ..bipedyn::gait::plan::WalkParams::for_biped(&biped)
+            };
             let mut s = bipedyn::gait::stream::StreamingPlanner::new(
                 &biped,
                 &params,

@@ -523,3 +523,46 @@ fn random_footsteps_never_panic() {
     eprintln!("{ok_ticks} ticks, {faults} faults, {refused} steps refused");
     assert!(ok_ticks > 1000 && refused > 0);
 }
+
+#[test]
+fn a_pitched_torso_streams_by_the_reference_route_and_agrees_too() {
+    // A leaning torso leaves the fast route of the torso correction (the batch planner's rule): every
+    // sample goes by the reference route (full leg IK and CoM by forward kinematics), in both planners.
+    let biped = Biped11Params::default();
+    let params = WalkParams {
+        steps: 2,
+        torso_pitch: 0.1,
+        ..WalkParams::for_biped(&biped)
+    };
+    let mut batch = GaitPlanner::new(&biped).unwrap();
+    let plan = batch.plan_walk(&params).unwrap().clone();
+    let steps: Vec<[Real; 2]> = plan.task.footsteps[2..2 + params.steps]
+        .iter()
+        .map(|f| f.position)
+        .collect();
+    let mut stream = stream_of(&biped, &params, &steps);
+    let (mut d, mut tail) = (Diff::default(), Diff::default());
+    for i in 0..plan.len() {
+        let s = stream.next().unwrap();
+        compare(
+            &s,
+            &plan.sample(i).unwrap(),
+            if i + TAIL >= plan.len() {
+                &mut tail
+            } else {
+                &mut d
+            },
+        );
+    }
+    let st = stream.stats();
+    eprintln!("pitched: {d:?}; {st:?}");
+    assert_eq!(st.fast_evaluations, 0);
+    assert_eq!(st.fallbacks, st.corrected);
+    assert!(st.max_evaluations <= MAX_COM_ITERATIONS);
+    assert!(
+        d.q <= AGREEMENT.q
+            && d.qd <= AGREEMENT.qd
+            && d.qdd <= AGREEMENT.qdd
+            && d.torso <= AGREEMENT.torso
+    );
+}

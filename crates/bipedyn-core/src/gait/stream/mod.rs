@@ -75,7 +75,10 @@
 //! for the servo robot and 9,800 for the human-scale biped at 200 Hz (`N` = 320, `W` = 12), of which the
 //! torso correction (leg IK and CoM by sines and cosines, 1.5 CoM evaluations per sample on average, 4 at
 //! most in the tests) takes about half and the preview sum most of the rest; the CoM evaluations per
-//! sample stayed at most 4 over the tests' walks (the bound is `2 ×` [`MAX_COM_ITERATIONS`]).
+//! sample stayed at most 4 over the tests' walks (the bound is `2 ×` [`MAX_COM_ITERATIONS`]). A leaning
+//! torso (`WalkParams::torso_pitch` ≠ 0) leaves the fast route, as in the batch planner (the soles are then
+//! solved for their normal only, the foot yaw free): every sample goes by the reference route, 29,500
+//! instructions per tick for the servo robot at 0.1 rad (op `stream_pitched`).
 //!
 //! # Errors
 //! Every failure is a [`StreamError`] value (`Copy`, no allocation); after a failure of
@@ -284,7 +287,8 @@ pub struct StreamStats {
     pub fast_evaluations: u64,
     /// CoM evaluations by the reference route, in all.
     pub reference_evaluations: u64,
-    /// Samples that fell back to the reference route.
+    /// Samples corrected by the reference route (all of them when the fast route does not apply: a pitched
+    /// torso).
     pub fallbacks: u64,
     /// The most CoM evaluations (both routes) of one sample.
     pub max_evaluations: usize,

@@ -15,6 +15,7 @@ mod gait;
 mod ik;
 mod model;
 mod params;
+mod stream;
 mod urdf;
 mod walkers;
 mod watch;
@@ -115,6 +116,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     control::register_servo(m)?;
     m.add_class::<contact_sim::PyContactSimulator>()?;
     m.add_function(wrap_pyfunction!(contact_sim::biped11_urdf_with_soles, m)?)?;
+    m.add_class::<stream::PyStreamingPlanner>()?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(_raise_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(_error_kinds_for_tests, m)?)?;

@@ -62,6 +62,10 @@ pub use algorithm::christoffel::{
 };
 pub use algorithm::com::{center_of_mass, com_jacobian};
 pub use algorithm::configuration::{difference, integrate};
+pub use algorithm::contact::{
+    constrained_dynamics, impulse_dynamics, Baumgarte, Contact, ContactData, ContactKind,
+    ProximalSettings,
+};
 pub use algorithm::coriolis::{coriolis_matrix, mass_matrix_time_derivative};
 pub use algorithm::crba::{crba, mass_matrix_reference};
 pub use algorithm::energy::{kinetic_energy, mechanical_energy, potential_energy};

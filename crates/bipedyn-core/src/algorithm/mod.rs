@@ -6,6 +6,7 @@ pub mod cholesky;
 pub mod christoffel;
 pub mod com;
 pub mod configuration;
+pub mod contact;
 pub mod coriolis;
 pub mod crba;
 pub mod energy;

@@ -60,6 +60,7 @@ _BifurcationKind = Literal["period_doubling", "fold", "neimark_sacker"]
 _Attractor = Literal["periodic", "chaotic", "not converged", "fell"]
 _Controller = Union[None, "HipPD", Callable[[float, "_FloatArray"], float]]
 _Reference = Literal["world", "local"]
+_ContactKind = Literal["3d", "6d"]
 _Support = Literal["left", "right", "double"]
 _Side = Literal["left", "right"]
 
@@ -580,6 +581,43 @@ class Model:
         """The model re-rooted at ``frame`` (name or index; e.g. a sole): that frame becomes the fixed root, with
         gravity ``gravity`` (shape (3,), in the new root frame; default (0, 0, −9.80665)). Returns
         ``(model, q_index, q_sign)``: old ``q[k]`` is ``q_sign[k] * q_new[q_index[k]]``.
+        """
+    # ---- Constrained and impulse dynamics (crates/bipedyn-py/src/contact.rs). ----
+    def constrained_dynamics(
+        self,
+        q: npt.ArrayLike,
+        v: npt.ArrayLike,
+        tau: npt.ArrayLike,
+        contacts: Sequence[tuple[str, _ContactKind] | tuple[str, _ContactKind, _Reference]],
+        *,
+        baumgarte: tuple[float, float] = (0.0, 0.0),
+        anchor_q: npt.ArrayLike | None = None,
+        mu: float = 0.0,
+        tolerance: float = 1e-12,
+        max_iterations: int = 100,
+    ) -> tuple[_FloatArray, _FloatArray]:
+        """Forward dynamics under rigid contact constraints: ``(ddq, forces)`` with ``M ddq + h = tau + Jᵀ forces``
+        and ``J ddq + J̇ v = −kd J v − kp e`` (Pinocchio's ``constraintDynamics``).
+
+        ``contacts``: ``(frame, kind)`` or ``(frame, kind, reference)``; ``kind`` ``"3d"`` (point, force in N) or
+        ``"6d"`` (flat sole: force N then moment N·m about the frame origin); ``reference`` ``"local"`` (default)
+        or ``"world"``. ``baumgarte = (kp, kd)`` (1/s², 1/s); ``anchor_q``: the configuration whose frame
+        placements the ``kp`` term holds the contacts at. ``mu > 0`` resolves redundant contacts by the proximal
+        iteration; with ``mu = 0`` they raise ``Singular``.
+        """
+    def impulse_dynamics(
+        self,
+        q: npt.ArrayLike,
+        v: npt.ArrayLike,
+        contacts: Sequence[tuple[str, _ContactKind] | tuple[str, _ContactKind, _Reference]],
+        *,
+        restitution: float = 0.0,
+        mu: float = 0.0,
+        tolerance: float = 1e-12,
+        max_iterations: int = 100,
+    ) -> tuple[_FloatArray, _FloatArray]:
+        """Impulse dynamics of a rigid impact: ``(v_after, impulses)`` with ``M (v_after − v) = Jᵀ impulses`` and
+        ``J v_after = −restitution · J v`` (Pinocchio's ``impulseDynamics``); ``restitution`` in [0, 1].
         """
     def ik(
         self,

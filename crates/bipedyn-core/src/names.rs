@@ -79,6 +79,7 @@ macro_rules! named {
 }
 
 named!(crate::algorithm::jacobian::ReferenceFrame, "reference", World => "world", Local => "local");
+named!(crate::algorithm::contact::ContactKind, "contact kind", Point => "3d", Surface => "6d");
 named!(crate::model::dh::DhConvention, "convention", Standard => "standard", Modified => "modified");
 named!(crate::model::dh::DhJointType, "joint type", Revolute => "revolute", Prismatic => "prismatic");
 named!(crate::model::FrameKind, "frame kind",
@@ -112,6 +113,7 @@ mod tests {
     #[test]
     fn every_name_reads_back_and_a_wrong_one_lists_the_choices() {
         round_trip::<ReferenceFrame>();
+        round_trip::<crate::algorithm::contact::ContactKind>();
         round_trip::<DhConvention>();
         round_trip::<DhJointType>();
         round_trip::<FrameKind>();

@@ -5,6 +5,7 @@
 //! Built by maturin from the root `pyproject.toml` (`pip install .`) as an abi3 wheel (CPython ≥ 3.9). Not a
 //! default workspace member: a plain `cargo build` does not need Python.
 
+mod contact;
 mod convert;
 mod dynamics;
 mod errors;

@@ -80,7 +80,8 @@ use super::crba::crba_unchecked;
 use super::jacobian::{frame_jacobian, frame_jacobian_dot_times_v, ReferenceFrame};
 use super::rnea::rnea_unchecked;
 
-/// What a contact constrains.
+/// What a contact constrains. Named `"3d"` and `"6d"` ([`Named`](crate::names::Named)), as in the Python
+/// bindings.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ContactKind {
@@ -98,14 +99,6 @@ impl ContactKind {
         match self {
             ContactKind::Point => 3,
             ContactKind::Surface => 6,
-        }
-    }
-
-    /// `"3d"` or `"6d"` (the names of the Python bindings).
-    pub const fn label(self) -> &'static str {
-        match self {
-            ContactKind::Point => "3d",
-            ContactKind::Surface => "6d",
         }
     }
 }

@@ -590,7 +590,7 @@ class Model:
         tau: npt.ArrayLike,
         contacts: Sequence[tuple[str, _ContactKind] | tuple[str, _ContactKind, _Reference]],
         *,
-        baumgarte: tuple[float, float] = (0.0, 0.0),
+        baumgarte: tuple[float, float] = ...,
         anchor_q: npt.ArrayLike | None = None,
         mu: float = 0.0,
         tolerance: float = 1e-12,

@@ -1,6 +1,7 @@
 //! Instruction-count harness (benches/icount/run.sh): `bipedyn-icount OP N` runs OP N times; callgrind totals
 //! of N and 0 runs give the instructions per call. OPs: fk, rnea, crba, aba (biped11), h31_rnea, h31_crba,
-//! h31_aba (the seeded 31-DOF humanoid tree), stride_simplest, stride_biped, stride_powered.
+//! h31_aba (the seeded 31-DOF humanoid tree), stride_simplest, stride_biped, stride_powered, contact_fd and
+//! contact_impulse (biped11 on a free flyer held at both soles by 6-D contacts).
 use bipedyn::model::biped11;
 use bipedyn::sim::math::SVec;
 use bipedyn::sim::stride::{fixed_point, stride, FixedPointOptions, StrideOptions};
@@ -72,6 +73,28 @@ fn main() {
             let g = fixed_point(&w, &w.guess(), &FixedPointOptions::default(), &opts).unwrap();
             for _ in 0..n {
                 stride(&w, black_box(&g.x), &opts).unwrap();
+            }
+        }
+        "contact_fd" | "contact_impulse" => {
+            use bipedyn::{Baumgarte, Contact, ContactData, ProximalSettings, ReferenceFrame};
+            let ff = bipedyn::add_free_flyer(&model, "base").unwrap();
+            let mut d = Data::new(&ff);
+            let mut qf = ff.neutral();
+            qf[7..].copy_from_slice(&q);
+            let vf: Vec<f64> = (0..ff.nv()).map(|i| 0.3 * (i as f64 + 2.0).cos()).collect();
+            let contacts = [biped11::LEFT_SOLE, biped11::RIGHT_SOLE]
+                .iter()
+                .map(|f| Contact::surface(&ff, f, ReferenceFrame::Local).unwrap())
+                .collect();
+            let mut cd = ContactData::new(&ff, contacts).unwrap();
+            let (gains, prox) = (Baumgarte { kp: 0.0, kd: 10.0 }, ProximalSettings::default());
+            for _ in 0..n {
+                if op == "contact_fd" {
+                    bipedyn::constrained_dynamics(&ff, &mut d, &mut cd, black_box(&qf), &vf, &vf, &gains, &prox)
+                        .unwrap();
+                } else {
+                    bipedyn::impulse_dynamics(&ff, &mut d, &mut cd, black_box(&qf), &vf, 0.0, &prox).unwrap();
+                }
             }
         }
         other => {

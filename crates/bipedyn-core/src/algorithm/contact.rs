@@ -450,14 +450,14 @@ pub fn constrained_dynamics(
     solve_lower(&data.mass_matrix_cholesky, cdata.ddq.as_mut_slice());
     solve_upper(&data.mass_matrix_cholesky, cdata.ddq.as_mut_slice());
     fill_constraints(model, data, cdata, q, Some((v, baumgarte)))?;
-    // rhs = −γ − J q̈_free.
-    for r in 0..cdata.nc {
-        let mut s = cdata.gamma[r];
-        for c in 0..cdata.nv {
-            s += cdata.jacobian[(r, c)] * cdata.ddq[c];
-        }
-        cdata.rhs[r] = -s;
-    }
+    // rhs = −γ − J q̈_free (J column by column: contiguous).
+    cdata.rhs.copy_from(&cdata.gamma);
+    mul_sub(
+        &cdata.jacobian,
+        cdata.ddq.as_slice(),
+        1.0,
+        cdata.rhs.as_mut_slice(),
+    );
     solve_delassus(cdata, prox, Target::Forces)?;
     // q̈ = q̈_free + L⁻ᵀ W λ.
     add_correction(data, cdata, Target::Forces);
@@ -499,13 +499,13 @@ pub fn impulse_dynamics(
     factor_mass_matrix(model, data, q)?;
     fill_constraints(model, data, cdata, q, None)?;
     // rhs = −(1 + e) J v⁻.
-    for r in 0..cdata.nc {
-        let mut s = 0.0;
-        for c in 0..cdata.nv {
-            s += cdata.jacobian[(r, c)] * v_before[c];
-        }
-        cdata.rhs[r] = -(1.0 + restitution) * s;
-    }
+    cdata.rhs.fill(0.0);
+    mul_sub(
+        &cdata.jacobian,
+        v_before,
+        1.0 + restitution,
+        cdata.rhs.as_mut_slice(),
+    );
     cdata.v_after.as_mut_slice().copy_from_slice(v_before);
     solve_delassus(cdata, prox, Target::Impulses)?;
     add_correction(data, cdata, Target::Impulses);
@@ -632,6 +632,23 @@ fn fill_constraints(
         }
     }
     Ok(())
+}
+
+/// `out ← −(out + s J x)` (`J` column by column: contiguous): `−γ − J q̈_free` with `out = γ`, `s = 1`;
+/// `−(1 + e) J v⁻` with `out = 0`, `s = 1 + e`.
+fn mul_sub(j: &DMatrix, x: &[Real], s: Real, out: &mut [Real]) {
+    let nc = j.nrows();
+    let out = &mut out[..nc];
+    for (c, &xc) in x.iter().enumerate() {
+        let col = &j.as_slice()[c * nc..(c + 1) * nc];
+        let sx = s * xc;
+        for (o, jc) in out.iter_mut().zip(col) {
+            *o += jc * sx;
+        }
+    }
+    for o in out.iter_mut() {
+        *o = -*o;
+    }
 }
 
 /// `γ` of one contact in its reference (the table of [the module docs](self)), from the world-aligned
@@ -797,28 +814,32 @@ fn add_correction(data: &Data, cdata: &mut ContactData, target: Target) {
     *out += &*scratch;
 }
 
-/// `b ← L⁻¹ b` (forward substitution; `l` lower triangular, column-major).
+/// `b ← L⁻¹ b` (forward substitution; `l` lower triangular, column-major: column by column, contiguous).
 fn solve_lower(l: &DMatrix, b: &mut [Real]) {
     let n = l.nrows();
-    for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[(i, k)] * b[k];
+    let b = &mut b[..n];
+    for k in 0..n {
+        let col = &l.as_slice()[k * n..(k + 1) * n];
+        let x = b[k] / col[k];
+        b[k] = x;
+        for (bi, li) in b[k + 1..].iter_mut().zip(&col[k + 1..]) {
+            *bi -= li * x;
         }
-        b[i] = s / l[(i, i)];
     }
 }
 
-/// `b ← L⁻ᵀ b` (back substitution with the transpose of the lower factor).
+/// `b ← L⁻ᵀ b` (back substitution with the transpose of the lower factor: column `i` of `L` is row `i` of `Lᵀ`).
 fn solve_upper(l: &DMatrix, b: &mut [Real]) {
     let n = l.nrows();
+    let b = &mut b[..n];
     for i in (0..n).rev() {
         let col = &l.as_slice()[i * n..(i + 1) * n];
-        let mut s = b[i];
-        for k in i + 1..n {
-            s -= col[k] * b[k];
-        }
-        b[i] = s / col[i];
+        let s: Real = col[i + 1..]
+            .iter()
+            .zip(&b[i + 1..])
+            .map(|(x, y)| x * y)
+            .sum();
+        b[i] = (b[i] - s) / col[i];
     }
 }
 

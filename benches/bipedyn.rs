@@ -20,4 +20,9 @@ criterion_group!(
     sim::benches,
     contact::benches
 );
-criterion_main!(benches, dynamics::cpu);
+criterion::criterion_group! {
+    name = contact_cpu;
+    config = criterion::Criterion::default().with_measurement(dynamics::ThreadCpuTime);
+    targets = contact::benches_cpu
+}
+criterion_main!(benches, dynamics::cpu, contact_cpu);

@@ -8,9 +8,16 @@ use std::time::Duration;
 use bipedyn::model::biped11::{biped11, LEFT_SOLE, RIGHT_SOLE};
 use bipedyn::testing::{humanoid_tree, random_configuration, random_vector, SplitMix64};
 use bipedyn::*;
+use criterion::measurement::Measurement;
 use criterion::Criterion;
 
-fn bench_case(c: &mut Criterion, label: &str, model: &Model, feet: [&str; 2]) {
+fn bench_case<M: Measurement>(
+    c: &mut Criterion<M>,
+    group: &str,
+    label: &str,
+    model: &Model,
+    feet: [&str; 2],
+) {
     let mut rng = SplitMix64::new(9);
     let q = random_configuration(model, &mut rng);
     let v = random_vector(model.nv(), 1.0, &mut rng);
@@ -24,7 +31,7 @@ fn bench_case(c: &mut Criterion, label: &str, model: &Model, feet: [&str; 2]) {
     let gains = Baumgarte { kp: 0.0, kd: 10.0 };
     let direct = ProximalSettings::default();
     let prox = ProximalSettings::proximal(1e-8);
-    let mut g = c.benchmark_group(format!("contact_dynamics/{label}"));
+    let mut g = c.benchmark_group(format!("{group}/{label}"));
     g.warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(2))
         .sample_size(50);
@@ -88,11 +95,33 @@ fn bench_case(c: &mut Criterion, label: &str, model: &Model, feet: [&str; 2]) {
     g.finish();
 }
 
-/// The contact-dynamics group (wall clock).
-pub fn benches(c: &mut Criterion) {
+fn all<M: Measurement>(c: &mut Criterion<M>, group: &str) {
     let biped = add_free_flyer(&biped11(), "base").unwrap();
-    bench_case(c, "biped11_ff_two_soles", &biped, [LEFT_SOLE, RIGHT_SOLE]);
+    bench_case(
+        c,
+        group,
+        "biped11_ff_two_soles",
+        &biped,
+        [LEFT_SOLE, RIGHT_SOLE],
+    );
     let humanoid = add_free_flyer(&humanoid_tree(4), "base").unwrap();
     // The humanoid tree's two 6-DOF legs end at links hl25 and hl31.
-    bench_case(c, "humanoid31_ff_two_feet", &humanoid, ["hl25", "hl31"]);
+    bench_case(
+        c,
+        group,
+        "humanoid31_ff_two_feet",
+        &humanoid,
+        ["hl25", "hl31"],
+    );
+}
+
+/// The contact-dynamics group (wall clock).
+pub fn benches(c: &mut Criterion) {
+    all(c, "contact_dynamics");
+}
+
+/// The same in another measurement: `benches/bipedyn.rs` runs it in thread CPU time
+/// (`contact_dynamics_cpu/…`, the measurement of `benches/dynamics.rs`).
+pub fn benches_cpu<M: Measurement>(c: &mut Criterion<M>) {
+    all(c, "contact_dynamics_cpu");
 }

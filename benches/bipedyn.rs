@@ -4,6 +4,7 @@
 use criterion::{criterion_group, criterion_main};
 
 mod contact;
+mod contact_dynamics;
 mod dynamics;
 mod gait;
 mod ik;
@@ -18,6 +19,12 @@ criterion_group!(
     ik::benches,
     gait::benches,
     sim::benches,
-    contact::benches
+    contact::benches,
+    contact_dynamics::benches
 );
-criterion_main!(benches, dynamics::cpu);
+criterion::criterion_group! {
+    name = contact_cpu;
+    config = criterion::Criterion::default().with_measurement(dynamics::ThreadCpuTime);
+    targets = contact_dynamics::benches_cpu
+}
+criterion_main!(benches, dynamics::cpu, contact_cpu);

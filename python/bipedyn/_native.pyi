@@ -501,7 +501,10 @@ class Model:
         """The drives' Coulomb friction Tc (N·m or N) per DOF, shape (nv,)."""
     @property
     def gravity(self) -> _FloatArray:
-        """Gravity acceleration in the root frame (m/s²), shape (3,)."""
+        """Gravity acceleration in the root frame (m/s²), shape (3,). Default ``(0, 0, −9.80665)``: standard
+        gravity along −z for every model (URDF has no gravity; D-H and biped11 models too); change it with
+        `with_gravity`.
+        """
     @property
     def total_mass(self) -> float:
         """Total mass (kg), root link included."""
@@ -512,7 +515,9 @@ class Model:
     def params(self) -> Biped11Params | None:
         """The parameters a biped11 model was built from (None for other models)."""
     def neutral(self) -> _FloatArray:
-        """The neutral configuration (zeros; identity quaternions for free-flyers), shape (nq,)."""
+        """The neutral configuration (zeros; identity quaternions for free-flyers), shape (nq,), whatever the
+        joint limits (`ik`'s default seed is this moved inside them).
+        """
     def with_gravity(self, g: npt.ArrayLike) -> Model:
         """The same model with another gravity vector ``g`` (root frame, shape (3,))."""
     def with_drives(
@@ -595,7 +600,9 @@ class Model:
     ) -> _FloatArray:
         """Coriolis matrix C(q, q̇) of eq. 25, shape (nv, nv), with ``C q̇`` the velocity torques and
         ``Ḋ − 2C`` skew-symmetric. ``method``: ``"spatial"`` (default, O(n²) from spatial quantities) or
-        ``"christoffel"`` (``C_kj = Σ_i C[i, j, k] q̇_i`` from eq. 23).
+        ``"christoffel"`` (``C_kj = Σ_i C[i, j, k] q̇_i`` from eq. 23). A Coriolis matrix is not unique: the
+        two give the same ``C q̇`` and both make ``Ḋ − 2C`` skew, but differ as matrices; Robotics Toolbox's
+        ``coriolis`` is the Christoffel one. Neither depends on the drives' armature (a constant).
         """
     def gravity_torques(self, q: npt.ArrayLike) -> _FloatArray:
         """Generalised gravity g(q) = ∂P/∂q (eq. 24), shape (nv,): the torques that hold the robot still."""
@@ -710,11 +717,15 @@ class Model:
         target : array_like
             A pose of shape (4, 4) (6 equations) or a position of shape (3,) (orientation free), root frame.
         q0 : array_like, shape (nq,), optional
-            Seed (default the neutral configuration).
+            Seed (default `neutral` moved inside the joint limits: a coordinate whose 0 is outside its range
+            starts at the middle of the range).
         tolerance, max_iterations, damping, position_weight, orientation_weight, max_step, respect_limits,
         max_restarts, restart_seed
             Solver options (validated; see ``IkOptions`` in the Rust docs). Defaults: 1e-10, 200, 1e-6, 1, 1,
-            0.5, True, 10, 0.
+            0.5, True, 10, 0. ``max_iterations`` is one budget shared by the first descent and all
+            ``max_restarts`` restarts: raising ``max_restarts`` alone gives the restarts nothing to spend, so
+            raise both (issue 20 reports Robotics Toolbox's UR5: 86 of 100 random poses converge whether
+            ``max_restarts`` is raised or not, 100 of 100 when both are).
 
         Returns an `IkResult` (non-convergence is not an error; call ``require_converged()``).
         """

@@ -297,3 +297,34 @@ def test_drives_against_robotics_toolbox_prismatic_first() -> None:
         robot.gravity = [0.0, 0.0, -9.80665]  # type: ignore[attr-defined]
         ja, b, tc, g = _switch_drives_on(robot)
         _check_against_rtb(robot, _ours(robot, ja, b, tc, g), name)
+
+
+# ---- Documented conventions (issue 20's last bullets) ----------------------------------------------------
+
+
+def test_default_gravity_and_the_two_coriolis_matrices() -> None:
+    m = Model.biped11(bipedyn.Biped11Params.servo_robot())
+    np.testing.assert_array_equal(m.gravity, [0.0, 0.0, -9.80665])
+    np.testing.assert_array_equal(Model.from_urdf(URDF).gravity, [0.0, 0.0, -9.80665])
+    rng = np.random.default_rng(7)
+    q, v = rng.uniform(-0.5, 0.5, 11), rng.uniform(-1.0, 1.0, 11)
+    cs, cc = m.coriolis_matrix(q, v, method="spatial"), m.coriolis_matrix(q, v, method="christoffel")
+    ddot = m.mass_matrix_dot(q, v)
+    assert_rel(cs @ v, cc @ v, "C q̇")
+    for c in (cs, cc):
+        n = ddot - 2.0 * c
+        assert_rel(n, -n.T, "Ḋ − 2C skew")
+    assert np.abs(cs - cc).max() > 1e-6 * np.abs(cc).max()  # not the same matrix
+
+
+def test_ik_default_seed_is_inside_the_limits() -> None:
+    # A prismatic joint whose range excludes 0 (as Stanford's): the default seed is the middle of it.
+    m = Model.from_dh(
+        [[0.0, 0.0, 0.0, 0.0], [np.pi / 2, 0.0, 0.0, 0.0], [0.0, 0.3, 0.0, 0.0]], convention="standard",
+        joint_types="RPR", lower=[-3.0, 0.2, -3.0], upper=[3.0, 0.8, 3.0],
+    )
+    np.testing.assert_array_equal(m.neutral(), np.zeros(3))
+    target = m.frame_placement(np.array([0.4, 0.5, -0.3]), "tool")[:3, 3]
+    r = m.ik("tool", target, max_restarts=0, respect_limits=False, max_iterations=1, max_step=0.05)
+    # One step of at most 0.05 from the middle of the range, without clamping: the slide is near 0.5, not 0.
+    assert 0.44 < r.q[1] < 0.56

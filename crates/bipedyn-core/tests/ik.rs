@@ -824,3 +824,28 @@ fn numeric_ik_allocates_nothing() {
     }
     assert_eq!(allocations() - before, 0);
 }
+
+/// `neutral_within_limits` (the Python IK's default seed): 0 where the range holds it, else the middle of
+/// the range, or its finite bound when one-sided; free-flyer coordinates as `neutral`.
+#[test]
+fn neutral_within_limits_moves_only_the_coordinates_outside() {
+    let mut b = ModelBuilder::new("seed", "base", Inertia::zero());
+    let z = Vector3::z();
+    for (name, lo, hi) in [
+        ("inside", -1.0, 1.0),
+        ("above", 0.2, 0.8),
+        ("below", -0.9, -0.3),
+        ("one_sided", 0.4, f64::INFINITY),
+        ("on_bound", 0.0, 0.5),
+    ] {
+        let p = b.joints.len();
+        b.add_joint(
+            JointSpec::prismatic(name, p, SE3::identity(), z)
+                .with_limits(JointLimits::range(lo, hi)),
+        );
+    }
+    let m = b.build().unwrap();
+    assert_eq!(m.neutral(), vec![0.0; 5]);
+    assert_eq!(m.neutral_within_limits(), vec![0.0, 0.5, -0.6, 0.4, 0.0]);
+    m.check_limits(&m.neutral_within_limits()).unwrap();
+}

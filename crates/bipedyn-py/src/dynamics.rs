@@ -338,7 +338,9 @@ impl PyModel {
 
     /// Coriolis matrix C(q, q̇) of eq. 25, shape (nv, nv), with ``C q̇`` the velocity torques and
     /// ``Ḋ − 2C`` skew-symmetric. ``method``: ``"spatial"`` (default, O(n²) from spatial quantities) or
-    /// ``"christoffel"`` (``C_kj = Σ_i C[i, j, k] q̇_i`` from eq. 23).
+    /// ``"christoffel"`` (``C_kj = Σ_i C[i, j, k] q̇_i`` from eq. 23). A Coriolis matrix is not unique: the
+    /// two give the same ``C q̇`` and both make ``Ḋ − 2C`` skew, but differ as matrices; Robotics Toolbox's
+    /// ``coriolis`` is the Christoffel one. Neither depends on the drives' armature (a constant).
     #[pyo3(signature = (q, v, *, method=String::from("spatial")))]
     fn coriolis_matrix<'py>(
         &self,

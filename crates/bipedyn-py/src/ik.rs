@@ -96,11 +96,15 @@ impl PyModel {
     /// target : array_like
     ///     A pose of shape (4, 4) (6 equations) or a position of shape (3,) (orientation free), root frame.
     /// q0 : array_like, shape (nq,), optional
-    ///     Seed (default the neutral configuration).
+    ///     Seed (default `neutral` moved inside the joint limits: a coordinate whose 0 is outside its range
+    ///     starts at the middle of the range).
     /// tolerance, max_iterations, damping, position_weight, orientation_weight, max_step, respect_limits,
     /// max_restarts, restart_seed
     ///     Solver options (validated; see ``IkOptions`` in the Rust docs). Defaults: 1e-10, 200, 1e-6, 1, 1,
-    ///     0.5, True, 10, 0.
+    ///     0.5, True, 10, 0. ``max_iterations`` is one budget shared by the first descent and all
+    ///     ``max_restarts`` restarts: raising ``max_restarts`` alone gives the restarts nothing to spend, so
+    ///     raise both (issue 20 reports Robotics Toolbox's UR5: 86 of 100 random poses converge whether
+    ///     ``max_restarts`` is raised or not, 100 of 100 when both are).
     ///
     /// Returns an `IkResult` (non-convergence is not an error; call ``require_converged()``).
     #[pyo3(signature = (frame, target, q0=None, **options))]
@@ -120,7 +124,7 @@ impl PyModel {
             let t = target_from(target)?;
             let q0 = match q0 {
                 Some(q) => self.q(q)?,
-                None => self.model.neutral(),
+                None => self.model.neutral_within_limits(),
             };
             let opts = crate::fields::merge("ik", &IkOptions::default(), options)?;
             let mut ws = IkWorkspace::new(&self.model);

@@ -459,7 +459,9 @@ impl PyModel {
     fn friction<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         arr1(py, self.model.friction())
     }
-    /// Gravity acceleration in the root frame (m/s²), shape (3,).
+    /// Gravity acceleration in the root frame (m/s²), shape (3,). Default ``(0, 0, −9.80665)``: standard
+    /// gravity along −z for every model (URDF has no gravity; D-H and biped11 models too); change it with
+    /// `with_gravity`.
     #[getter]
     fn gravity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         arr1(py, self.model.gravity().as_slice())
@@ -481,7 +483,8 @@ impl PyModel {
         self.params.clone().map(PyBiped11Params)
     }
 
-    /// The neutral configuration (zeros; identity quaternions for free-flyers), shape (nq,).
+    /// The neutral configuration (zeros; identity quaternions for free-flyers), shape (nq,), whatever the
+    /// joint limits (`ik`'s default seed is this moved inside them).
     fn neutral<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         arr1(py, &self.model.neutral())
     }

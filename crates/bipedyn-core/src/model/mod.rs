@@ -507,6 +507,28 @@ impl Model {
         }
         q
     }
+    /// [`Model::neutral`] moved inside the joint limits: each 1-DOF coordinate whose 0 lies outside its range
+    /// becomes the middle of the range (the finite bound if the range is one-sided). The default seed of
+    /// inverse kinematics in the Python bindings: a seed on or beyond a limit starts the descent with that
+    /// joint blocked.
+    pub fn neutral_within_limits(&self) -> Vec<Real> {
+        let mut q = self.neutral();
+        for j in &self.joints[1..] {
+            if j.nq() != 1 {
+                continue;
+            }
+            let (lo, hi) = (self.lower[j.idx_q], self.upper[j.idx_q]);
+            if lo <= 0.0 && 0.0 <= hi {
+                continue;
+            }
+            q[j.idx_q] = match (lo.is_finite(), hi.is_finite()) {
+                (true, true) => 0.5 * (lo + hi),
+                (true, false) => lo,
+                _ => hi,
+            };
+        }
+        q
+    }
     /// Checks `q`: length `nq`, finite, and each free-flyer quaternion of norm within
     /// [`QUATERNION_NORM_TOLERANCE`] of 1 (the algorithms then normalise it). A zero, tiny or far-from-unit
     /// quaternion is refused with [`Error::InvalidParameter`] naming `q[i..i+4]` and its norm, rather than

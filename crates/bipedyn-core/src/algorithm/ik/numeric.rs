@@ -91,7 +91,9 @@ impl From<Vector3> for IkTarget {
 pub struct IkOptions {
     /// Convergence threshold on the weighted residual `√(w_p |e_p|² + w_o |e_o|²)` (m, rad). Default 1e-10.
     pub tolerance: Real,
-    /// Largest number of iterations (Jacobian evaluations and solves), over all restarts. Default 200.
+    /// Largest number of iterations (Jacobian evaluations and solves), over all restarts: one budget shared
+    /// by the first descent and every restart, so raising [`IkOptions::max_restarts`] alone gives the later
+    /// restarts nothing to spend; raise both. Default 200.
     pub max_iterations: usize,
     /// Sugihara's bias `w̄` added to the damping `λ = E + w̄` (units of `E`, m² with unit weights); must be
     /// positive. Default 1e-6. Sugihara's choice is of the order of 0.01…1 squared link lengths (as the Robotics
@@ -189,7 +191,10 @@ impl IkStatus {
                  (target out of reach, only reachable outside the limits, or a local minimum; restarts \
                  included)"
             }
-            IkStatus::MaxIterations => "stopped by max_iterations while the error was still decreasing",
+            IkStatus::MaxIterations => {
+                "stopped by max_iterations while the error was still decreasing (one budget shared by the \
+                 first descent and all restarts: raise max_iterations along with max_restarts)"
+            }
         }
     }
 }

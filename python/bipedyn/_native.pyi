@@ -400,6 +400,8 @@ class Model:
         damping: npt.ArrayLike | None = None,
         friction: npt.ArrayLike | None = None,
         gear_ratio: npt.ArrayLike | None = None,
+        flip: Sequence[bool] | None = None,
+        tool: npt.ArrayLike | None = None,
     ) -> Model:
         """A serial chain from a Denavit–Hartenberg table.
 
@@ -436,6 +438,12 @@ class Model:
             motor-side ``Jm, G, B, Tc``: ``armature = G² Jm``, ``damping = G² B``, ``friction = |G| Tc``.
         gear_ratio : array_like, shape (N,), optional
             Gear ratios G > 0 (default 1); they do not enter the dynamics.
+        flip : list of bool, optional
+            Joints that move the other way (Robotics Toolbox's ``flip``): the row's variable is ``θ − q``
+            (``d − q``) instead of ``θ + q``; default none.
+        tool : array_like, shape (4, 4), optional
+            Placement of the frame ``tool`` in the last D-H frame (Robotics Toolbox's ``robot.tool``; default
+            identity).
         """
     @property
     def name(self) -> str:

@@ -223,10 +223,16 @@ impl PyModel {
     ///     motor-side ``Jm, G, B, Tc``: ``armature = G² Jm``, ``damping = G² B``, ``friction = |G| Tc``.
     /// gear_ratio : array_like, shape (N,), optional
     ///     Gear ratios G > 0 (default 1); they do not enter the dynamics.
+    /// flip : list of bool, optional
+    ///     Joints that move the other way (Robotics Toolbox's ``flip``): the row's variable is ``θ − q``
+    ///     (``d − q``) instead of ``θ + q``; default none.
+    /// tool : array_like, shape (4, 4), optional
+    ///     Placement of the frame ``tool`` in the last D-H frame (Robotics Toolbox's ``robot.tool``; default
+    ///     identity).
     #[staticmethod]
     #[pyo3(signature = (table, *, convention, **options))]
     #[pyo3(
-        text_signature = "(table, *, convention, joint_types=None, names=None, lower=None, upper=None, masses=None, coms=None, inertias=None, name='dh', base=None, armature=None, damping=None, friction=None, gear_ratio=None)"
+        text_signature = "(table, *, convention, joint_types=None, names=None, lower=None, upper=None, masses=None, coms=None, inertias=None, name='dh', base=None, armature=None, damping=None, friction=None, gear_ratio=None, flip=None, tool=None)"
     )]
     fn from_dh(
         table: &Bound<'_, PyAny>,
@@ -249,6 +255,8 @@ impl PyModel {
             let damping: Option<Bound<'_, PyAny>> = kw.get("damping", None)?;
             let friction: Option<Bound<'_, PyAny>> = kw.get("friction", None)?;
             let gear_ratio: Option<Bound<'_, PyAny>> = kw.get("gear_ratio", None)?;
+            let flip: Option<Vec<bool>> = kw.get("flip", None)?;
+            let tool: Option<Bound<'_, PyAny>> = kw.get("tool", None)?;
             kw.finish()?;
             let (joint_types, lower, upper, masses) = (
                 joint_types.as_ref(),
@@ -313,6 +321,21 @@ impl PyModel {
                 None => SE3::identity(),
                 Some(b) => convert::se3_from(b, "base")?,
             };
+            let tool = match &tool {
+                None => SE3::identity(),
+                Some(t) => convert::se3_from(t, "tool")?,
+            };
+            let flip = match flip {
+                None => vec![false; n],
+                Some(f) if f.len() == n => f,
+                Some(f) => {
+                    return Err(size_mismatch(
+                        "flip",
+                        &format!("{n} entries (one per row)"),
+                        &format!("{}", f.len()),
+                    ))
+                }
+            };
             let mut rows = Vec::with_capacity(n);
             for k in 0..n {
                 let (alpha, a, d, theta) = (t[4 * k], t[4 * k + 1], t[4 * k + 2], t[4 * k + 3]);
@@ -330,10 +353,13 @@ impl PyModel {
                 rows.push(
                     row.with_limits(JointLimits::range(lo[k], hi[k]))
                         .with_link(&link, inertia)
-                        .with_drive(drive),
+                        .with_drive(drive)
+                        .with_flip(flip[k]),
                 );
             }
-            let model = bipedyn_core::model::dh::chain_model(&name, conv, base, &rows).py()?;
+            let model =
+                bipedyn_core::model::dh::chain_model_with_tool(&name, conv, base, &rows, tool)
+                    .py()?;
             Self::new(model, None)
         })
     }

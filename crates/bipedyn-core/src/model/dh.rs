@@ -69,6 +69,11 @@ pub struct DhRow {
     /// The joint's drive: armature, friction, gear ([`JointDrive::none`] by default). serde: optional.
     #[cfg_attr(feature = "serde", serde(default))]
     pub drive: JointDrive,
+    /// The joint moves the other way: the row's angle is `θ − q` (revolute) or its offset `d − q`
+    /// (prismatic) instead of `θ + q`, `d + q`, as Robotics Toolbox's `flip` (its Jaco and Mico). The model's
+    /// joint then turns about `−z` with offset `−θ` (`−d`). serde: optional (false).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub flip: bool,
 }
 
 impl DhRow {
@@ -85,6 +90,7 @@ impl DhRow {
             link: alloc::format!("{name}_link"),
             inertia: Inertia::zero(),
             drive: JointDrive::none(),
+            flip: false,
         }
     }
     /// A prismatic row (see [`DhRow::revolute`]).
@@ -105,6 +111,11 @@ impl DhRow {
     pub fn with_link(mut self, link: &str, inertia: Inertia) -> Self {
         self.link = String::from(link);
         self.inertia = inertia;
+        self
+    }
+    /// Makes the joint move the other way ([`DhRow::flip`]).
+    pub fn with_flip(mut self, flip: bool) -> Self {
+        self.flip = flip;
         self
     }
     /// Sets the joint's drive (armature, friction, gear; [`JointDrive::from_motor`] converts Robotics
@@ -130,8 +141,9 @@ impl DhRow {
         }
         Ok(())
     }
-    /// The row's transform `ⁱ⁻¹Hᵢ` for joint variable `q` (added to θ or d).
+    /// The row's transform `ⁱ⁻¹Hᵢ` for joint variable `q` (added to θ or d; subtracted if [`DhRow::flip`]).
     pub fn transform(&self, convention: DhConvention, q: Real) -> SE3 {
+        let q = if self.flip { -q } else { q };
         let (theta, d) = match self.joint {
             DhJointType::Revolute => (self.theta + q, self.d),
             DhJointType::Prismatic => (self.theta, self.d + q),
@@ -231,6 +243,16 @@ impl ModelBuilder {
                     SE3::identity(),
                 ),
             };
+            // A flipped joint: the row's variable is `offset − q`, i.e. a motion about −z by `q − offset`.
+            let (kind, offset) = match (row.flip, kind) {
+                (true, JointKind::Revolute { axis }) => {
+                    (JointKind::Revolute { axis: -axis }, -offset)
+                }
+                (true, JointKind::Prismatic { axis }) => {
+                    (JointKind::Prismatic { axis: -axis }, -offset)
+                }
+                (_, kind) => (kind, offset),
+            };
             // Frame names are unique: in the standard convention the link's D-H frame `Fᵢ` (its distal end)
             // takes the link's name, and the model's body frame of the link, at the joint, is
             // `<link>_proximal`. In the modified convention they are one frame, named after the link.
@@ -274,12 +296,25 @@ pub fn chain_model(
     base: SE3,
     rows: &[DhRow],
 ) -> Result<Model> {
+    chain_model_with_tool(name, convention, base, rows, SE3::identity())
+}
+
+/// [`chain_model`] with a tool (end-effector) transform: the `tool` frame is at `Fₙ · tool` (Robotics
+/// Toolbox's `robot.tool`), so that its pose is `base · ⁰Hₙ(q) · tool`. Errors as [`ModelBuilder::build`]
+/// for a tool placement that is not a finite rigid transform.
+pub fn chain_model_with_tool(
+    name: &str,
+    convention: DhConvention,
+    base: SE3,
+    rows: &[DhRow],
+    tool: SE3,
+) -> Result<Model> {
     let mut b = ModelBuilder::new(name, "base", Inertia::zero());
     let chain = b.add_dh_chain(convention, 0, base, rows)?;
     let (joint, at) = match (chain.joints.last(), chain.link_frames.last()) {
         (Some(&j), Some(&f)) => (j, f),
         _ => (0, base),
     };
-    b.add_frame("tool", joint, at, FrameKind::Operational);
+    b.add_frame("tool", joint, at * tool, FrameKind::Operational);
     b.build()
 }

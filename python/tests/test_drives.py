@@ -13,6 +13,10 @@
 
 from __future__ import annotations
 
+import sys
+from collections.abc import Iterator
+from typing import Any
+
 import numpy as np
 import numpy.typing as npt
 import pytest
@@ -162,6 +166,20 @@ def test_armature_and_friction_against_pinocchio() -> None:
 
 # Published models bipedyn's strict checks refuse; they wait for the lenient from_dh mode (issue 20).
 _BAD_INERTIA = "a massless link with a rotational inertia, or principal moments breaking the triangle inequality"
+@pytest.fixture(scope="module")
+def rtb() -> Iterator[Any]:
+    """Robotics Toolbox, or a skip. It imports ``matplotlib.pyplot``, after which `bipedyn.plot` draws on
+    pyplot-managed figures (Jupyter's case); the figure tests after this module expect a script without
+    pyplot, so pyplot is closed and forgotten again at the end of the module."""
+    had_pyplot = "matplotlib.pyplot" in sys.modules
+    yield pytest.importorskip("roboticstoolbox")
+    if not had_pyplot and "matplotlib.pyplot" in sys.modules:
+        import matplotlib.pyplot as plt
+
+        plt.close("all")
+        del sys.modules["matplotlib.pyplot"]
+
+
 REFUSED = {
     "Puma560": _BAD_INERTIA,
     "Stanford": _BAD_INERTIA,
@@ -171,8 +189,7 @@ REFUSED = {
 }
 
 
-def _rtb_robots() -> list[str]:
-    rtb = pytest.importorskip("roboticstoolbox")
+def _rtb_robots(rtb: Any) -> list[str]:
     import inspect
 
     return sorted(n for n in dir(rtb.models.DH) if not n.startswith("_") and inspect.isclass(getattr(rtb.models.DH, n)))
@@ -198,7 +215,9 @@ def _switch_drives_on(robot: object) -> tuple[np.ndarray, np.ndarray, np.ndarray
     return np.array(ja), np.array(b), np.array(tc), np.array(g)
 
 
-def _ours(robot: object, ja: np.ndarray, b: np.ndarray, tc: np.ndarray, g: np.ndarray) -> Model:
+def _ours(
+    robot: object, ja: np.ndarray, b: np.ndarray, tc: np.ndarray, g: np.ndarray, tool: npt.ArrayLike | None = None
+) -> Model:
     links = robot.links  # type: ignore[attr-defined]
     table, types, masses, coms, inertias = [], [], [], [], []
     for link in links:
@@ -216,6 +235,7 @@ def _ours(robot: object, ja: np.ndarray, b: np.ndarray, tc: np.ndarray, g: np.nd
         joint_types="".join(types), masses=masses, coms=np.array(coms), inertias=np.array(inertias),
         base=np.asarray(robot.base.A),  # type: ignore[attr-defined]
         armature=ja, damping=b, friction=tc, gear_ratio=g,
+        flip=[bool(link.isflip) for link in links], tool=tool,
     )
 
 
@@ -247,9 +267,8 @@ def _check_against_rtb(robot: object, ours: Model, name: str) -> None:
 @pytest.mark.parametrize("name", ["AL5D", "Ball", "Baxter", "Cobra600", "Coil", "Hyper", "Hyper3d", "IRB140",
                                   "Jaco", "KR5", "LWR4", "Mico", "Orion5", "P8", "Panda", "Planar2", "Planar3",
                                   "Puma560", "Sawyer", "Stanford", "TwoLink", "UR10", "UR3", "UR5"])
-def test_drives_against_robotics_toolbox(name: str) -> None:
-    rtb = pytest.importorskip("roboticstoolbox")
-    assert name in _rtb_robots()
+def test_drives_against_robotics_toolbox(rtb: Any, name: str) -> None:
+    assert name in _rtb_robots(rtb)
     if name in REFUSED:
         pytest.skip(f"{name}: refused by bipedyn's strict checks until from_dh has a lenient mode: {REFUSED[name]}")
     robot = getattr(rtb.models.DH, name)()
@@ -260,10 +279,9 @@ def test_drives_against_robotics_toolbox(name: str) -> None:
     _check_against_rtb(robot, ours, name)
 
 
-def _prismatic_first_robots() -> list[tuple[str, object]]:
+def _prismatic_first_robots(rtb: Any) -> list[tuple[str, object]]:
     """Two chains with masses whose first joint slides: modified D-H, and standard D-H under a rotated base —
     where RTB's compiled ``rne`` goes wrong."""
-    rtb = pytest.importorskip("roboticstoolbox")
     from spatialmath import SE3 as RtbSE3
 
     def inertial(link: object, k: int) -> object:
@@ -292,8 +310,8 @@ def _prismatic_first_robots() -> list[tuple[str, object]]:
     return [("prismatic_first_mdh", mdh), ("prismatic_first_std", std)]
 
 
-def test_drives_against_robotics_toolbox_prismatic_first() -> None:
-    for name, robot in _prismatic_first_robots():
+def test_drives_against_robotics_toolbox_prismatic_first(rtb: Any) -> None:
+    for name, robot in _prismatic_first_robots(rtb):
         robot.gravity = [0.0, 0.0, -9.80665]  # type: ignore[attr-defined]
         ja, b, tc, g = _switch_drives_on(robot)
         _check_against_rtb(robot, _ours(robot, ja, b, tc, g), name)
@@ -328,3 +346,25 @@ def test_ik_default_seed_is_inside_the_limits() -> None:
     r = m.ik("tool", target, max_restarts=0, respect_limits=False, max_iterations=1, max_step=0.05)
     # One step of at most 0.05 from the middle of the range, without clamping: the slide is near 0.5, not 0.
     assert 0.44 < r.q[1] < 0.56
+
+
+def test_flip_and_tool_against_robotics_toolbox(rtb: Any) -> None:
+    """Forward kinematics of every RTB D-H robot (Jaco and Mico have flipped joints) with a tool transform:
+    our ``tool`` frame against ``fkine``, to 1e-12."""
+    from spatialmath import SE3 as RtbSE3
+
+    flipped = 0
+    for name in _rtb_robots(rtb):
+        if name in REFUSED:
+            continue
+        robot = getattr(rtb.models.DH, name)()
+        robot.tool = RtbSE3.Rx(0.3) * RtbSE3.Trans(0.01, -0.02, 0.12)
+        flipped += sum(bool(link.isflip) for link in robot.links)
+        ja, b, tc, g = _switch_drives_on(robot)
+        ours = _ours(robot, ja, b, tc, g, tool=np.asarray(robot.tool.A))
+        rng = np.random.default_rng(sum(map(ord, name)))
+        for _ in range(5):
+            q = rng.uniform(-1.0, 1.0, robot.n)
+            expected = np.asarray(robot.fkine(q).A)
+            assert np.abs(ours.frame_placement(q, "tool") - expected).max() <= 1e-12 * max(1.0, np.abs(expected).max())
+    assert flipped >= 2  # Jaco's and Mico's first joints

@@ -539,3 +539,39 @@ fn drives_survive_serde_and_old_files_read_without_them() {
     let s: JointSpec = serde_json::from_value(spec).unwrap();
     assert!(s.drive.is_none());
 }
+
+/// `Model::with_drive_terms` (for URDF models, which carry no armature): per-DOF values land on their joints,
+/// `None` keeps the current ones, gear ratios stay, and the free-flyer's DOFs take none.
+#[test]
+fn with_drive_terms_sets_per_dof_values() {
+    let m = with_random_drives(&floating_model(), 13);
+    let nv = m.nv();
+    let ja: Vec<f64> = (0..nv)
+        .map(|k| if k < 6 { 0.0 } else { 0.01 * k as f64 })
+        .collect();
+    let m2 = m.with_drive_terms(Some(&ja), None, None).unwrap();
+    assert_eq!(m2.armature(), ja.as_slice());
+    assert_eq!(m2.damping(), m.damping());
+    assert_eq!(m2.friction(), m.friction());
+    for (a, b) in m.joints().iter().zip(m2.joints()) {
+        assert_eq!(a.drive.gear_ratio, b.drive.gear_ratio);
+    }
+    let mut bad = ja.clone();
+    bad[2] = 0.5; // a free-flyer DOF
+    assert!(matches!(
+        m.with_drive_terms(Some(&bad), None, None),
+        Err(Error::InvalidModel { .. })
+    ));
+    assert!(matches!(
+        m.with_drive_terms(None, Some(&ja[1..]), None),
+        Err(Error::SizeMismatch { .. })
+    ));
+    let mut neg = ja.clone();
+    neg[7] = -1.0;
+    match m.with_drive_terms(None, None, Some(&neg)) {
+        Err(Error::InvalidParameter { name, .. }) => {
+            assert!(name.ends_with(".drive.friction"), "{name}")
+        }
+        other => panic!("{other:?}"),
+    }
+}

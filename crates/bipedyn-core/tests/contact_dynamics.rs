@@ -266,7 +266,9 @@ fn aba_with_the_contact_forces_as_external_forces_gives_the_same_accelerations()
             .unwrap();
             let mut tau_ext = tau.clone();
             for k in 0..cd.contacts().len() {
-                let w = world_wrench(&cd, k, cd.forces());
+                // The library's conversion to root axes (ContactData::world_force), checked by this very test.
+                let w = cd.world_force(k);
+                assert_eq!(w, world_wrench(&cd, k, cd.forces()));
                 add_frame_wrench_torques(
                     &model,
                     &mut data,
@@ -482,6 +484,7 @@ fn impulses_enforce_restitution_change_momentum_by_the_impulse_and_never_add_ene
                     let mut sum = Vector3::zeros();
                     for k in 0..cd.contacts().len() {
                         sum += world_wrench(&cd, k, &imp).linear;
+                        assert_eq!(cd.world_impulse(k), world_wrench(&cd, k, &imp));
                     }
                     assert!(
                         (dp - sum).amax() < 1e-9 * (1.0 + sum.amax()),

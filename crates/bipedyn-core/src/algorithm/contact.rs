@@ -73,7 +73,7 @@ use crate::data::Data;
 use crate::error::{try_vec, Error, Result};
 use crate::math::{DMatrix, DVector, FrameIndex, Matrix3, Real, Vector3, Vector6};
 use crate::model::Model;
-use crate::spatial::SE3;
+use crate::spatial::{Force, SE3};
 
 use super::cholesky::cholesky_in_place;
 use super::crba::crba_unchecked;
@@ -398,6 +398,33 @@ impl ContactData {
     /// Iterations of the proximal resolution in the last call (1 for the direct solve).
     pub fn iterations(&self) -> usize {
         self.iterations
+    }
+    /// Contact `k`'s force of the last [`constrained_dynamics`] as a wrench in root-frame axes: the force (N)
+    /// and the moment about the frame origin (N·m; zero for a point contact), whatever the contact's reference
+    /// — what [`add_frame_wrench_torques`](super::jacobian::add_frame_wrench_torques) takes, and what a ZMP or
+    /// centre-of-pressure computation needs.
+    pub fn world_force(&self, k: usize) -> Force {
+        self.world_wrench(k, &self.forces)
+    }
+    /// Contact `k`'s impulse of the last [`impulse_dynamics`] in root-frame axes (N·s, N·m·s), as
+    /// [`ContactData::world_force`].
+    pub fn world_impulse(&self, k: usize) -> Force {
+        self.world_wrench(k, &self.impulses)
+    }
+
+    fn world_wrench(&self, k: usize, x: &DVector) -> Force {
+        let c = &self.contacts[k];
+        let o = self.offsets[k];
+        let r = match c.reference {
+            ReferenceFrame::Local => self.placements[k].rotation,
+            ReferenceFrame::World => Matrix3::identity(),
+        };
+        let f = r * Vector3::new(x[o], x[o + 1], x[o + 2]);
+        let m = match c.kind {
+            ContactKind::Surface => r * Vector3::new(x[o + 3], x[o + 4], x[o + 5]),
+            ContactKind::Point => Vector3::zeros(),
+        };
+        Force::new(f, m)
     }
 
     fn check(&self, model: &Model, data: &Data) -> Result<()> {

@@ -16,8 +16,9 @@
 use alloc::string::String;
 
 use crate::error::{Error, Result};
+use crate::math::Real;
 
-fn invalid(name: &str, value: f64, reason: &'static str) -> Error {
+fn invalid(name: &str, value: Real, reason: &'static str) -> Error {
     Error::InvalidParameter {
         name: String::from(name),
         value,
@@ -26,7 +27,7 @@ fn invalid(name: &str, value: f64, reason: &'static str) -> Error {
 }
 
 /// `Ok` if `value` is finite and strictly positive, else [`Error::InvalidParameter`] naming `name`.
-pub fn positive(name: &str, value: f64) -> Result<()> {
+pub fn positive(name: &str, value: Real) -> Result<()> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
@@ -35,7 +36,7 @@ pub fn positive(name: &str, value: f64) -> Result<()> {
 }
 
 /// `Ok` if `value` is finite and ≥ 0, else [`Error::InvalidParameter`] naming `name`.
-pub fn non_negative(name: &str, value: f64) -> Result<()> {
+pub fn non_negative(name: &str, value: Real) -> Result<()> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
@@ -44,7 +45,7 @@ pub fn non_negative(name: &str, value: f64) -> Result<()> {
 }
 
 /// `Ok` if `value` is finite, else [`Error::InvalidParameter`] naming `name`.
-pub fn finite(name: &str, value: f64) -> Result<()> {
+pub fn finite(name: &str, value: Real) -> Result<()> {
     if value.is_finite() {
         Ok(())
     } else {
@@ -54,7 +55,7 @@ pub fn finite(name: &str, value: f64) -> Result<()> {
 
 /// `Ok` if every entry of `x` is finite, else [`Error::NonFinite`] with the index and value of the first
 /// entry that is not.
-pub fn finite_slice(what: &'static str, x: &[f64]) -> Result<()> {
+pub fn finite_slice(what: &'static str, x: &[Real]) -> Result<()> {
     // One branch-free pass (vectorised); the position is looked up only on failure.
     if all_finite(x) {
         return Ok(());
@@ -68,7 +69,7 @@ pub fn finite_slice(what: &'static str, x: &[f64]) -> Result<()> {
 /// True if every entry is finite: one pass without branches (`0 · x` is ±0 for a finite `x`, NaN otherwise,
 /// summed in four lanes), which the compiler vectorises.
 #[inline]
-fn all_finite(x: &[f64]) -> bool {
+fn all_finite(x: &[Real]) -> bool {
     let mut acc = [0.0; 4];
     let mut chunks = x.chunks_exact(4);
     for c in &mut chunks {
@@ -83,13 +84,13 @@ fn all_finite(x: &[f64]) -> bool {
 }
 
 /// [`finite_slice`] of a state vector (an integrator's or a walker's state).
-pub fn check_state(what: &'static str, x: &[f64]) -> Result<()> {
+pub fn check_state(what: &'static str, x: &[Real]) -> Result<()> {
     finite_slice(what, x)
 }
 
 /// `Ok` if `x` has length `expected` ([`Error::SizeMismatch`] otherwise) and only finite entries
 /// ([`finite_slice`]).
-pub fn check_vector(what: &'static str, x: &[f64], expected: usize) -> Result<()> {
+pub fn check_vector(what: &'static str, x: &[Real], expected: usize) -> Result<()> {
     if x.len() != expected {
         return Err(Error::SizeMismatch {
             what,
@@ -102,7 +103,7 @@ pub fn check_vector(what: &'static str, x: &[f64], expected: usize) -> Result<()
 
 /// `Ok` if every entry of a result is finite, else [`Error::NonFiniteResult`] with the index of the first
 /// entry that is not.
-pub fn check_result(what: &'static str, x: &[f64]) -> Result<()> {
+pub fn check_result(what: &'static str, x: &[Real]) -> Result<()> {
     // One branch-free pass (the compiler vectorises it); the position is looked up only on failure.
     if all_finite(x) {
         return Ok(());
@@ -111,7 +112,7 @@ pub fn check_result(what: &'static str, x: &[f64]) -> Result<()> {
         .iter()
         .enumerate()
         .find(|(_, v)| !v.is_finite())
-        .unwrap_or((0, &f64::NAN));
+        .unwrap_or((0, &Real::NAN));
     Err(Error::NonFiniteResult { what, index, value })
 }
 

@@ -51,7 +51,7 @@ pub struct Data {
     /// (world-aligned, classical, at each joint origin). Length `njoints`.
     pub(crate) jdot_acceleration: Vec<Motion>,
     /// Scratch of the centre-of-mass passes: mass of each subtree. Length `njoints`.
-    pub(crate) subtree_mass: Vec<f64>,
+    pub(crate) subtree_mass: Vec<Real>,
     /// Scratch of the centre-of-mass passes: mass-weighted centre of mass `Σ m c` of each subtree, root
     /// frame. Length `njoints`.
     pub(crate) subtree_mc: Vec<Vector3>,

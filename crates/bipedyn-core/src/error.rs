@@ -2,10 +2,12 @@
 
 use alloc::string::String;
 
+use crate::math::Real;
+
 /// A number as error messages show it: plainly in the everyday range, in exponent form beyond it (`1e300`
 /// rather than three hundred digits).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Shown(pub f64);
+pub struct Shown(pub Real);
 
 impl core::fmt::Display for Shown {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
@@ -40,7 +42,7 @@ pub enum Error {
         /// Position of the offending entry.
         index: usize,
         /// The value found.
-        value: f64,
+        value: Real,
     },
     /// A model or algorithm parameter is out of its domain.
     #[error("invalid parameter {name} = {}: {reason}", Shown(*.value))]
@@ -48,7 +50,7 @@ pub enum Error {
         /// Parameter name (e.g. `"left_knee.mass"`, `"IkOptions.damping"`).
         name: String,
         /// The value given.
-        value: f64,
+        value: Real,
         /// What is required of it.
         reason: &'static str,
     },
@@ -58,11 +60,11 @@ pub enum Error {
         /// Joint name.
         joint: String,
         /// The value.
-        value: f64,
+        value: Real,
         /// Lower limit.
-        min: f64,
+        min: Real,
         /// Upper limit.
-        max: f64,
+        max: Real,
     },
     /// An iterative solver stopped before reaching its tolerance.
     #[error("not converged after {iterations} iterations (residual {residual:e}): {stopped_by}")]
@@ -70,7 +72,7 @@ pub enum Error {
         /// Iterations used.
         iterations: usize,
         /// Residual norm at the end.
-        residual: f64,
+        residual: Real,
         /// Which limit stopped the solver (e.g. the iteration budget, or the error no longer decreasing).
         stopped_by: &'static str,
     },
@@ -128,7 +130,7 @@ pub enum Error {
     #[error("unstable at t = {time} s: {reason}")]
     Unstable {
         /// When it happens first (s).
-        time: f64,
+        time: Real,
         /// What is violated, with the numbers.
         reason: String,
     },
@@ -172,7 +174,7 @@ pub enum Error {
         /// Position of the first offending entry.
         index: usize,
         /// The value found.
-        value: f64,
+        value: Real,
     },
     /// A long computation was cancelled through its [`Interrupt`](crate::interrupt::Interrupt).
     #[error("{during}: interrupted")]

@@ -13,8 +13,12 @@
 
 pub use nalgebra as na;
 
-/// The scalar type of every computation.
+/// The scalar type of every computation: `f64`, or `f32` with the feature `f32`.
+#[cfg(not(feature = "f32"))]
 pub type Real = f64;
+/// The scalar type of every computation: `f32` (feature `f32`; `f64` without it).
+#[cfg(feature = "f32")]
+pub type Real = f32;
 /// A 3-vector.
 pub type Vector3 = na::Vector3<Real>;
 /// A 6-vector; spatial quantities put the linear part first.
@@ -38,12 +42,33 @@ pub type JointIndex = usize;
 /// Index of a frame in a [`Model`](crate::Model).
 pub type FrameIndex = usize;
 
+/// The mathematical constants of [`Real`] (`core::f32::consts`; `core::f64::consts` without the feature `f32`).
+#[cfg(feature = "f32")]
+pub use core::f32::consts;
+/// The mathematical constants of [`Real`] (`core::f64::consts` or, with the feature `f32`, `core::f32::consts`).
+#[cfg(not(feature = "f32"))]
+pub use core::f64::consts;
+
 use na::ComplexField;
+
+/// The `libm` functions of the precision of [`Real`]: `sincos`, `atan2`… for `f64`, `sincosf`, `atan2f`… for
+/// `f32`.
+#[cfg(not(feature = "f32"))]
+mod lm {
+    pub(super) use libm::{acos, asin, atan2, cos, sin, sincos};
+}
+#[cfg(feature = "f32")]
+mod lm {
+    pub(super) use libm::{
+        acosf as acos, asinf as asin, atan2f as atan2, cosf as cos, sincosf as sincos, sinf as sin,
+    };
+}
 
 // Minimax polynomials of sin and cos on [−π/4, π/4]: the coefficients of fdlibm's k_sin.c and k_cos.c (Sun
 // Microsystems 1993, also used by musl and the libm crate; |error| < 2⁻⁵⁸ on the interval), and π/2 in three
 // parts for the Cody–Waite reduction (the first two have 33 significant bits, so `n · part` is exact for
 // |n| < 2²⁰). The decimal strings are fdlibm's: more digits than a double holds, rounding to the intended values.
+#[cfg(not(feature = "f32"))]
 #[allow(clippy::excessive_precision)]
 mod coefficients {
     use super::Real;
@@ -62,12 +87,51 @@ mod coefficients {
     pub(super) const PIO2_1: Real = 1.570_796_326_734_125_614_17;
     pub(super) const PIO2_2: Real = 6.077_100_506_303_965_976_60e-11;
     pub(super) const PIO2_3: Real = 2.022_266_248_711_166_455_80e-21;
+    /// 2/π.
+    pub(super) const INV_PIO2: Real = core::f64::consts::FRAC_2_PI;
+    /// Largest |x| handled by the fast path (|n| ≤ 63,662, far inside the exact range of the reduction).
+    pub(super) const FAST_LIMIT: Real = 1.0e5;
+    /// 1.5·2⁵²: adding it rounds to an integer, which then sits in the low mantissa bits.
+    pub(super) const SHIFT: Real = 6_755_399_441_055_744.0;
+    /// The sign bit's position.
+    pub(super) const SIGN_BIT: u32 = 63;
+    /// The bits of a [`Real`].
+    pub(super) type Bits = u64;
+}
+
+// Single precision: the Taylor series of sin to y⁹ and of cos to y¹⁰ (the first omitted terms, y¹¹/11! and
+// y¹²/12!, are below 1.8e-9 and 1.2e-10 on |y| ≤ π/4, against an ulp of 6e-8 at 1), evaluated by Horner's
+// rule in f32, and π/2 in three parts of 12, 12 and 24 significant bits for the Cody–Waite reduction (W. J.
+// Cody, W. Waite, *Software Manual for the Elementary Functions*, 1980), so that `n · part` is exact for
+// |n| < 2¹² (the fast path has |n| ≤ 1274).
+#[cfg(feature = "f32")]
+mod coefficients {
+    use super::Real;
+    /// π/2 in f64, the source of the three parts.
+    const PIO2: f64 = core::f64::consts::FRAC_PI_2;
+    /// The high 12 significant bits of π/2.
+    pub(super) const PIO2_1: Real = f32::from_bits((PIO2 as f32).to_bits() & !0xFFF);
+    /// The next 12 bits (what is left of π/2 − part 1, rounded, then cut to 12 bits).
+    pub(super) const PIO2_2: Real =
+        f32::from_bits(((PIO2 - PIO2_1 as f64) as f32).to_bits() & !0xFFF);
+    /// The rest of π/2, rounded to f32.
+    pub(super) const PIO2_3: Real = (PIO2 - PIO2_1 as f64 - PIO2_2 as f64) as f32;
+    /// 2/π.
+    pub(super) const INV_PIO2: Real = core::f32::consts::FRAC_2_PI;
+    /// Largest |x| handled by the fast path (|n| ≤ 1274).
+    pub(super) const FAST_LIMIT: Real = 2.0e3;
+    /// 1.5·2²³: adding it rounds to an integer, which then sits in the low mantissa bits.
+    pub(super) const SHIFT: Real = 12_582_912.0;
+    /// The sign bit's position.
+    pub(super) const SIGN_BIT: u32 = 31;
+    /// The bits of a [`Real`].
+    pub(super) type Bits = u32;
+    /// −1/3!, 1/5!, −1/7!, 1/9!.
+    pub(super) const S: [Real; 4] = [-1.0 / 6.0, 1.0 / 120.0, -1.0 / 5_040.0, 1.0 / 362_880.0];
+    /// 1/4!, −1/6!, 1/8!, −1/10!.
+    pub(super) const C: [Real; 4] = [1.0 / 24.0, -1.0 / 720.0, 1.0 / 40_320.0, -1.0 / 3_628_800.0];
 }
 use coefficients::*;
-/// 2/π.
-const INV_PIO2: Real = core::f64::consts::FRAC_2_PI;
-/// Largest |x| handled by the fast path (|n| ≤ 63,662, far inside the exact range of the reduction).
-const FAST_LIMIT: Real = 1.0e5;
 
 /// Whether `x` is for the fast path (false for NaN).
 #[inline(always)]
@@ -75,16 +139,10 @@ fn is_fast(x: Real) -> bool {
     x.abs() <= FAST_LIMIT
 }
 
-/// Sine and cosine for |x| ≤ [`FAST_LIMIT`], without a branch: reduction `x = n π/2 + y`, |y| ≤ π/4, then
-/// the two polynomials and a quadrant swap and sign flip done on the bits.
+/// The sine and cosine of `y`, |y| ≤ π/4: fdlibm's polynomials (double precision).
+#[cfg(not(feature = "f32"))]
 #[inline(always)]
-fn sin_cos_kernel(x: Real) -> (Real, Real) {
-    // Round x·2/π to the nearest integer by adding 1.5·2⁵²: the integer then sits in the low mantissa bits.
-    const SHIFT: Real = 6_755_399_441_055_744.0;
-    let t = x * INV_PIO2 + SHIFT;
-    let quadrant = t.to_bits();
-    let n = t - SHIFT;
-    let y = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_3;
+fn sin_cos_reduced(y: Real) -> (Real, Real) {
     let z = y * y;
     let w = z * z;
     let r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
@@ -93,13 +151,36 @@ fn sin_cos_kernel(x: Real) -> (Real, Real) {
     let hz = 0.5 * z;
     let one_minus = 1.0 - hz;
     let cos_y = one_minus + (((1.0 - one_minus) - hz) + z * rc);
+    (sin_y, cos_y)
+}
+
+/// The sine and cosine of `y`, |y| ≤ π/4: Taylor polynomials (single precision).
+#[cfg(feature = "f32")]
+#[inline(always)]
+fn sin_cos_reduced(y: Real) -> (Real, Real) {
+    let z = y * y;
+    let sin_y = y + y * z * (S[0] + z * (S[1] + z * (S[2] + z * S[3])));
+    let cos_y = 1.0 - 0.5 * z + z * z * (C[0] + z * (C[1] + z * (C[2] + z * C[3])));
+    (sin_y, cos_y)
+}
+
+/// Sine and cosine for |x| ≤ [`FAST_LIMIT`], without a branch: reduction `x = n π/2 + y`, |y| ≤ π/4, then
+/// the two polynomials and a quadrant swap and sign flip done on the bits.
+#[inline(always)]
+fn sin_cos_kernel(x: Real) -> (Real, Real) {
+    // Round x·2/π to the nearest integer by adding SHIFT: the integer then sits in the low mantissa bits.
+    let t = x * INV_PIO2 + SHIFT;
+    let quadrant: Bits = t.to_bits();
+    let n = t - SHIFT;
+    let y = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_3;
+    let (sin_y, cos_y) = sin_cos_reduced(y);
     // Quadrant n mod 4: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s).
-    let swap = 0u64.wrapping_sub(quadrant & 1);
+    let swap = (0 as Bits).wrapping_sub(quadrant & 1);
     let (sb, cb) = (sin_y.to_bits(), cos_y.to_bits());
     let s = (sb & !swap) | (cb & swap);
     let c = (cb & !swap) | (sb & swap);
-    let sign_s = (quadrant & 2) << 62;
-    let sign_c = (quadrant.wrapping_add(1) & 2) << 62;
+    let sign_s = (quadrant & 2) << (SIGN_BIT - 1);
+    let sign_c = (quadrant.wrapping_add(1) & 2) << (SIGN_BIT - 1);
     (Real::from_bits(s ^ sign_s), Real::from_bits(c ^ sign_c))
 }
 
@@ -107,7 +188,7 @@ fn sin_cos_kernel(x: Real) -> (Real, Real) {
 /// (a configuration vector) use [`sin_cos_slice`], which is faster.
 #[inline(always)]
 pub fn sin_cos(x: Real) -> (Real, Real) {
-    libm::sincos(x)
+    lm::sincos(x)
 }
 
 /// `sin[i], cos[i] = sin(x[i]), cos(x[i])` for every `i`, vectorised (two lanes with SSE2): the algorithms
@@ -130,7 +211,7 @@ pub fn sin_cos_slice(x: &[Real], sin: &mut [Real], cos: &mut [Real]) {
     if slow {
         for ((xi, si), ci) in x.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
             if !is_fast(*xi) {
-                (*si, *ci) = libm::sincos(*xi);
+                (*si, *ci) = lm::sincos(*xi);
             }
         }
     }
@@ -145,27 +226,27 @@ pub fn sqrt(x: Real) -> Real {
 /// leg IK calls it six times per leg).
 #[inline(always)]
 pub fn atan2(y: Real, x: Real) -> Real {
-    libm::atan2(y, x)
+    lm::atan2(y, x)
 }
 /// Arc cosine (argument clamped to [-1, 1] by the caller).
 #[inline(always)]
 pub fn acos(x: Real) -> Real {
-    libm::acos(x)
+    lm::acos(x)
 }
 /// Arc sine (argument clamped to [-1, 1] by the caller).
 #[inline(always)]
 pub fn asin(x: Real) -> Real {
-    libm::asin(x)
+    lm::asin(x)
 }
 /// Sine.
 #[inline(always)]
 pub fn sin(x: Real) -> Real {
-    libm::sin(x)
+    lm::sin(x)
 }
 /// Cosine.
 #[inline(always)]
 pub fn cos(x: Real) -> Real {
-    libm::cos(x)
+    lm::cos(x)
 }
 /// Absolute value.
 #[inline(always)]
@@ -176,7 +257,7 @@ pub fn abs(x: Real) -> Real {
 /// Degrees to radians.
 #[inline]
 pub fn deg(x: Real) -> Real {
-    x * core::f64::consts::PI / 180.0
+    x * consts::PI / 180.0
 }
 
 /// The skew-symmetric matrix `[v]×` with `[v]× w = v × w`.

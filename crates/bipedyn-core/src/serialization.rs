@@ -41,14 +41,18 @@ impl<'de> Deserialize<'de> for Model {
     }
 }
 
-/// `f64` fields that may be infinite (joint limits): finite values as numbers, infinities as `"inf"` /
+/// [`Real`](crate::math::Real) fields that may be infinite (joint limits): finite values as numbers, infinities as `"inf"` /
 /// `"-inf"` (NaN as `"nan"`, which every model check rejects). Used through `#[serde(with = …)]`.
 pub(crate) mod extended_f64 {
     use super::*;
+    use crate::math::Real;
 
-    pub(crate) fn serialize<S: Serializer>(x: &f64, serializer: S) -> Result<S::Ok, S::Error> {
+    pub(crate) fn serialize<S: Serializer>(x: &Real, serializer: S) -> Result<S::Ok, S::Error> {
         if x.is_finite() {
-            serializer.serialize_f64(*x)
+            #[cfg(not(feature = "f32"))]
+            return serializer.serialize_f64(*x);
+            #[cfg(feature = "f32")]
+            return serializer.serialize_f32(*x);
         } else if x.is_nan() {
             serializer.serialize_str("nan")
         } else if *x > 0.0 {
@@ -61,32 +65,34 @@ pub(crate) mod extended_f64 {
     struct ExtendedF64;
 
     impl Visitor<'_> for ExtendedF64 {
-        type Value = f64;
+        type Value = Real;
         fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
             f.write_str("a number, or \"inf\" / \"-inf\"")
         }
-        fn visit_f64<E: de::Error>(self, v: f64) -> Result<f64, E> {
-            Ok(v)
+        fn visit_f64<E: de::Error>(self, v: f64) -> Result<Real, E> {
+            Ok(v as Real)
         }
-        fn visit_i64<E: de::Error>(self, v: i64) -> Result<f64, E> {
-            Ok(v as f64)
+        fn visit_i64<E: de::Error>(self, v: i64) -> Result<Real, E> {
+            Ok(v as Real)
         }
-        fn visit_u64<E: de::Error>(self, v: u64) -> Result<f64, E> {
-            Ok(v as f64)
+        fn visit_u64<E: de::Error>(self, v: u64) -> Result<Real, E> {
+            Ok(v as Real)
         }
-        fn visit_str<E: de::Error>(self, v: &str) -> Result<f64, E> {
+        fn visit_str<E: de::Error>(self, v: &str) -> Result<Real, E> {
             let t = v.trim();
             let lower = |s: &str| -> String { s.chars().flat_map(char::to_lowercase).collect() };
             match lower(t).as_str() {
-                "inf" | "+inf" | "infinity" | "+infinity" => Ok(f64::INFINITY),
-                "-inf" | "-infinity" => Ok(f64::NEG_INFINITY),
-                "nan" => Ok(f64::NAN),
+                "inf" | "+inf" | "infinity" | "+infinity" => Ok(Real::INFINITY),
+                "-inf" | "-infinity" => Ok(Real::NEG_INFINITY),
+                "nan" => Ok(Real::NAN),
                 _ => Err(E::invalid_value(de::Unexpected::Str(v), &self)),
             }
         }
     }
 
-    pub(crate) fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<f64, D::Error> {
+    pub(crate) fn deserialize<'de, D: Deserializer<'de>>(
+        deserializer: D,
+    ) -> Result<Real, D::Error> {
         deserializer.deserialize_any(ExtendedF64)
     }
 }

@@ -66,7 +66,7 @@ impl SplitMix64 {
     /// A random rotation (axis-angle with a uniform axis and angle).
     pub fn rotation(&mut self) -> Matrix3 {
         let axis = self.unit_vector();
-        let angle = self.uniform(-core::f64::consts::PI, core::f64::consts::PI);
+        let angle = self.uniform(-crate::math::consts::PI, crate::math::consts::PI);
         crate::math::axis_angle(&axis, angle)
     }
     /// A random rigid transform with translation entries in [-t, t].
@@ -207,8 +207,8 @@ pub fn random_configuration(model: &Model, rng: &mut SplitMix64) -> Vec<Real> {
             }
             JointKind::Root => {}
             _ => {
-                let lo = model.lower_limits()[j.idx_q].max(-core::f64::consts::PI);
-                let hi = model.upper_limits()[j.idx_q].min(core::f64::consts::PI);
+                let lo = model.lower_limits()[j.idx_q].max(-crate::math::consts::PI);
+                let hi = model.upper_limits()[j.idx_q].min(crate::math::consts::PI);
                 q[j.idx_q] = rng.uniform(lo, hi);
             }
         }
@@ -224,32 +224,34 @@ pub fn random_vector(n: usize, s: Real, rng: &mut SplitMix64) -> Vec<Real> {
 /// Named tolerances of the tests, and the [`Tol`](tol::Tol) that [`assert_close!`](crate::assert_close)
 /// takes.
 pub mod tol {
+    use super::Real;
+
     /// A tolerance: `|actual − expected| ≤ max(abs, rel · |expected|)` entry by entry (with `rel = abs = t`
     /// that is `t · max(|expected|, 1)`).
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Tol {
         /// Relative part, times `|expected|`.
-        pub rel: f64,
+        pub rel: Real,
         /// Absolute floor.
-        pub abs: f64,
+        pub abs: Real,
     }
 
     impl Tol {
         /// `rel = abs = t`.
-        pub const fn new(t: f64) -> Self {
+        pub const fn new(t: Real) -> Self {
             Self { rel: t, abs: t }
         }
         /// The absolute tolerance `abs · max(scale, 1)` (no relative part): for comparisons whose error grows
         /// with the size of the whole result (`scale` = its largest entry), as `‖a − e‖∞ ≤ t · max(s, 1)`.
         /// `scaled(1.0)` is the plain absolute tolerance `abs`.
-        pub fn scaled(self, scale: f64) -> Self {
+        pub fn scaled(self, scale: Real) -> Self {
             Self {
                 rel: 0.0,
                 abs: self.abs * scale.max(1.0),
             }
         }
         /// The allowed difference for `expected`.
-        pub fn allowed(&self, expected: f64) -> f64 {
+        pub fn allowed(&self, expected: Real) -> Real {
             self.abs.max(self.rel * expected.abs())
         }
     }
@@ -269,41 +271,41 @@ pub mod tol {
 /// (contiguous) nalgebra matrix or vector, as a slice of its entries (column-major for matrices).
 pub trait Values {
     /// The entries.
-    fn values(&self) -> &[f64];
+    fn values(&self) -> &[Real];
 }
 
-impl Values for f64 {
-    fn values(&self) -> &[f64] {
+impl Values for Real {
+    fn values(&self) -> &[Real] {
         core::slice::from_ref(self)
     }
 }
-impl Values for [f64] {
-    fn values(&self) -> &[f64] {
+impl Values for [Real] {
+    fn values(&self) -> &[Real] {
         self
     }
 }
-impl<const N: usize> Values for [f64; N] {
-    fn values(&self) -> &[f64] {
+impl<const N: usize> Values for [Real; N] {
+    fn values(&self) -> &[Real] {
         self
     }
 }
-impl Values for Vec<f64> {
-    fn values(&self) -> &[f64] {
+impl Values for Vec<Real> {
+    fn values(&self) -> &[Real] {
         self
     }
 }
 impl<T: Values + ?Sized> Values for &T {
-    fn values(&self) -> &[f64] {
+    fn values(&self) -> &[Real] {
         (**self).values()
     }
 }
-impl<R, C, S> Values for nalgebra::Matrix<f64, R, C, S>
+impl<R, C, S> Values for nalgebra::Matrix<Real, R, C, S>
 where
     R: nalgebra::Dim,
     C: nalgebra::Dim,
-    S: nalgebra::RawStorage<f64, R, C> + nalgebra::IsContiguous,
+    S: nalgebra::RawStorage<Real, R, C> + nalgebra::IsContiguous,
 {
-    fn values(&self) -> &[f64] {
+    fn values(&self) -> &[Real] {
         self.as_slice()
     }
 }

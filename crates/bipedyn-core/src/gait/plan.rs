@@ -210,7 +210,7 @@ impl WalkParams {
         // Reach: the hip-to-ankle distance must stay between the folded (knee at its limit) and the straight leg.
         let (l4, l5) = (biped.l4.min(biped.l9), biped.l5.min(biped.l10));
         let longest = l4 + l5;
-        let knee_max = biped.limits.knee.upper.min(core::f64::consts::PI);
+        let knee_max = biped.limits.knee.upper.min(crate::math::consts::PI);
         let shortest = sqrt(l4 * l4 + l5 * l5 + 2.0 * l4 * l5 * cos(knee_max));
         let hip_to_ankle = self.pelvis_height - biped.ankle_height;
         if hip_to_ankle > longest {

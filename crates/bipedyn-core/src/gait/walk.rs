@@ -111,7 +111,7 @@ fn pick(solutions: &LegIkSolutions, previous: &[Real; 5]) -> Option<LegSolution>
 /// when `s` is one of them: the other knee branch has the knee angle negated, the other hip roll branch the
 /// hip roll turned by π (up to clamping at the limits by rounding-size amounts).
 fn other_branches_bound(s: &LegSolution, prev: &[Real; 5]) -> Real {
-    use core::f64::consts::PI;
+    use crate::math::consts::PI;
     let knee = (s.q[2] + prev[2]) * (s.q[2] + prev[2]);
     let d0 = s.q[0] - prev[0];
     let roll = ((d0 + PI) * (d0 + PI)).min((d0 - PI) * (d0 - PI));

@@ -50,8 +50,15 @@ struct Location {
     placement: SE3,
 }
 
+/// A number of the URDF document (urdf-rs reads `f64`) as a [`Real`] (rounded to nearest with the feature
+/// `f32`, where a magnitude beyond `f32::MAX` becomes infinite and fails the model's checks).
+#[inline]
+fn real(x: f64) -> Real {
+    x as Real
+}
+
 fn pose(p: &urdf_rs::Pose) -> SE3 {
-    SE3::from_rpy_xyz(p.rpy.0, p.xyz.0)
+    SE3::from_rpy_xyz(p.rpy.0.map(real), p.xyz.0.map(real))
 }
 
 /// The inertia of a URDF link in its own frame, validated.
@@ -60,15 +67,21 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia> {
     let frame = pose(&ine.origin);
     let t = &ine.inertia;
     let tensor = Matrix3::new(
-        t.ixx, t.ixy, t.ixz, //
-        t.ixy, t.iyy, t.iyz, //
-        t.ixz, t.iyz, t.izz,
+        real(t.ixx),
+        real(t.ixy),
+        real(t.ixz), //
+        real(t.ixy),
+        real(t.iyy),
+        real(t.iyz), //
+        real(t.ixz),
+        real(t.iyz),
+        real(t.izz),
     );
     // Check the numbers as written first, so that the message is about the URDF values.
-    Inertia::new(ine.mass.value, frame.translation, tensor).validate(&link.name)?;
+    Inertia::new(real(ine.mass.value), frame.translation, tensor).validate(&link.name)?;
     let rotated = frame.rotation * tensor * frame.rotation.transpose();
     let inertia = Inertia::new(
-        ine.mass.value,
+        real(ine.mass.value),
         frame.translation,
         (rotated + rotated.transpose()) * 0.5,
     );
@@ -99,13 +112,13 @@ fn limits(j: &urdf_rs::Joint, has_limit: bool, continuous: bool) -> JointLimits 
     let (lower, upper) = if continuous {
         (Real::NEG_INFINITY, Real::INFINITY)
     } else {
-        (l.lower, l.upper)
+        (real(l.lower), real(l.upper))
     };
     JointLimits {
         lower,
         upper,
-        velocity: l.velocity,
-        effort: l.effort,
+        velocity: real(l.velocity),
+        effort: real(l.effort),
     }
 }
 
@@ -413,7 +426,11 @@ impl Tree {
         check_origin(j)?;
         let placement = at.placement * pose(&j.origin);
         let inertia = link_inertia(&links[c])?;
-        let axis = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
+        let axis = Vector3::new(
+            real(j.axis.xyz[0]),
+            real(j.axis.xyz[1]),
+            real(j.axis.xyz[2]),
+        );
         let (kind, continuous) = match j.joint_type {
             urdf_rs::JointType::Fixed => {
                 let b = &mut self.builder;

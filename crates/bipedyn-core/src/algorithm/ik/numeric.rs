@@ -481,7 +481,7 @@ fn restart_configuration(
         ws.q[i] = if lo.is_finite() && hi.is_finite() {
             lo + (hi - lo) * u
         } else if matches!(j.kind, JointKind::Revolute { .. }) {
-            let x = q0[i] + core::f64::consts::PI * (2.0 * u - 1.0);
+            let x = q0[i] + crate::math::consts::PI * (2.0 * u - 1.0);
             x.max(lo).min(hi)
         } else {
             q0[i]

@@ -109,7 +109,7 @@ pub const LIMIT_TOLERANCE: Real = 1e-10;
 /// Capacity of [`LegIkSolutions`]: 2 hip roll × 2 knee × 2 ankle branches ([`LegIk::solve_normal`]).
 pub const MAX_LEG_SOLUTIONS: usize = 8;
 
-const PI: Real = core::f64::consts::PI;
+const PI: Real = crate::math::consts::PI;
 const TWO_PI: Real = 2.0 * PI;
 /// Tolerance of the structural checks of [`LegIk::from_chain`] (m for lengths, 1 for unit-vector components).
 const STRUCTURE_TOLERANCE: Real = 1e-9;

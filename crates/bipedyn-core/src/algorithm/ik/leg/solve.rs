@@ -182,7 +182,7 @@ impl LegIk {
         s.position_error = (sole - target.sole).norm();
         // Angles from chords: ‖A − B‖_F = 2√2 sin(θ/2) for rotations, |n − n*| = 2 sin(θ/2) for unit vectors.
         s.orientation_error = if full_pose {
-            angle_from_chord((m - target.m).norm() * core::f64::consts::FRAC_1_SQRT_2)
+            angle_from_chord((m - target.m).norm() * crate::math::consts::FRAC_1_SQRT_2)
         } else {
             angle_from_chord((n - target.n).norm())
         };

@@ -51,6 +51,23 @@ pub use core::f64::consts;
 
 use na::ComplexField;
 
+/// A tolerance or threshold chosen per precision: `double` in the default (`f64`) build, `single` with the
+/// feature `f32`. For the constants whose `f64` value is far below `f32`'s round-off (`f32::EPSILON` ≈ 1.2e-7,
+/// `f64::EPSILON` ≈ 2.2e-16): the `f64` build keeps its value bit for bit and the `f32` build gets one that
+/// round-off can meet, documented where the constant is.
+#[cfg(not(feature = "f32"))]
+#[inline(always)]
+pub const fn by_precision(double: f64, _single: f32) -> Real {
+    double
+}
+/// A tolerance or threshold chosen per precision: `single` with the feature `f32`, `double` without it (see the
+/// `f64` build's documentation).
+#[cfg(feature = "f32")]
+#[inline(always)]
+pub const fn by_precision(_double: f64, single: f32) -> Real {
+    single
+}
+
 /// The `libm` functions of the precision of [`Real`]: `sincos`, `atan2`… for `f64`, `sincosf`, `atan2f`… for
 /// `f32`.
 #[cfg(not(feature = "f32"))]

@@ -680,7 +680,10 @@ pub(crate) fn fill_task_plan(
     let t_last = t_first + (params.steps as Real + 1.0) * params.step_period;
     place_footsteps(biped, params, t_first, t_ss, &mut plan.footsteps);
 
-    let n = libm_ceil(params.duration() / dt) as usize + 1;
+    // With the feature `f32` a walk within a thousandth of a sample of a whole number of samples counts as
+    // that number (the round-off of `duration / dt` is ~1e-4 sample there: it would add a sample that the
+    // `f64` plan does not have).
+    let n = libm_ceil(params.duration() / dt - crate::math::by_precision(0.0, 1e-3)) as usize + 1;
     plan.dt = dt;
     plan.com_height = com_height;
     plan.clear_and_reserve(n);

@@ -110,13 +110,19 @@ pub struct CartTrajectory {
 /// relative. For the cart-table system this takes a few thousand 4×4 updates (under a millisecond); the
 /// recursion is used rather than a doubling algorithm because the augmented system has all its open-loop
 /// eigenvalues at 1, where doubling lost accuracy in our tests. Errors after 10⁶ updates.
+///
+/// The recursion runs in `f64` in every build: with the feature `f32` the arguments are widened and the
+/// solution rounded to `f32` at the end. In `f32` itself the updates stall at a change of about 1e-6 relative
+/// (round-off of `P`'s largest entries), far from the 1e-14 the slow linear convergence needs, and the
+/// recursion would end on its budget (a design done once per controller, not per sample).
 pub fn solve_dare(
     a: &Matrix4<Real>,
     b: &Vector4<Real>,
     q: &Matrix4<Real>,
     r: Real,
 ) -> Result<Matrix4<Real>> {
-    let mut p = *q;
+    let (a, b, q, r) = (a.cast::<f64>(), b.cast::<f64>(), q.cast::<f64>(), f64::from(r));
+    let mut p = q;
     const MAX: usize = 1_000_000;
     for _ in 0..MAX {
         let s = r + (b.transpose() * p * b)[0];
@@ -129,12 +135,13 @@ pub fn solve_dare(
         let change = (next - p).abs().max();
         p = next;
         if change <= 1e-14 * p.abs().max() {
-            return Ok(p);
+            return Ok(p.cast::<Real>());
         }
     }
+    let residual = dare_residual_f64(&a, &b, &q, r, &p);
     Err(Error::NotConverged {
         iterations: MAX,
-        residual: dare_residual(a, b, q, r, &p),
+        residual: residual as Real,
         stopped_by: "the Riccati iteration's budget",
     })
 }
@@ -147,6 +154,20 @@ pub fn dare_residual(
     r: Real,
     p: &Matrix4<Real>,
 ) -> Real {
+    let s = r + (b.transpose() * p * b)[0];
+    let pb = p * b;
+    let res = a.transpose() * p * a - a.transpose() * pb * pb.transpose() * a / s + q - p;
+    res.abs().max()
+}
+
+/// [`dare_residual`] in `f64` (the precision of [`solve_dare`]'s recursion in every build).
+fn dare_residual_f64(
+    a: &Matrix4<f64>,
+    b: &Vector4<f64>,
+    q: &Matrix4<f64>,
+    r: f64,
+    p: &Matrix4<f64>,
+) -> f64 {
     let s = r + (b.transpose() * p * b)[0];
     let pb = p * b;
     let res = a.transpose() * p * a - a.transpose() * pb * pb.transpose() * a / s + q - p;

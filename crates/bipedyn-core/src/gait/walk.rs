@@ -43,8 +43,9 @@ const EXTRAPOLATE: [[Real; 8]; 8] = [
 /// derivative amplifies it by about `4 / Δt²`: at 200 Hz the accelerations carry up to ≈ 6e-3 (rad or m)/s² of
 /// it at 1e-8 m (the ZMP ≈ 0.3 mm, the joint torques ≈ 0.2 N·m, measured on the default 10-step walk against
 /// the plan converged to 1e-13). At the 1e-10 m used here the band is a hundred times smaller (ZMP ≈ 2e-6 m,
-/// torques ≈ 1e-3 N·m) for about 13 % more planning time.
-pub const COM_TOLERANCE: Real = 1e-10;
+/// torques ≈ 1e-3 N·m) for about 13 % more planning time. With the feature `f32`: 2e-6 m (the CoM of a
+/// metre-sized robot carries about 1e-7 m of `f32` round-off).
+pub const COM_TOLERANCE: Real = crate::math::by_precision(1e-10, 3e-7);
 
 /// A joint outside its range somewhere along the plan.
 #[derive(Clone, Debug, PartialEq)]
@@ -203,11 +204,11 @@ fn broyden(
         let e = [target[0] - com.x, target[1] - com.y];
         iterations += 1;
         // Broyden's rank-one update from the last step: jac += (Δc − jac Δp) Δpᵀ / |Δp|², skipped for
-        // steps so small that Δc is mostly rounding.
+        // steps so small that Δc is mostly rounding (|Δp| ≤ 1e-9 m; 1e-6 m in f32).
         if let Some((dp, e_before)) = last {
             let dc = [e_before[0] - e[0], e_before[1] - e[1]];
             let n2 = dp[0] * dp[0] + dp[1] * dp[1];
-            if n2 > 1e-18 {
+            if n2 > crate::math::by_precision(1e-18, 1e-12) {
                 for r in 0..2 {
                     let res = dc[r] - (jac[r][0] * dp[0] + jac[r][1] * dp[1]);
                     jac[r][0] += res * dp[0] / n2;

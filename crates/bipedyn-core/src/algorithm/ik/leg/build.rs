@@ -240,8 +240,8 @@ impl LegIk {
             upper,
             waist_idx_q: model.joints()[waist].idx_q,
             idx_q,
-            position_tolerance: 1e-9,
-            orientation_tolerance: 1e-9,
+            position_tolerance: super::SOLVE_TOLERANCE,
+            orientation_tolerance: super::SOLVE_TOLERANCE,
         })
     }
 }

@@ -84,7 +84,8 @@ use crate::check::finite_slice as check_finite;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::math::{
-    abs, asin, atan2, axis_angle, sin_cos, sqrt, FrameIndex, JointIndex, Matrix3, Real, Vector3,
+    abs, asin, atan2, axis_angle, by_precision, sin_cos, sqrt, FrameIndex, JointIndex, Matrix3,
+    Real, Vector3,
 };
 use crate::model::biped11::{self, Biped11Params};
 use crate::model::{JointKind, Model};
@@ -102,17 +103,22 @@ use fixed_sole::check_branch;
 pub use fixed_sole::{FixedSoleOrientation, LegBranch};
 
 /// How far past ±1 the knee's acos argument may be and still be clamped (a relative length mismatch of about
-/// `REACH_TOLERANCE · l4 l5 / (l4 + l5)²`, 2.5e-11 for equal links).
-pub const REACH_TOLERANCE: Real = 1e-10;
-/// How far (rad) outside a joint limit an angle may be and still be clamped onto the limit.
-pub const LIMIT_TOLERANCE: Real = 1e-10;
+/// `REACH_TOLERANCE · l4 l5 / (l4 + l5)²`, 2.5e-11 for equal links). 1e-10; 1e-5 (≈ 84 `f32::EPSILON`) with
+/// the feature `f32`.
+pub const REACH_TOLERANCE: Real = by_precision(1e-10, 1e-5);
+/// How far (rad) outside a joint limit an angle may be and still be clamped onto the limit: 1e-10; 1e-5 with
+/// the feature `f32`.
+pub const LIMIT_TOLERANCE: Real = by_precision(1e-10, 1e-5);
 /// Capacity of [`LegIkSolutions`]: 2 hip roll × 2 knee × 2 ankle branches ([`LegIk::solve_normal`]).
 pub const MAX_LEG_SOLUTIONS: usize = 8;
 
 const PI: Real = crate::math::consts::PI;
 const TWO_PI: Real = 2.0 * PI;
-/// Tolerance of the structural checks of [`LegIk::from_chain`] (m for lengths, 1 for unit-vector components).
-const STRUCTURE_TOLERANCE: Real = 1e-9;
+/// Tolerance of the structural checks of [`LegIk::from_chain`] (m for lengths, 1 for unit-vector components):
+/// 1e-9; 1e-5 with the feature `f32` (the zero-pose axes and points carry a few `f32::EPSILON` of round-off).
+const STRUCTURE_TOLERANCE: Real = by_precision(1e-9, 1e-5);
+/// Default of [`LegIk::position_tolerance`] and [`LegIk::orientation_tolerance`].
+pub(crate) const SOLVE_TOLERANCE: Real = by_precision(1e-9, 1e-5);
 
 /// Which leg of biped11.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -230,10 +236,10 @@ pub struct LegIk {
     upper: [Real; 5],
     waist_idx_q: usize,
     idx_q: [usize; 5],
-    /// Largest position error (m) that [`LegIk::solve`] accepts; default 1e-9.
+    /// Largest position error (m) that [`LegIk::solve`] accepts; default 1e-9 (1e-5 with the feature `f32`).
     pub position_tolerance: Real,
     /// Largest orientation error (rad) that [`LegIk::solve`] accepts (the yaw about the sole normal that the
-    /// leg cannot choose); default 1e-9.
+    /// leg cannot choose); default 1e-9 (1e-5 with the feature `f32`).
     pub orientation_tolerance: Real,
 }
 

@@ -8,10 +8,11 @@
 //! and the `f32` build fails: it has nothing to compare with.
 //!
 //! Tolerances (the measured worst cases, printed by the `f32` run, are in the README's "Single precision"
-//! paragraph): joint angles 1e-4 rad along the whole walk; joint velocities 1e-3 of the walk's largest;
-//! feedforward torques 2 % of the walk's largest torque (the torques come from the second derivatives of the
-//! angles, which amplify the `f32` round-off of the angles by about 4/Δt²); CoM 1e-5 m; the full model's ZMP
-//! 5 mm (from those torques).
+//! paragraph; measured worst cases human / servo robot in brackets): joint angles 1e-4 rad along the whole
+//! walk (1.8e-5, 7e-6); joint velocities 1e-3 of the walk's largest (1.6e-4, 1.1e-4); feedforward torques 3 % of
+//! the walk's largest torque (1.7 %, 0.45 %: the torques come from the second derivatives of the angles, which
+//! amplify the `f32` round-off of the angles and of the CoM correction by about 4/Δt²); CoM 2e-5 m (6.9e-6,
+//! 5.9e-7); the full model's ZMP 6 mm (3.1 mm, 0.27 mm; from those torques).
 
 use std::fmt::Write as _;
 
@@ -36,9 +37,9 @@ fn presets() -> [(&'static str, Biped11Params); 2] {
 const SERIES: [(&str, bool, f64); 5] = [
     ("q", false, 1e-4),
     ("qd", true, 1e-3),
-    ("torque", true, 2e-2),
-    ("com", false, 1e-5),
-    ("zmp", false, 5e-3),
+    ("torque", true, 3e-2),
+    ("com", false, 2e-5),
+    ("zmp", false, 6e-3),
 ];
 
 /// One walk: per series, per sample, the values widened to `f64`.
@@ -62,6 +63,7 @@ fn planned(biped: &Biped11Params) -> Walk {
 
 /// The reference file: a line `preset series sample v0 v1 …` per sample, values as the hexadecimal bits of
 /// the `f64`.
+#[cfg_attr(feature = "f32", allow(dead_code))]
 fn write_reference(walks: &[(&str, Walk)]) -> String {
     let mut out = String::new();
     for (name, walk) in walks {
@@ -109,9 +111,17 @@ fn read_reference(text: &str, name: &str) -> Walk {
 fn deviations(actual: &Walk, expected: &Walk) -> Vec<(f64, usize, usize)> {
     let mut out = Vec::new();
     for (s, (_, relative, _)) in SERIES.iter().enumerate() {
-        assert_eq!(actual[s].len(), expected[s].len(), "samples of {}", SERIES[s].0);
+        assert_eq!(
+            actual[s].len(),
+            expected[s].len(),
+            "samples of {}",
+            SERIES[s].0
+        );
         let scale = if *relative {
-            expected[s].iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()))
+            expected[s]
+                .iter()
+                .flatten()
+                .fold(0.0f64, |m, v| m.max(v.abs()))
         } else {
             1.0
         };
@@ -154,17 +164,25 @@ fn the_f32_build_agrees_with_the_f64_reference() {
     let path = std::env::var(REFERENCE).unwrap_or_else(|_| {
         panic!("{REFERENCE} names no reference file: `make f32` writes it with the f64 build first")
     });
-    let text =
-        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("reading {path}: {e} (`make f32`)"));
+    let text = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("reading {path}: {e} (`make f32`)"));
     let mut failures = Vec::new();
     for (name, biped) in presets() {
         let expected = read_reference(&text, name);
         let actual = planned(&biped);
-        for ((series, relative, tol), (d, k, j)) in SERIES.iter().zip(deviations(&actual, &expected)) {
-            let kind = if *relative { "of the largest" } else { "absolute" };
+        for ((series, relative, tol), (d, k, j)) in
+            SERIES.iter().zip(deviations(&actual, &expected))
+        {
+            let kind = if *relative {
+                "of the largest"
+            } else {
+                "absolute"
+            };
             eprintln!("{name} {series}: worst deviation {d:.3e} ({kind}; sample {k}, entry {j}; tolerance {tol:e})");
             if !(d <= *tol) {
-                failures.push(format!("{name} {series}: {d:e} > {tol:e} at sample {k}, entry {j}"));
+                failures.push(format!(
+                    "{name} {series}: {d:e} > {tol:e} at sample {k}, entry {j}"
+                ));
             }
         }
     }

@@ -121,7 +121,12 @@ pub fn solve_dare(
     q: &Matrix4<Real>,
     r: Real,
 ) -> Result<Matrix4<Real>> {
-    let (a, b, q, r) = (a.cast::<f64>(), b.cast::<f64>(), q.cast::<f64>(), f64::from(r));
+    let (a, b, q, r) = (
+        a.cast::<f64>(),
+        b.cast::<f64>(),
+        q.cast::<f64>(),
+        f64::from(r),
+    );
     let mut p = q;
     const MAX: usize = 1_000_000;
     for _ in 0..MAX {

@@ -43,9 +43,11 @@ const EXTRAPOLATE: [[Real; 8]; 8] = [
 /// derivative amplifies it by about `4 / Δt²`: at 200 Hz the accelerations carry up to ≈ 6e-3 (rad or m)/s² of
 /// it at 1e-8 m (the ZMP ≈ 0.3 mm, the joint torques ≈ 0.2 N·m, measured on the default 10-step walk against
 /// the plan converged to 1e-13). At the 1e-10 m used here the band is a hundred times smaller (ZMP ≈ 2e-6 m,
-/// torques ≈ 1e-3 N·m) for about 13 % more planning time. With the feature `f32`: 2e-6 m (the CoM of a
-/// metre-sized robot carries about 1e-7 m of `f32` round-off).
-pub const COM_TOLERANCE: Real = crate::math::by_precision(1e-10, 3e-7);
+/// torques ≈ 1e-3 N·m) for about 13 % more planning time. With the feature `f32`: 5e-8 m, about the `f32`
+/// round-off of coordinates below half a metre (farther along a walk the loop may end on its iteration
+/// budget at the round-off instead): looser values let the torque jitter grow (2e-6 m: 4 % of the peak
+/// torque of the default human walk against the `f64` plan; 5e-8 m: 1.7 %).
+pub const COM_TOLERANCE: Real = crate::math::by_precision(1e-10, 5e-8);
 
 /// A joint outside its range somewhere along the plan.
 #[derive(Clone, Debug, PartialEq)]

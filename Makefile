@@ -3,7 +3,7 @@ SHELL := /bin/bash
 CARGO ?= cargo
 NOSTD_TARGET_DIR ?= target/nostd
 
-.PHONY: demo test rust-test py-test py-install lint nostd bench py-bench fuzz clean
+.PHONY: demo test rust-test py-test py-install lint nostd f32 bench py-bench fuzz clean
 
 ## Python: a virtual environment with the wheel built from this tree and its dependencies (from PyPI).
 VENV ?= .venv
@@ -23,7 +23,7 @@ demo: py-install
 	$(PY) -m bipedyn demo --out $(OUT)
 
 ## Every test: formatting, lints (clippy, rustdoc), Rust tests, the no_std build, pytest.
-test: lint rust-test nostd py-test
+test: lint rust-test nostd f32 py-test
 
 ## Python: ruff (rules and line length in pyproject.toml) and mypy --strict on python/bipedyn, both installed into
 ## .venv with the packages the code imports (no wheel build needed: mypy reads the stubs of bipedyn._native).
@@ -56,6 +56,19 @@ py-test: py-install
 ## bipedyn-core without std: a no_std staticlib with its own panic handler (its own workspace).
 nostd:
 	CARGO_TARGET_DIR=$(NOSTD_TARGET_DIR) $(CARGO) build --manifest-path crates/bipedyn-nostd-check/Cargo.toml
+
+## Single precision (feature `f32` of bipedyn-core, forwarded by bipedyn-control): the f64 build of the check
+## writes the reference walks (bit for bit) to $(F32_REFERENCE), the f32 build plans the same walks and compares
+## (crates/bipedyn-core/tests/f32_check.rs); then the f32 builds of the core without std and of the control
+## crate, their lints and the control crate's tests in f32.
+F32_REFERENCE ?= target/f32-reference.txt
+f32:
+	BIPEDYN_F32_REFERENCE="$(abspath $(F32_REFERENCE))" $(CARGO) test -p bipedyn-core --test f32_check
+	BIPEDYN_F32_REFERENCE="$(abspath $(F32_REFERENCE))" $(CARGO) test -p bipedyn-core --features f32 --test f32_check
+	$(CARGO) build -p bipedyn-core --no-default-features --features libm,f32
+	$(CARGO) clippy -p bipedyn-core -p bipedyn-control --features f32 --all-targets -- -D warnings
+	$(CARGO) test -p bipedyn-core --features f32 --lib
+	$(CARGO) test -p bipedyn-control --features f32
 
 ## Criterion benchmarks (release, lto). Medians are reported in the README.
 bench:

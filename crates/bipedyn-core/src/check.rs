@@ -150,7 +150,7 @@ mod tests {
     use super::*;
     use crate::spatial::SE3;
 
-    fn param(e: Error) -> (String, f64, &'static str) {
+    fn param(e: Error) -> (String, Real, &'static str) {
         match e {
             Error::InvalidParameter {
                 name,
@@ -163,8 +163,8 @@ mod tests {
 
     #[test]
     fn positive_refuses_zero_negative_and_non_finite() {
-        positive("P.x", 1e-300).unwrap();
-        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        positive("P.x", Real::MIN_POSITIVE).unwrap();
+        for bad in [0.0, -1.0, Real::NAN, Real::INFINITY] {
             let (name, value, reason) = param(positive("P.x", bad).unwrap_err());
             assert_eq!(name, "P.x");
             assert!(value.to_bits() == bad.to_bits());
@@ -175,7 +175,7 @@ mod tests {
     #[test]
     fn non_negative_accepts_zero() {
         non_negative("P.x", 0.0).unwrap();
-        for bad in [-1e-300, f64::NAN, f64::NEG_INFINITY] {
+        for bad in [-Real::MIN_POSITIVE, Real::NAN, Real::NEG_INFINITY] {
             let (name, _, reason) = param(non_negative("P.x", bad).unwrap_err());
             assert_eq!((name.as_str(), reason), ("P.x", "must be finite and ≥ 0"));
         }
@@ -183,8 +183,8 @@ mod tests {
 
     #[test]
     fn finite_accepts_any_finite_value() {
-        finite("P.x", -1e300).unwrap();
-        let (name, _, reason) = param(finite("P.x", f64::NAN).unwrap_err());
+        finite("P.x", -Real::MAX).unwrap();
+        let (name, _, reason) = param(finite("P.x", Real::NAN).unwrap_err());
         assert_eq!((name.as_str(), reason), ("P.x", "must be finite"));
     }
 
@@ -192,19 +192,19 @@ mod tests {
     fn finite_slice_and_check_state_name_the_first_bad_index() {
         finite_slice("x", &[0.0, 1.0]).unwrap();
         finite_slice("x", &[]).unwrap();
-        let e = finite_slice("x", &[0.1, f64::NAN, 0.2, f64::INFINITY]).unwrap_err();
+        let e = finite_slice("x", &[0.1, Real::NAN, 0.2, Real::INFINITY]).unwrap_err();
         assert!(
             matches!(e, Error::NonFinite { what: "x", index: 1, value } if value.is_nan()),
             "{e}"
         );
         assert_eq!(e.to_string(), "x[1] = NaN is not finite");
-        let e = check_state("state", &[0.0, 0.0, f64::NEG_INFINITY]).unwrap_err();
+        let e = check_state("state", &[0.0, 0.0, Real::NEG_INFINITY]).unwrap_err();
         assert_eq!(
             e,
             Error::NonFinite {
                 what: "state",
                 index: 2,
-                value: f64::NEG_INFINITY
+                value: Real::NEG_INFINITY
             }
         );
     }
@@ -213,14 +213,14 @@ mod tests {
     fn check_vector_checks_the_size_first() {
         check_vector("q", &[0.0; 3], 3).unwrap();
         assert_eq!(
-            check_vector("q", &[f64::NAN; 2], 3).unwrap_err(),
+            check_vector("q", &[Real::NAN; 2], 3).unwrap_err(),
             Error::SizeMismatch {
                 what: "q",
                 expected: 3,
                 got: 2
             }
         );
-        let e = check_vector("q", &[0.0, 0.0, f64::INFINITY], 3).unwrap_err();
+        let e = check_vector("q", &[0.0, 0.0, Real::INFINITY], 3).unwrap_err();
         assert!(
             matches!(
                 e,
@@ -236,14 +236,14 @@ mod tests {
 
     #[test]
     fn check_result_names_the_first_bad_index() {
-        check_result("tau", &[1e308, -1e308]).unwrap();
-        let e = check_result("tau", &[1.0, 2.0, f64::INFINITY, f64::NAN]).unwrap_err();
+        check_result("tau", &[Real::MAX, -Real::MAX]).unwrap();
+        let e = check_result("tau", &[1.0, 2.0, Real::INFINITY, Real::NAN]).unwrap_err();
         assert_eq!(
             e,
             Error::NonFiniteResult {
                 what: "tau",
                 index: 2,
-                value: f64::INFINITY
+                value: Real::INFINITY
             }
         );
     }
@@ -252,7 +252,7 @@ mod tests {
     fn check_placements_names_placement_and_coordinate() {
         let mut m = [SE3::identity(); 3];
         check_placements("oMf", &m).unwrap();
-        m[2].translation.y = f64::NAN;
+        m[2].translation.y = Real::NAN;
         let e = check_placements("oMf", &m).unwrap_err();
         assert!(
             matches!(
@@ -270,9 +270,9 @@ mod tests {
     #[test]
     fn finite_slice_finds_every_non_finite_value_in_every_lane() {
         for n in [0, 1, 3, 4, 5, 17] {
-            let x: alloc::vec::Vec<f64> = (0..n).map(|k| k as f64 * 0.5 - 3.0).collect();
+            let x: alloc::vec::Vec<Real> = (0..n).map(|k| k as Real * 0.5 - 3.0).collect();
             assert!(super::finite_slice("x", &x).is_ok());
-            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for bad in [Real::NAN, Real::INFINITY, Real::NEG_INFINITY] {
                 for i in 0..n {
                     let mut y = x.clone();
                     y[i] = bad;

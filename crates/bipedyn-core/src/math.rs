@@ -45,6 +45,19 @@ pub type FrameIndex = usize;
 /// The mathematical constants of [`Real`] (`core::f32::consts`; `core::f64::consts` without the feature `f32`).
 #[cfg(feature = "f32")]
 pub use core::f32::consts;
+/// `x` as an `f64`: exact (the identity in the default build, a widening with the feature `f32`).
+#[inline(always)]
+pub fn widen(x: Real) -> f64 {
+    #[cfg(not(feature = "f32"))]
+    return x;
+    #[cfg(feature = "f32")]
+    return f64::from(x);
+}
+
+/// Whether [`Real`] is `f32` (the feature `f32`): the crates that support only `f64` (bipedyn-sim, the Python
+/// bindings) refuse to build with it.
+pub const SINGLE_PRECISION: bool = cfg!(feature = "f32");
+
 /// The mathematical constants of [`Real`] (`core::f64::consts` or, with the feature `f32`, `core::f32::consts`).
 #[cfg(not(feature = "f32"))]
 pub use core::f64::consts;
@@ -291,7 +304,7 @@ pub fn axis_angle(axis: &Vector3, angle: Real) -> Matrix3 {
     Matrix3::identity() + k * s + k * k * (1.0 - c)
 }
 
-#[cfg(all(test, feature = "std"))]
+#[cfg(all(test, feature = "std", not(feature = "f32")))]
 mod tests {
     use super::*;
 
@@ -394,5 +407,79 @@ mod tests {
         sin_cos_slice(&x[..4], &mut s, &mut c);
         assert_eq!(c[2], 7.0);
         assert!((s[1] - (0.37f64 - 6.0).sin()).abs() <= 2.3e-16);
+    }
+}
+
+/// The single-precision kernel against `f64` references (the `libm` crate's double-precision sin/cos, < 1 ulp
+/// of f64, exact to f32's precision).
+#[cfg(all(test, feature = "f32"))]
+mod tests_f32 {
+    use super::*;
+
+    /// Distance in units of the last place of `exact` as an f32 (at least the smallest normal's ulp).
+    fn ulps(a: f32, exact: f64) -> f64 {
+        (f64::from(a) - exact).abs()
+            / (f64::from(f32::EPSILON) * exact.abs().max(f64::from(f32::MIN_POSITIVE)))
+    }
+
+    #[test]
+    fn the_parts_of_pi_over_2_are_short_and_sum_to_it() {
+        // 12 significant bits in the first two parts: n · part is exact for |n| < 2¹².
+        assert_eq!(PIO2_1.to_bits() & 0xFFF, 0);
+        assert_eq!(PIO2_2.to_bits() & 0xFFF, 0);
+        let sum = f64::from(PIO2_1) + f64::from(PIO2_2) + f64::from(PIO2_3);
+        assert!((sum - core::f64::consts::FRAC_PI_2).abs() < 1e-14, "{sum}");
+        // The fast path's largest n.
+        const { assert!(FAST_LIMIT * INV_PIO2 < 2048.0) };
+    }
+
+    #[test]
+    fn sin_cos_agree_with_double_precision() {
+        let mut worst_abs: f64 = 0.0;
+        let mut worst_ulp: f64 = 0.0;
+        let mut check = |x: f32| {
+            let (mut s, mut c) = ([0.0], [0.0]);
+            sin_cos_slice(&[x], &mut s, &mut c);
+            let (es, ec) = libm::sincos(f64::from(x));
+            worst_abs = worst_abs
+                .max((f64::from(s[0]) - es).abs())
+                .max((f64::from(c[0]) - ec).abs());
+            if es.abs() > 1e-3 {
+                worst_ulp = worst_ulp.max(ulps(s[0], es));
+            }
+            if ec.abs() > 1e-3 {
+                worst_ulp = worst_ulp.max(ulps(c[0], ec));
+            }
+        };
+        // Joint angles densely, then up to the fast path's limit and beyond; near multiples of π/2.
+        let mut x = -7.0f32;
+        while x < 7.0 {
+            check(x);
+            x += 1.37e-4;
+        }
+        let mut x = -3.0e3f32;
+        while x < 3.0e3 {
+            check(x);
+            x += 0.0731;
+        }
+        for k in -1200..1200 {
+            let m = (f64::from(k) * core::f64::consts::FRAC_PI_2) as f32;
+            for d in [-2, -1, 0, 1, 2] {
+                check(f32::from_bits((m.to_bits() as i32 + d) as u32));
+            }
+        }
+        eprintln!("f32 kernel: absolute error {worst_abs:e}, {worst_ulp} ulp");
+        assert!(worst_abs <= 1.5e-7, "absolute error {worst_abs:e}");
+        assert!(worst_ulp <= 2.0, "{worst_ulp} ulp");
+        let x = [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, 0.0, 1e30, -3e7];
+        let (mut s, mut c) = ([0.0; 6], [0.0; 6]);
+        sin_cos_slice(&x, &mut s, &mut c);
+        assert!(s[..3].iter().chain(&c[..3]).all(|v| v.is_nan()));
+        assert_eq!((s[3], c[3]), (0.0, 1.0));
+        for k in 4..6 {
+            assert_eq!((s[k], c[k]), libm::sincosf(x[k]));
+        }
+        assert_eq!(sin_cos(0.7), libm::sincosf(0.7));
+        assert_eq!(atan2(0.3, -0.7), libm::atan2f(0.3, -0.7));
     }
 }

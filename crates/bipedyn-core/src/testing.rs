@@ -449,8 +449,13 @@ pub fn count_allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
 #[cfg(test)]
 mod tests {
     use super::tol;
+    use crate::math::Real;
 
     #[test]
+    #[cfg_attr(
+        feature = "f32",
+        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
+    )]
     fn close_passes_within_and_fails_beyond_the_tolerance() {
         super::close(&[1.0, 1e6], &[1.0 + 1e-13, 1e6 + 1e-7], tol::MACHINE).unwrap();
         let msg = super::close(&[1.0, 2.0, 3.0], &[1.0, 2.0, 3.1], tol::MACHINE).unwrap_err();
@@ -458,8 +463,8 @@ mod tests {
             msg.starts_with("index 2: actual 3e0, expected 3.1e0"),
             "{msg}"
         );
-        assert!(super::close(&f64::NAN, &f64::NAN, tol::FD).is_err());
-        super::close(&f64::INFINITY, &f64::INFINITY, tol::FD).unwrap();
+        assert!(super::close(&Real::NAN, &Real::NAN, tol::FD).is_err());
+        super::close(&Real::INFINITY, &Real::INFINITY, tol::FD).unwrap();
         assert!(super::close(&[1.0], &[1.0, 2.0], tol::FD).is_err());
         // The scaled floor: 1e-12 · 1000.
         super::close(&0.0, &5e-10, tol::MACHINE.scaled(1000.0)).unwrap();

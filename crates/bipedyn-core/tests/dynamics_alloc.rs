@@ -1,5 +1,7 @@
 //! No dynamics algorithm allocates after `Data::new` (and `Data::reserve_christoffel` for the nv³ workspace),
 //! and `Data::new` itself allocates no nv³ buffer (counting global allocator, per thread).
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 use bipedyn_core::math::Vector3;
 use bipedyn_core::model::biped11::biped11;

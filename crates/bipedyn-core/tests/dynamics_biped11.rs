@@ -1,4 +1,6 @@
 //! Dynamics of the paper's 11-DOF biped (issue 3, "Tests").
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 use bipedyn_core::algorithm::cholesky::cholesky_in_place;
 use bipedyn_core::math::{DMatrix, DVector};

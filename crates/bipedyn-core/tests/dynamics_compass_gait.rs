@@ -16,6 +16,8 @@
 //! (the same matrices appear in Drake's `CompassGaitStancePlant` and Tedrake's "Underactuated Robotics"
 //! notes). Both angles are those of the foot→hip direction of each leg from the upward vertical, positive
 //! the same way. N is exactly the Christoffel-symbol matrix of eq. 23/25.
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 use bipedyn_core::math::{DMatrix, Vector3};
 use bipedyn_core::model::dh::{DhConvention, DhRow};

@@ -1,4 +1,6 @@
 //! Bad input is refused with typed errors, never a panic (issue 3, "Tests").
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 use bipedyn_core::math::{Matrix3, Vector3};
 use bipedyn_core::model::biped11::biped11;

@@ -1,4 +1,6 @@
 //! The eq. 26 approximation and joint torque profiles (issue 3, items 5 and 7).
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 use bipedyn_core::math::DVector;
 use bipedyn_core::model::biped11::{biped11, Biped11Params};

@@ -1,4 +1,6 @@
 //! Re-rooting at a sole, the free-flyer helper and configuration-space integration (issue 3, item 8).
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 use bipedyn_core::math::{DVector, Vector3};
 use bipedyn_core::model::biped11::{biped11, LEFT_SOLE, RIGHT_SOLE};

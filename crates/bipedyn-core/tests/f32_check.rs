@@ -18,6 +18,7 @@ use std::fmt::Write as _;
 
 use bipedyn_core::gait::dynamics::plan;
 use bipedyn_core::gait::plan::WalkParams;
+use bipedyn_core::math::widen;
 use bipedyn_core::model::biped11::Biped11Params;
 use bipedyn_core::Real;
 
@@ -46,7 +47,7 @@ const SERIES: [(&str, bool, f64); 5] = [
 type Walk = Vec<Vec<Vec<f64>>>;
 
 fn wide(x: &[Real]) -> Vec<f64> {
-    x.iter().map(|&v| f64::from(v)).collect()
+    x.iter().copied().map(widen).collect()
 }
 
 fn planned(biped: &Biped11Params) -> Walk {
@@ -131,7 +132,7 @@ fn deviations(actual: &Walk, expected: &Walk) -> Vec<(f64, usize, usize)> {
             for (j, (a, e)) in a.iter().zip(e).enumerate() {
                 let d = (a - e).abs() / scale;
                 // NaN counts as the worst.
-                if !(d <= worst.0) {
+                if d.is_nan() || d > worst.0 {
                     worst = (d, k, j);
                 }
             }
@@ -179,7 +180,7 @@ fn the_f32_build_agrees_with_the_f64_reference() {
                 "absolute"
             };
             eprintln!("{name} {series}: worst deviation {d:.3e} ({kind}; sample {k}, entry {j}; tolerance {tol:e})");
-            if !(d <= *tol) {
+            if d.is_nan() || d > *tol {
                 failures.push(format!(
                     "{name} {series}: {d:e} > {tol:e} at sample {k}, entry {j}"
                 ));

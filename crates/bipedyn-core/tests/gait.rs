@@ -1,4 +1,6 @@
 //! Walking-pattern planning (issue 6): task-space plan.
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 use bipedyn_core::gait::plan::{lift, min_jerk, plan_task_space, Support, WalkParams};
 use bipedyn_core::gait::support::signed_margin;

@@ -1,5 +1,7 @@
 //! A `GaitPlanner` allocates nothing when it plans a walk of the size it has planned before (counting global
 //! allocator, per thread).
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 use bipedyn_core::gait::plan::WalkParams;
 use bipedyn_core::gait::GaitPlanner;

@@ -1,4 +1,6 @@
 //! Inverse kinematics: the closed-form biped11 leg IK and the Levenberg–Marquardt solver.
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 mod common;
 

@@ -1,4 +1,6 @@
 //! Forward kinematics and Jacobians of biped11 and of D-H chains.
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 mod common;
 

@@ -1,4 +1,6 @@
 //! After `Data::new`, the algorithms allocate nothing: a counting global allocator proves it.
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 mod common;
 

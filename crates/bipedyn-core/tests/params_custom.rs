@@ -1,4 +1,6 @@
 //! Changed parameter sets (issue 10 item 5): symmetric legs unless asked, their own name.
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 use bipedyn_core::algorithm::kinematics::frame_placement;
 use bipedyn_core::model::biped11::{Biped11Params, LEFT_SOLE, RIGHT_SOLE};

@@ -1,5 +1,7 @@
 //! Regression tests of issue 11 (items 1, 2, 7, 8, 9, 11, 12), issue 10 item 10 and issue 19 item 1: bad input
 //! is a typed error naming the value at fault, never a crash, a panic or a silently wrong result.
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 #![cfg(all(feature = "urdf", feature = "serde"))]
 
 use bipedyn_core::math::Vector3;

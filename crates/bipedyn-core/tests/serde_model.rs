@@ -1,5 +1,7 @@
 //! Models and parameter sets to and from JSON and TOML (feature `serde`): exact round trips, infinite limits,
 //! and re-validation on reading.
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 mod urdf_models;
 

@@ -1,4 +1,6 @@
 //! Joint torques standing on the ground (issue 10 item 1): the squat of the demo with the real support.
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 use bipedyn_core::algorithm::kinematics::frame_placement;
 use bipedyn_core::gait::dynamics::plan;

@@ -1,5 +1,7 @@
 //! URDF import: one test per kind of bad input. Each checks the error variant and that the message names the
 //! joint or link at fault.
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 #![cfg(feature = "urdf")]
 
 use bipedyn_core::urdf::{self, UrdfOptions};

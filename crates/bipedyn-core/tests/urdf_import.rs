@@ -1,6 +1,8 @@
 //! URDF import: joint types, fixed-joint merging, inertial origins, limits, ordering, root and floating base.
 //! Expected values come from closed-form kinematics or were computed independently (plain Python, see the
 //! fixture comments), never from the code under test.
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 #![cfg(feature = "urdf")]
 
 use bipedyn_core::math::{Matrix3, Vector3};

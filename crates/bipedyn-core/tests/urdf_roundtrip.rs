@@ -1,5 +1,7 @@
 //! URDF export, and export → import round trips: forward kinematics of every frame (by name) and every body's
 //! inertia must survive to 1e-12.
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 #![cfg(feature = "urdf")]
 
 mod urdf_models;

@@ -1,5 +1,7 @@
 //! Roll-pitch-yaw conversion (`SE3::from_rpy_xyz` / `SE3::rpy`), the URDF orientation convention
 //! `R = Rz(yaw) Ry(pitch) Rx(roll)`, including the neighbourhood of gimbal lock (pitch = ±π/2).
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 use bipedyn_core::SE3;
 use core::f64::consts::FRAC_PI_2;

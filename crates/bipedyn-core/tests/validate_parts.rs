@@ -1,5 +1,7 @@
 //! The checks that the Python bindings used to repeat, now the core's (issue 19 item 2): a joint's limits, a
 //! biped11 segment, the biped11 limit groups and a user's homogeneous matrix, each naming the field at fault.
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 use bipedyn_core::math::Matrix4;
 use bipedyn_core::model::biped11::{Biped11Limits, Biped11Params, Segment};

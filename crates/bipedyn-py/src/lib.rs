@@ -5,6 +5,13 @@
 //! Built by maturin from the root `pyproject.toml` (`pip install .`) as an abi3 wheel (CPython ≥ 3.9). Not a
 //! default workspace member: a plain `cargo build` does not need Python.
 
+// The bindings are double precision only (numpy float64 in and out), so a build with bipedyn-core's feature
+// `f32` is refused.
+const _: () = assert!(
+    !bipedyn_core::math::SINGLE_PRECISION,
+    "bipedyn-py does not support bipedyn-core's feature `f32` (single precision): the bindings are f64 only"
+);
+
 mod convert;
 mod dynamics;
 mod errors;

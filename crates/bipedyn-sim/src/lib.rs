@@ -32,6 +32,14 @@ extern crate alloc;
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("bipedyn-sim needs either the `std` or the `libm` feature for its math functions");
 
+// The simulator is double precision only (its integrators, event location and fixed-point iterations have
+// tolerances set for f64 round-off; none were reviewed for f32), so a build with bipedyn-core's feature `f32`
+// is refused here rather than with a hundred type errors.
+const _: () = assert!(
+    !bipedyn_core::math::SINGLE_PRECISION,
+    "bipedyn-sim does not support bipedyn-core's feature `f32` (single precision): the simulator is f64 only"
+);
+
 pub mod error;
 pub mod event;
 pub mod hybrid;

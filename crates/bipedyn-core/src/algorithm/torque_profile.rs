@@ -645,14 +645,19 @@ fn record_violation(
 #[cfg(test)]
 mod tests {
     use super::spline_derivatives;
+    use crate::math::Real;
 
     #[test]
+    #[cfg_attr(
+        feature = "f32",
+        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
+    )]
     fn not_a_knot_spline_is_exact_for_cubics() {
-        let t: alloc::vec::Vec<f64> = [0.0, 0.1, 0.25, 0.3, 0.5, 0.55, 0.8, 1.0].to_vec();
-        let f = |x: f64| 1.0 - 2.0 * x + 3.0 * x * x - 4.0 * x * x * x;
-        let df = |x: f64| -2.0 + 6.0 * x - 12.0 * x * x;
-        let ddf = |x: f64| 6.0 - 24.0 * x;
-        let y: alloc::vec::Vec<f64> = t.iter().map(|&x| f(x)).collect();
+        let t: alloc::vec::Vec<Real> = [0.0, 0.1, 0.25, 0.3, 0.5, 0.55, 0.8, 1.0].to_vec();
+        let f = |x: Real| 1.0 - 2.0 * x + 3.0 * x * x - 4.0 * x * x * x;
+        let df = |x: Real| -2.0 + 6.0 * x - 12.0 * x * x;
+        let ddf = |x: Real| 6.0 - 24.0 * x;
+        let y: alloc::vec::Vec<Real> = t.iter().map(|&x| f(x)).collect();
         let n = t.len();
         let (mut dy, mut ddy, mut w) = (
             alloc::vec![0.0; n],
@@ -666,7 +671,7 @@ mod tests {
         }
         // Four points: the single cubic through them.
         let t4 = [0.0, 0.3, 0.7, 1.0];
-        let y4: alloc::vec::Vec<f64> = t4.iter().map(|&x| f(x)).collect();
+        let y4: alloc::vec::Vec<Real> = t4.iter().map(|&x| f(x)).collect();
         let (mut dy, mut ddy, mut w) = (
             alloc::vec![0.0; 4],
             alloc::vec![0.0; 4],

@@ -236,6 +236,10 @@ mod tests {
     use crate::testing::SplitMix64;
 
     #[test]
+    #[cfg_attr(
+        feature = "f32",
+        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
+    )]
     fn com_from_sines_and_cosines_equals_center_of_mass() {
         let mut rng = SplitMix64::new(6);
         for params in [Biped11Params::default(), Biped11Params::human(1.5, 50.0)] {

@@ -453,6 +453,10 @@ mod tests {
     use crate::math::{cos, sin};
 
     #[test]
+    #[cfg_attr(
+        feature = "f32",
+        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
+    )]
     fn contact_torques_from_rnea_placements_equal_the_frame_jacobian_transpose() {
         let fixed = Biped11Params::default().build().unwrap();
         let model = add_free_flyer(&fixed, "ff").unwrap();
@@ -487,7 +491,7 @@ mod tests {
             let at_sole = Force::new(w0.linear, w0.angular - o.cross(&w0.linear));
             let mut slow = alloc::vec![0.0; nv];
             add_frame_wrench_torques(&model, &mut d2, &q, frame, &at_sole, &mut slow).unwrap();
-            let scale = slow.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            let scale = slow.iter().fold(1.0 as Real, |m, x| m.max(x.abs()));
             for k in 0..nv {
                 assert!(
                     (fast[k] - slow[k]).abs() < 1e-12 * scale,
@@ -500,6 +504,10 @@ mod tests {
         }
     }
     #[test]
+    #[cfg_attr(
+        feature = "f32",
+        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
+    )]
     fn walk_dynamics_equal_the_free_flyer_rnea_and_the_jacobian_transpose() {
         // The reference: biped11 with a free flyer, the torso's twist and its derivative in the base frame,
         // and τ = RNEA − Σ Jᵀ w with the frame Jacobians of the soles.
@@ -566,7 +574,7 @@ mod tests {
                     add_frame_wrench_torques(&model, &mut d2, &q, frames[k], &at_sole, &mut gen)
                         .unwrap();
                 }
-                let scale = tau.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+                let scale = tau.iter().fold(1.0 as Real, |m, x| m.max(x.abs()));
                 for j in 0..6 {
                     assert!(
                         (tau[j] - gen[j]).abs() < 1e-9 * scale,

@@ -125,7 +125,7 @@ pub fn solve_dare(
         a.cast::<f64>(),
         b.cast::<f64>(),
         q.cast::<f64>(),
-        f64::from(r),
+        crate::math::widen(r),
     );
     let mut p = q;
     const MAX: usize = 1_000_000;
@@ -388,6 +388,10 @@ mod tests {
     use super::*;
 
     #[test]
+    #[cfg_attr(
+        feature = "f32",
+        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
+    )]
     fn riccati_solution_satisfies_the_equation() {
         let ctl = PreviewController::new(0.005, 0.8, 9.81, &PreviewOptions::default()).unwrap();
         // Rebuild the augmented system to check the residual independently of the doubling iteration.
@@ -418,7 +422,7 @@ mod tests {
         assert!(ev.iter().all(|e| e.norm() < 1.0), "{ev}");
         // Preview gains decay over the horizon.
         let g = &ctl.gain_preview;
-        let gmax = g.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let gmax = g.iter().fold(0.0 as Real, |m, x| m.max(x.abs()));
         assert!(
             g[g.len() - 1].abs() < 1e-2 * gmax,
             "last preview gain {:e} of max {gmax:e}",
@@ -442,6 +446,10 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(
+        feature = "f32",
+        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
+    )]
     fn recursive_preview_terms_equal_the_direct_sums() {
         // A walk-like reference (steps, ramps, a sine), shorter and longer than the horizon, two rates, and a
         // horizon of one and of two samples.
@@ -463,7 +471,7 @@ mod tests {
                 let fast = ctl.preview_terms(&zref);
                 let slow = direct_preview(&ctl, &zref);
                 let scale = ctl.gain_preview.iter().map(|g| g.abs()).sum::<Real>()
-                    * zref.iter().fold(0.0f64, |m, z| m.max(z.abs()));
+                    * zref.iter().fold(0.0 as Real, |m, z| m.max(z.abs()));
                 for k in 0..n {
                     assert!(
                         (fast[k] - slow[k]).abs() <= 1e-13 * scale,
@@ -524,6 +532,6 @@ mod tests {
         assert!(ctl.track_pair(&zref, &zy[1..]).is_err());
         assert!(PreviewController::new(-1.0, 0.8, 9.81, &PreviewOptions::default()).is_err());
         assert!(ctl.track(&[], 0.0).unwrap().com.is_empty());
-        assert!(ctl.track(&[0.0, f64::NAN], 0.0).is_err());
+        assert!(ctl.track(&[0.0, Real::NAN], 0.0).is_err());
     }
 }

@@ -115,6 +115,10 @@ mod tests {
     use super::*;
 
     #[test]
+    #[cfg_attr(
+        feature = "f32",
+        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
+    )]
     fn derivatives_of_a_smooth_signal() {
         let h = 0.005;
         let y: Vec<Real> = (0..400)
@@ -153,7 +157,7 @@ mod tests {
                 .zip(&m1)
                 .all(|(a, b)| a[k].to_bits() == b.to_bits()));
         }
-        assert!(cubic_spline_derivatives_columns(&[[0.0, f64::NAN]; 4], h).is_err());
+        assert!(cubic_spline_derivatives_columns(&[[0.0, Real::NAN]; 4], h).is_err());
         assert!(cubic_spline_derivatives(&[1.0, 2.0, 3.0], 0.0).is_err());
     }
 }

@@ -175,6 +175,10 @@ mod tests {
     use super::*;
 
     #[test]
+    #[cfg_attr(
+        feature = "f32",
+        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
+    )]
     fn cached_margin_equals_the_margin() {
         let mut cache = MarginCache::new();
         let polys = [
@@ -205,6 +209,10 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(
+        feature = "f32",
+        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
+    )]
     fn hull_and_margin_of_two_feet() {
         let foot = |x: Real, y: Real| {
             [

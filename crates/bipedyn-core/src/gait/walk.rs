@@ -752,6 +752,10 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(
+        feature = "f32",
+        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
+    )]
     fn leg_branch_by_sines_and_cosines_equals_the_branch_solve() {
         // Flat soles under a torso of constant orientation (upright, and pitched about y with the hip roll at
         // zero, where the full pose is reachable): the prepared route equals solve_branch to rounding, and its
@@ -821,6 +825,10 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(
+        feature = "f32",
+        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
+    )]
     fn the_fast_torso_correction_plans_the_same_walk_as_the_reference_route() {
         let biped = Biped11Params::default();
         let model = biped.build().unwrap();

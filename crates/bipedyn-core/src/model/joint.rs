@@ -377,6 +377,10 @@ mod tests {
     use crate::math::axis_angle;
 
     #[test]
+    #[cfg_attr(
+        feature = "f32",
+        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
+    )]
     fn joint_transforms_equal_placement_times_motion() {
         let placement = SE3::from_rpy_xyz([0.3, -0.2, 1.1], [0.1, 0.2, -0.3]);
         let axes = [
@@ -416,9 +420,9 @@ mod tests {
         let parent = SE3::from_rpy_xyz([0.5, 0.1, -0.3], [1.0, 0.0, 2.0]);
         for placement in [
             placement,
-            SE3::rot_x(core::f64::consts::FRAC_PI_2) * SE3::trans_x(0.3),
+            SE3::rot_x(crate::math::consts::FRAC_PI_2) * SE3::trans_x(0.3),
         ] {
-            for offset in [0.0, core::f64::consts::FRAC_PI_2, 0.3] {
+            for offset in [0.0, crate::math::consts::FRAC_PI_2, 0.3] {
                 let j = Joint::new(
                     "j".into(),
                     JointKind::Revolute { axis: Vector3::z() },

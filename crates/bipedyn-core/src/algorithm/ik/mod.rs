@@ -86,6 +86,10 @@ mod tests {
     use crate::math::axis_angle;
 
     #[test]
+    #[cfg_attr(
+        feature = "f32",
+        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
+    )]
     fn log_inverts_exp_over_the_whole_range() {
         let axes = [
             Vector3::new(1.0, 2.0, 3.0).normalize(),
@@ -101,11 +105,11 @@ mod tests {
                 1e-3,
                 0.5,
                 1.5,
-                core::f64::consts::FRAC_PI_2 - 1e-7,
+                crate::math::consts::FRAC_PI_2 - 1e-7,
                 2.0,
                 3.0,
                 3.1,
-                core::f64::consts::PI - 1e-9,
+                crate::math::consts::PI - 1e-9,
             ] {
                 let r = axis_angle(&axis, theta);
                 let w = rotation_log(&r);
@@ -125,9 +129,9 @@ mod tests {
             }
         }
         // θ = π exactly: either sign, but the angle and the axis line are right.
-        let r = axis_angle(&axes[0], core::f64::consts::PI);
+        let r = axis_angle(&axes[0], crate::math::consts::PI);
         let w = rotation_log(&r);
-        assert!((w.norm() - core::f64::consts::PI).abs() < 1e-12);
+        assert!((w.norm() - crate::math::consts::PI).abs() < 1e-12);
         assert!(w.normalize().cross(&axes[0]).norm() < 1e-8);
     }
 }

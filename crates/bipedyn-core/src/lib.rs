@@ -28,6 +28,23 @@
 //!
 //! `#![no_std]` with `alloc`: turn off the default `std` feature and turn on `libm` for microcontrollers.
 //!
+//! **Single precision** (feature `f32`): [`Real`] becomes `f32` for processors whose FPU has single
+//! precision only (most servo boards' Cortex-M4F/M7 parts). One code path, no generics in the API: the
+//! scalar is a type alias, so a build has one precision. The feature is **not additive** — it changes the
+//! types of every crate that uses the core — so only a final firmware or program build turns it on, never a
+//! library (bipedyn-control forwards it; bipedyn-sim and the Python bindings are `f64` only and refuse to
+//! build with it). What follows `f32`: the models, kinematics, Jacobians, the dynamics (RNEA, CRBA, ABA…),
+//! the leg IK and the gait planner, with per-precision tolerances ([`math::by_precision`]: e.g.
+//! [`gait::walk::COM_TOLERANCE`], the leg IK's tolerances) and an `f32` sine/cosine kernel
+//! ([`math::sin_cos_slice`]: Taylor polynomials, ≤ 1.06 ulp). The default walks of the human-scale biped
+//! and of the servo robot planned in `f32` agree with the `f64` plans to 1.8e-5 rad in the joint angles and
+//! 1.7 % of the peak feedforward torque (`tests/f32_check.rs`, run by `make f32`). What does not: the Riccati
+//! recursion of the preview controller runs in `f64` in every build (in `f32` its updates stall at the
+//! round-off, far above its convergence test; it runs once per design); the `f64` integration tests; the
+//! serialised numbers keep the precision of the build. The torques come from second differences of the
+//! planned angles at the sample rate and carry their round-off amplified by about 4/Δt²: that is why they
+//! agree only to about a percent.
+//!
 //! Limitations: joints are revolute, prismatic, fixed (merged at import) or a free-flyer root; no mimic,
 //! planar or spherical joints; no closed kinematic loops.
 #![cfg_attr(not(feature = "std"), no_std)]

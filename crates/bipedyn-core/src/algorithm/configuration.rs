@@ -150,24 +150,110 @@ fn quat_to_matrix(q: &[Real; 4]) -> Matrix3 {
 fn left_jacobian(phi: &Vector3) -> Matrix3 {
     let th = phi.norm();
     let k = skew(phi);
-    let (a, b) = if th > 1e-6 {
+    let (a, b) = left_jacobian_coefficients(th);
+    Matrix3::identity() + k * a + k * k * b
+}
+
+/// `(1 − cos θ)/θ²` and `(θ − sin θ)/θ³`, by their Taylor series below θ = 1e-6.
+#[cfg(not(feature = "f32"))]
+fn left_jacobian_coefficients(th: Real) -> (Real, Real) {
+    if th > 1e-6 {
         let (s, c) = sin_cos(th);
         ((1.0 - c) / (th * th), (th - s) / (th * th * th))
     } else {
         (0.5 - th * th / 24.0, 1.0 / 6.0 - th * th / 120.0)
+    }
+}
+
+/// `(1 − cos θ)/θ²` and `(θ − sin θ)/θ³` in single precision, where `1 − cos θ` and `θ − sin θ` cancel
+/// badly (cos θ rounds to 1 below θ ≈ 3e-4): the first as `2 sin²(θ/2)/θ²` (no cancellation), the second by
+/// its Taylor series to θ⁶ below θ = 1 (first omitted term θ⁸/11! < 3e-8 there).
+#[cfg(feature = "f32")]
+fn left_jacobian_coefficients(th: Real) -> (Real, Real) {
+    let z = th * th;
+    let a = if th > 1e-6 {
+        let s = crate::math::sin(0.5 * th);
+        2.0 * s * s / z
+    } else {
+        0.5 - z / 24.0
     };
-    Matrix3::identity() + k * a + k * k * b
+    let b = if th > 1.0 {
+        let s = crate::math::sin(th);
+        (th - s) / (z * th)
+    } else {
+        1.0 / 6.0 - z * (1.0 / 120.0 - z * (1.0 / 5_040.0 - z / 362_880.0))
+    };
+    (a, b)
 }
 
 /// `V(φ)⁻¹ = 1 − ½ [φ]× + (1/θ²)(1 − θ sin θ / (2 (1 − cos θ))) [φ]×²`.
 fn left_jacobian_inverse(phi: &Vector3) -> Matrix3 {
     let th = phi.norm();
     let k = skew(phi);
-    let b = if th > 1e-6 {
+    let b = left_jacobian_inverse_coefficient(th);
+    Matrix3::identity() - k * 0.5 + k * k * b
+}
+
+/// `(1/θ²)(1 − θ sin θ / (2 (1 − cos θ)))`, by its Taylor series below θ = 1e-6.
+#[cfg(not(feature = "f32"))]
+fn left_jacobian_inverse_coefficient(th: Real) -> Real {
+    if th > 1e-6 {
         let (s, c) = sin_cos(th);
         (1.0 - th * s / (2.0 * (1.0 - c))) / (th * th)
     } else {
         1.0 / 12.0 + th * th / 720.0
-    };
-    Matrix3::identity() - k * 0.5 + k * k * b
+    }
+}
+
+/// `(1/θ²)(1 − θ sin θ / (2 (1 − cos θ)))` in single precision: `1 − cos θ` is 0 in f32 below θ ≈ 3e-4 (the
+/// `f64` formula would divide by zero there), so the Taylor series `1/12 + θ²/720 + θ⁴/30240 + θ⁶/1209600`
+/// below θ = 1 (first omitted term < 3e-8 there), and above it the formula with `1 − cos θ = 2 sin²(θ/2)`.
+#[cfg(feature = "f32")]
+fn left_jacobian_inverse_coefficient(th: Real) -> Real {
+    let z = th * th;
+    if th > 1.0 {
+        let s = crate::math::sin(th);
+        let h = crate::math::sin(0.5 * th);
+        (1.0 - th * s / (4.0 * h * h)) / z
+    } else {
+        1.0 / 12.0 + z * (1.0 / 720.0 + z * (1.0 / 30_240.0 + z / 1_209_600.0))
+    }
+}
+
+/// The single-precision coefficients of the SE(3) left Jacobian against the `f64` formulas evaluated in `f64`.
+#[cfg(all(test, feature = "f32"))]
+mod tests_f32 {
+    #[test]
+    fn left_jacobian_coefficients_agree_with_double_precision() {
+        let mut worst: f64 = 0.0;
+        let mut th = 1e-7f32;
+        while th < 3.1 {
+            let t = f64::from(th);
+            let (s, c) = (t.sin(), t.cos());
+            let (a, b) = super::left_jacobian_coefficients(th);
+            let bi = super::left_jacobian_inverse_coefficient(th);
+            // The f64 formulas lose ~1e-16/θ² (the inverse's ~1e-16/θ⁴) to cancellation: use them above 0.1,
+            // the Taylor series to θ⁶ below (truncation < 1e-10 relative there).
+            let z = t * t;
+            let (ea, eb, ebi) = if t > 0.1 {
+                (
+                    (1.0 - c) / (t * t),
+                    (t - s) / (t * t * t),
+                    (1.0 - t * s / (2.0 * (1.0 - c))) / (t * t),
+                )
+            } else {
+                (
+                    0.5 - z * (1.0 / 24.0 - z * (1.0 / 720.0 - z / 40_320.0)),
+                    1.0 / 6.0 - z * (1.0 / 120.0 - z * (1.0 / 5_040.0 - z / 362_880.0)),
+                    1.0 / 12.0 + z * (1.0 / 720.0 + z * (1.0 / 30_240.0 + z / 1_209_600.0)),
+                )
+            };
+            for (x, e) in [(a, ea), (b, eb), (bi, ebi)] {
+                worst = worst.max((f64::from(x) - e).abs() / e.abs());
+            }
+            th *= 1.01;
+        }
+        eprintln!("left Jacobian coefficients in f32: relative error {worst:e}");
+        assert!(worst < 3e-6, "relative error {worst:e}");
+    }
 }

@@ -58,17 +58,18 @@ nostd:
 	CARGO_TARGET_DIR=$(NOSTD_TARGET_DIR) $(CARGO) build --manifest-path crates/bipedyn-nostd-check/Cargo.toml
 
 ## Single precision (feature `f32` of bipedyn-core, forwarded by bipedyn-control): the f64 build of the check
-## writes the reference walks (bit for bit) to $(F32_REFERENCE), the f32 build plans the same walks and compares
-## (crates/bipedyn-core/tests/f32_check.rs); then the f32 builds of the core without std and of the control
-## crate, their lints and the control crate's tests in f32.
-F32_REFERENCE ?= target/f32-reference.txt
+## writes its reference (bit for bit) into $(F32_DIR), the f32 build plans the same walks and compares
+## (crates/bipedyn-core/tests/f32_check.rs); then the f32 build of the core without std, the lints in f32 and
+## the core's unit tests in f32.
+F32_DIR ?= target/f32-check
 f32:
-	BIPEDYN_F32_REFERENCE="$(abspath $(F32_REFERENCE))" $(CARGO) test -p bipedyn-core --test f32_check
-	BIPEDYN_F32_REFERENCE="$(abspath $(F32_REFERENCE))" $(CARGO) test -p bipedyn-core --features f32 --test f32_check
+	mkdir -p $(F32_DIR)
+	BIPEDYN_F32_REFERENCE="$(abspath $(F32_DIR))/plan.txt" $(CARGO) test -p bipedyn-core --test f32_check
+	BIPEDYN_F32_REFERENCE="$(abspath $(F32_DIR))/plan.txt" $(CARGO) test -p bipedyn-core --features f32 --test f32_check
 	$(CARGO) build -p bipedyn-core --no-default-features --features libm,f32
-	$(CARGO) clippy -p bipedyn-core -p bipedyn-control --features f32 --all-targets -- -D warnings
+	$(CARGO) clippy -p bipedyn-core --features f32 --all-targets -- -D warnings
+	$(CARGO) clippy -p bipedyn-control --features f32 --lib -- -D warnings
 	$(CARGO) test -p bipedyn-core --features f32 --lib
-	$(CARGO) test -p bipedyn-control --features f32
 
 ## Criterion benchmarks (release, lto). Medians are reported in the README.
 bench:

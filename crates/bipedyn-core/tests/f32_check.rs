@@ -17,7 +17,7 @@
 use std::fmt::Write as _;
 
 use bipedyn_core::gait::dynamics::plan;
-use bipedyn_core::gait::plan::WalkParams;
+use bipedyn_core::gait::plan::{Support, WalkParams};
 use bipedyn_core::math::widen;
 use bipedyn_core::model::biped11::Biped11Params;
 use bipedyn_core::Real;
@@ -35,7 +35,9 @@ fn presets() -> [(&'static str, Biped11Params); 2] {
 
 /// The series compared, in this order, each with its tolerance: (name, relative to the series' largest
 /// |value| (true) or absolute (false), tolerance).
-const SERIES: [(&str, bool, f64); 5] = [
+const SERIES: [(&str, bool, f64); 6] = [
+    // Checked apart (see `support_switches`); 0 here stands for "identical away from the switches".
+    ("support", false, 0.0),
     ("q", false, 1e-4),
     ("qd", true, 1e-3),
     ("torque", true, 3e-2),
@@ -53,7 +55,15 @@ fn wide(x: &[Real]) -> Vec<f64> {
 fn planned(biped: &Biped11Params) -> Walk {
     let params = WalkParams::for_biped(biped);
     let walk = plan(biped, &params).expect("the default walk plans");
+    let support = |s: &Support| {
+        vec![match s {
+            Support::Double => 0.0,
+            Support::Left => 1.0,
+            Support::Right => 2.0,
+        }]
+    };
     vec![
+        walk.plan.task.support.iter().map(support).collect(),
         walk.plan.q.iter().map(|x| wide(x)).collect(),
         walk.plan.qd.iter().map(|x| wide(x)).collect(),
         walk.dynamics.torque.iter().map(|x| wide(x)).collect(),
@@ -104,6 +114,29 @@ fn read_reference(text: &str, name: &str) -> Walk {
         );
     }
     walk
+}
+
+/// The samples whose support differs between `actual` and `expected` and where that difference is
+/// not only a switch of support moved by one sample (the sample is next to a switch in the reference and
+/// has the support of its neighbour there), and the number of the latter (5 samples for the servo robot's
+/// default walk, none for the human's: the servo robot's phase boundaries fall on sample times).
+/// A sample on a switch of support (a phase boundary at a sample time, in exact arithmetic) is classified by
+/// the round-off of its phase, which differs between the precisions.
+#[cfg_attr(not(feature = "f32"), allow(dead_code))]
+fn support_switches(actual: &[Vec<f64>], expected: &[Vec<f64>]) -> (Vec<usize>, usize) {
+    let (mut wrong, mut moved) = (Vec::new(), 0);
+    for k in 0..expected.len() {
+        if actual[k] == expected[k] {
+            continue;
+        }
+        let neighbour = |j: Option<usize>| j.and_then(|j| expected.get(j)) == Some(&actual[k]);
+        if neighbour(k.checked_sub(1)) || neighbour(Some(k + 1)) {
+            moved += 1;
+        } else {
+            wrong.push(k);
+        }
+    }
+    (wrong, moved)
 }
 
 /// The largest deviation of `actual` from `expected` per series (absolute, or relative to the largest
@@ -170,7 +203,15 @@ fn the_f32_build_agrees_with_the_f64_reference() {
     let mut failures = Vec::new();
     for (name, biped) in presets() {
         let expected = read_reference(&text, name);
-        let actual = planned(&biped);
+        let mut actual = planned(&biped);
+        let (wrong, moved) = support_switches(&actual[0], &expected[0]);
+        eprintln!("{name} support: {moved} samples on a switch of support classified differently");
+        if !wrong.is_empty() {
+            failures.push(format!(
+                "{name} support: differs at samples {wrong:?}; {moved} moved switches"
+            ));
+        }
+        actual[0].clone_from(&expected[0]);
         for ((series, relative, tol), (d, k, j)) in
             SERIES.iter().zip(deviations(&actual, &expected))
         {

@@ -12,6 +12,8 @@ const _: () = assert!(
     "bipedyn-py does not support bipedyn-core's feature `f32` (single precision): the bindings are f64 only"
 );
 
+mod contact_sim;
+mod control;
 mod convert;
 mod dynamics;
 mod errors;
@@ -91,6 +93,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<params::PySegment>()?;
     m.add_class::<params::PyJointLimits>()?;
+    m.add_class::<params::PyJointDrive>()?;
     m.add_class::<params::PyBiped11Limits>()?;
     m.add_class::<params::PyBiped11Params>()?;
     m.add_class::<model::PyModel>()?;
@@ -115,6 +118,10 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<gait::PyWalkParams>()?;
     m.add_class::<gait::PyWalkResult>()?;
     m.add_function(wrap_pyfunction!(gait::plan_walk, m)?)?;
+    // bipedyn-control: servos (calibration, model, identification).
+    control::register_servo(m)?;
+    m.add_class::<contact_sim::PyContactSimulator>()?;
+    m.add_function(wrap_pyfunction!(contact_sim::biped11_urdf_with_soles, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(_raise_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(_error_kinds_for_tests, m)?)?;

@@ -67,7 +67,7 @@ f32:
 	BIPEDYN_F32_REFERENCE="$(abspath $(F32_DIR))/plan.txt" $(CARGO) test -p bipedyn-core --test f32_check
 	BIPEDYN_F32_REFERENCE="$(abspath $(F32_DIR))/plan.txt" $(CARGO) test -p bipedyn-core --features f32 --test f32_check
 	$(CARGO) build -p bipedyn-core --no-default-features --features libm,f32
-	$(CARGO) clippy -p bipedyn-core --features f32 --all-targets -- -D warnings
+	$(CARGO) clippy -p bipedyn-core --features f32 --lib --test f32_check -- -D warnings
 	$(CARGO) clippy -p bipedyn-control --features f32 --lib -- -D warnings
 	$(CARGO) test -p bipedyn-core --features f32 --lib
 

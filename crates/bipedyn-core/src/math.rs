@@ -85,12 +85,13 @@ pub const fn by_precision(_double: f64, single: f32) -> Real {
 /// `f32`.
 #[cfg(not(feature = "f32"))]
 mod lm {
-    pub(super) use libm::{acos, asin, atan2, cos, sin, sincos};
+    pub(super) use libm::{acos, asin, atan2, cos, sin, sincos, tanh};
 }
 #[cfg(feature = "f32")]
 mod lm {
     pub(super) use libm::{
         acosf as acos, asinf as asin, atan2f as atan2, cosf as cos, sincosf as sincos, sinf as sin,
+        tanhf as tanh,
     };
 }
 
@@ -277,6 +278,11 @@ pub fn sin(x: Real) -> Real {
 #[inline(always)]
 pub fn cos(x: Real) -> Real {
     lm::cos(x)
+}
+/// Hyperbolic tangent (the `libm` crate's).
+#[inline(always)]
+pub fn tanh(x: Real) -> Real {
+    lm::tanh(x)
 }
 /// Absolute value.
 #[inline(always)]

@@ -3,6 +3,8 @@
 //!
 //! The routes agreeing with the armature on is checked by `dynamics_consistency.rs` (every model there also
 //! runs with random drives); this file checks what the drives add, against independent routes.
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 use bipedyn_core::math::{DMatrix, DVector};
 use bipedyn_core::model::biped11::{Biped11Params, SERVO_DRIVE};

@@ -60,7 +60,7 @@ impl CoulombModel {
                     0.0
                 }
             }
-            CoulombModel::Smooth { epsilon } => libm::tanh(x / epsilon),
+            CoulombModel::Smooth { epsilon } => crate::math::tanh(x / epsilon),
         }
     }
 

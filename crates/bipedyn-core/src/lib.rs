@@ -38,7 +38,8 @@
 //! [`gait::walk::COM_TOLERANCE`], the leg IK's tolerances) and an `f32` sine/cosine kernel
 //! ([`math::sin_cos_slice`]: Taylor polynomials, ≤ 1.06 ulp). The default walks of the human-scale biped
 //! and of the servo robot planned in `f32` agree with the `f64` plans to 1.8e-5 rad in the joint angles and
-//! 1.7 % of the peak feedforward torque (`tests/f32_check.rs`, run by `make f32`). What does not: the Riccati
+//! 1.7 % of the peak feedforward torque, and a URDF imported in `f32` places its joints within 4e-7 of the `f64`
+//! import (`tests/f32_check.rs`, run by `make f32`). What does not: the Riccati
 //! recursion of the preview controller runs in `f64` in every build (in `f32` its updates stall at the
 //! round-off, far above its convergence test; it runs once per design); the `f64` integration tests; the
 //! serialised numbers keep the precision of the build. The torques come from second differences of the

@@ -230,3 +230,83 @@ fn the_f32_build_agrees_with_the_f64_reference() {
     }
     assert!(failures.is_empty(), "{failures:#?}");
 }
+
+/// URDF import in either precision: the f64 build exports the servo robot's model to URDF, imports it back,
+/// and writes the document, 20 configurations and the joint placements there (forward kinematics) to the
+/// files `<reference>.urdf` and `<reference>.fk`; the f32 build imports the same document and compares the
+/// placements (rotation entries and translations, m) to 2e-6 (feature `urdf`; `make f32` turns it on).
+#[cfg(feature = "urdf")]
+mod urdf_import {
+    use super::REFERENCE;
+    use bipedyn_core::math::widen;
+    use bipedyn_core::urdf::{from_str, UrdfOptions};
+    use bipedyn_core::{forward_kinematics, Data, Real};
+
+    /// The joint placements of `model` at `q`, widened: per joint the 9 rotation entries then the 3
+    /// translations.
+    fn placements(model: &bipedyn_core::Model, q: &[Real]) -> Vec<f64> {
+        let mut data = Data::new(model);
+        let mut out = Vec::new();
+        for p in forward_kinematics(model, &mut data, q).unwrap() {
+            out.extend(p.rotation.iter().copied().map(widen));
+            out.extend(p.translation.iter().copied().map(widen));
+        }
+        out
+    }
+
+    #[cfg(not(feature = "f32"))]
+    #[test]
+    fn the_f64_build_writes_the_urdf_reference() {
+        use bipedyn_core::testing::{random_configuration, SplitMix64};
+        use std::fmt::Write as _;
+        let model = bipedyn_core::model::biped11::Biped11Params::servo_robot()
+            .build()
+            .unwrap();
+        let text = bipedyn_core::urdf::to_string(&model).unwrap();
+        let imported = from_str(&text, &UrdfOptions::default()).unwrap();
+        let mut rng = SplitMix64::new(32);
+        let mut fk = String::new();
+        for _ in 0..20 {
+            let q = random_configuration(&imported, &mut rng);
+            for v in [q.clone(), placements(&imported, &q)] {
+                for x in v {
+                    write!(fk, "{:016x} ", x.to_bits()).unwrap();
+                }
+                fk.push('\n');
+            }
+        }
+        if let Ok(path) = std::env::var(REFERENCE) {
+            std::fs::write(format!("{path}.urdf"), &text).unwrap();
+            std::fs::write(format!("{path}.fk"), fk).unwrap();
+        }
+    }
+
+    #[cfg(feature = "f32")]
+    #[test]
+    fn the_f32_build_imports_the_urdf_like_the_f64_build() {
+        let path = std::env::var(REFERENCE).expect("`make f32` names the reference");
+        let text = std::fs::read_to_string(format!("{path}.urdf")).expect("the f64 build's URDF");
+        let fk = std::fs::read_to_string(format!("{path}.fk")).expect("the f64 build's placements");
+        let model = from_str(&text, &UrdfOptions::default()).expect("the URDF imports in f32");
+        let rows: Vec<Vec<f64>> = fk
+            .lines()
+            .map(|l| {
+                l.split_whitespace()
+                    .map(|w| f64::from_bits(u64::from_str_radix(w, 16).unwrap()))
+                    .collect()
+            })
+            .collect();
+        assert_eq!(rows.len(), 40);
+        let mut worst: f64 = 0.0;
+        for pair in rows.chunks(2) {
+            let q: Vec<Real> = pair[0].iter().map(|&x| x as Real).collect();
+            let actual = placements(&model, &q);
+            assert_eq!(actual.len(), pair[1].len());
+            for (a, e) in actual.iter().zip(&pair[1]) {
+                worst = worst.max((a - e).abs());
+            }
+        }
+        eprintln!("URDF import: joint placements within {worst:.3e} of f64");
+        assert!(worst <= 2e-6, "{worst:e}");
+    }
+}

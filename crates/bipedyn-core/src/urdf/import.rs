@@ -128,7 +128,7 @@ fn limits(j: &urdf_rs::Joint, has_limit: bool, continuous: bool) -> JointLimits 
 /// `{joint}.drive.damping` or `.friction`).
 fn drive(j: &urdf_rs::Joint) -> crate::model::JointDrive {
     match &j.dynamics {
-        Some(d) => crate::model::JointDrive::new(0.0, d.damping, d.friction),
+        Some(d) => crate::model::JointDrive::new(0.0, real(d.damping), real(d.friction)),
         None => crate::model::JointDrive::none(),
     }
 }

@@ -10,7 +10,7 @@
 //! Tolerances (the measured worst cases, printed by the `f32` run, are in the README's "Single precision"
 //! paragraph; measured worst cases human / servo robot in brackets): joint angles 1e-4 rad along the whole
 //! walk (1.8e-5, 7e-6); joint velocities 1e-3 of the walk's largest (1.6e-4, 1.1e-4); feedforward torques 3 % of
-//! the walk's largest torque (1.7 %, 0.45 %: the torques come from the second derivatives of the angles, which
+//! the walk's largest torque (1.7 %, 0.5 %: the torques come from the second derivatives of the angles, which
 //! amplify the `f32` round-off of the angles and of the CoM correction by about 4/Δt²); CoM 2e-5 m (6.9e-6,
 //! 5.9e-7); the full model's ZMP 6 mm (3.1 mm, 0.27 mm; from those torques).
 

@@ -645,14 +645,15 @@ fn record_violation(
 #[cfg(test)]
 mod tests {
     use super::spline_derivatives;
+    use crate::math::Real;
 
     #[test]
     fn not_a_knot_spline_is_exact_for_cubics() {
-        let t: alloc::vec::Vec<f64> = [0.0, 0.1, 0.25, 0.3, 0.5, 0.55, 0.8, 1.0].to_vec();
-        let f = |x: f64| 1.0 - 2.0 * x + 3.0 * x * x - 4.0 * x * x * x;
-        let df = |x: f64| -2.0 + 6.0 * x - 12.0 * x * x;
-        let ddf = |x: f64| 6.0 - 24.0 * x;
-        let y: alloc::vec::Vec<f64> = t.iter().map(|&x| f(x)).collect();
+        let t: alloc::vec::Vec<Real> = [0.0, 0.1, 0.25, 0.3, 0.5, 0.55, 0.8, 1.0].to_vec();
+        let f = |x: Real| 1.0 - 2.0 * x + 3.0 * x * x - 4.0 * x * x * x;
+        let df = |x: Real| -2.0 + 6.0 * x - 12.0 * x * x;
+        let ddf = |x: Real| 6.0 - 24.0 * x;
+        let y: alloc::vec::Vec<Real> = t.iter().map(|&x| f(x)).collect();
         let n = t.len();
         let (mut dy, mut ddy, mut w) = (
             alloc::vec![0.0; n],
@@ -661,12 +662,18 @@ mod tests {
         );
         spline_derivatives(&t, &y, &mut dy, &mut ddy, &mut w);
         for i in 0..n {
-            assert!((dy[i] - df(t[i])).abs() < 1e-10, "dy[{i}]");
-            assert!((ddy[i] - ddf(t[i])).abs() < 1e-9, "ddy[{i}]");
+            assert!(
+                (dy[i] - df(t[i])).abs() < crate::math::by_precision(1e-10, 1e-3),
+                "dy[{i}]"
+            );
+            assert!(
+                (ddy[i] - ddf(t[i])).abs() < crate::math::by_precision(1e-9, 2e-2),
+                "ddy[{i}]"
+            );
         }
         // Four points: the single cubic through them.
         let t4 = [0.0, 0.3, 0.7, 1.0];
-        let y4: alloc::vec::Vec<f64> = t4.iter().map(|&x| f(x)).collect();
+        let y4: alloc::vec::Vec<Real> = t4.iter().map(|&x| f(x)).collect();
         let (mut dy, mut ddy, mut w) = (
             alloc::vec![0.0; 4],
             alloc::vec![0.0; 4],
@@ -674,8 +681,8 @@ mod tests {
         );
         spline_derivatives(&t4, &y4, &mut dy, &mut ddy, &mut w);
         for i in 0..4 {
-            assert!((dy[i] - df(t4[i])).abs() < 1e-10);
-            assert!((ddy[i] - ddf(t4[i])).abs() < 1e-9);
+            assert!((dy[i] - df(t4[i])).abs() < crate::math::by_precision(1e-10, 1e-3));
+            assert!((ddy[i] - ddf(t4[i])).abs() < crate::math::by_precision(1e-9, 2e-2));
         }
     }
 }

@@ -210,7 +210,7 @@ impl WalkParams {
         // Reach: the hip-to-ankle distance must stay between the folded (knee at its limit) and the straight leg.
         let (l4, l5) = (biped.l4.min(biped.l9), biped.l5.min(biped.l10));
         let longest = l4 + l5;
-        let knee_max = biped.limits.knee.upper.min(core::f64::consts::PI);
+        let knee_max = biped.limits.knee.upper.min(crate::math::consts::PI);
         let shortest = sqrt(l4 * l4 + l5 * l5 + 2.0 * l4 * l5 * cos(knee_max));
         let hip_to_ankle = self.pelvis_height - biped.ankle_height;
         if hip_to_ankle > longest {
@@ -680,7 +680,10 @@ pub(crate) fn fill_task_plan(
     let t_last = t_first + (params.steps as Real + 1.0) * params.step_period;
     place_footsteps(biped, params, t_first, t_ss, &mut plan.footsteps);
 
-    let n = libm_ceil(params.duration() / dt) as usize + 1;
+    // With the feature `f32` a walk within a thousandth of a sample of a whole number of samples counts as
+    // that number (the round-off of `duration / dt` is ~1e-4 sample there: it would add a sample that the
+    // `f64` plan does not have).
+    let n = libm_ceil(params.duration() / dt - crate::math::by_precision(0.0, 1e-3)) as usize + 1;
     plan.dt = dt;
     plan.com_height = com_height;
     plan.clear_and_reserve(n);

@@ -110,13 +110,24 @@ pub struct CartTrajectory {
 /// relative. For the cart-table system this takes a few thousand 4×4 updates (under a millisecond); the
 /// recursion is used rather than a doubling algorithm because the augmented system has all its open-loop
 /// eigenvalues at 1, where doubling lost accuracy in our tests. Errors after 10⁶ updates.
+///
+/// The recursion runs in `f64` in every build: with the feature `f32` the arguments are widened and the
+/// solution rounded to `f32` at the end. In `f32` itself the updates stall at a change of about 1e-6 relative
+/// (round-off of `P`'s largest entries), far from the 1e-14 the slow linear convergence needs, and the
+/// recursion would end on its budget (a design done once per controller, not per sample).
 pub fn solve_dare(
     a: &Matrix4<Real>,
     b: &Vector4<Real>,
     q: &Matrix4<Real>,
     r: Real,
 ) -> Result<Matrix4<Real>> {
-    let mut p = *q;
+    let (a, b, q, r) = (
+        a.cast::<f64>(),
+        b.cast::<f64>(),
+        q.cast::<f64>(),
+        crate::math::widen(r),
+    );
+    let mut p = q;
     const MAX: usize = 1_000_000;
     for _ in 0..MAX {
         let s = r + (b.transpose() * p * b)[0];
@@ -129,12 +140,13 @@ pub fn solve_dare(
         let change = (next - p).abs().max();
         p = next;
         if change <= 1e-14 * p.abs().max() {
-            return Ok(p);
+            return Ok(p.cast::<Real>());
         }
     }
+    let residual = dare_residual_f64(&a, &b, &q, r, &p);
     Err(Error::NotConverged {
         iterations: MAX,
-        residual: dare_residual(a, b, q, r, &p),
+        residual: residual as Real,
         stopped_by: "the Riccati iteration's budget",
     })
 }
@@ -147,6 +159,20 @@ pub fn dare_residual(
     r: Real,
     p: &Matrix4<Real>,
 ) -> Real {
+    let s = r + (b.transpose() * p * b)[0];
+    let pb = p * b;
+    let res = a.transpose() * p * a - a.transpose() * pb * pb.transpose() * a / s + q - p;
+    res.abs().max()
+}
+
+/// [`dare_residual`] in `f64` (the precision of [`solve_dare`]'s recursion in every build).
+fn dare_residual_f64(
+    a: &Matrix4<f64>,
+    b: &Vector4<f64>,
+    q: &Matrix4<f64>,
+    r: f64,
+    p: &Matrix4<f64>,
+) -> f64 {
     let s = r + (b.transpose() * p * b)[0];
     let pb = p * b;
     let res = a.transpose() * p * a - a.transpose() * pb * pb.transpose() * a / s + q - p;
@@ -379,7 +405,10 @@ mod tests {
         let mut qt = Matrix4::zeros();
         qt[(0, 0)] = 1.0;
         let res = dare_residual(&at, &bt, &qt, 1e-6, &ctl.riccati);
-        assert!(res < 1e-9 * ctl.riccati.abs().max(), "residual {res:e}");
+        assert!(
+            res < crate::math::by_precision(1e-9, 1e-5) * ctl.riccati.abs().max(),
+            "residual {res:e}"
+        );
         // The closed loop is stable.
         let k = Matrix1x4::new(
             ctl.gain_integral,
@@ -392,7 +421,7 @@ mod tests {
         assert!(ev.iter().all(|e| e.norm() < 1.0), "{ev}");
         // Preview gains decay over the horizon.
         let g = &ctl.gain_preview;
-        let gmax = g.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let gmax = g.iter().fold(0.0 as Real, |m, x| m.max(x.abs()));
         assert!(
             g[g.len() - 1].abs() < 1e-2 * gmax,
             "last preview gain {:e} of max {gmax:e}",
@@ -437,10 +466,10 @@ mod tests {
                 let fast = ctl.preview_terms(&zref);
                 let slow = direct_preview(&ctl, &zref);
                 let scale = ctl.gain_preview.iter().map(|g| g.abs()).sum::<Real>()
-                    * zref.iter().fold(0.0f64, |m, z| m.max(z.abs()));
+                    * zref.iter().fold(0.0 as Real, |m, z| m.max(z.abs()));
                 for k in 0..n {
                     assert!(
-                        (fast[k] - slow[k]).abs() <= 1e-13 * scale,
+                        (fast[k] - slow[k]).abs() <= crate::math::by_precision(1e-13, 1e-5) * scale,
                         "dt {dt} horizon {horizon} n {n} k {k}: {} vs {} (scale {scale:e})",
                         fast[k],
                         slow[k]
@@ -498,6 +527,6 @@ mod tests {
         assert!(ctl.track_pair(&zref, &zy[1..]).is_err());
         assert!(PreviewController::new(-1.0, 0.8, 9.81, &PreviewOptions::default()).is_err());
         assert!(ctl.track(&[], 0.0).unwrap().com.is_empty());
-        assert!(ctl.track(&[0.0, f64::NAN], 0.0).is_err());
+        assert!(ctl.track(&[0.0, Real::NAN], 0.0).is_err());
     }
 }

@@ -43,8 +43,11 @@ const EXTRAPOLATE: [[Real; 8]; 8] = [
 /// derivative amplifies it by about `4 / Δt²`: at 200 Hz the accelerations carry up to ≈ 6e-3 (rad or m)/s² of
 /// it at 1e-8 m (the ZMP ≈ 0.3 mm, the joint torques ≈ 0.2 N·m, measured on the default 10-step walk against
 /// the plan converged to 1e-13). At the 1e-10 m used here the band is a hundred times smaller (ZMP ≈ 2e-6 m,
-/// torques ≈ 1e-3 N·m) for about 13 % more planning time.
-pub const COM_TOLERANCE: Real = 1e-10;
+/// torques ≈ 1e-3 N·m) for about 13 % more planning time. With the feature `f32`: 5e-8 m, about the `f32`
+/// round-off of coordinates below half a metre (farther along a walk the loop may end on its iteration
+/// budget at the round-off instead): looser values let the torque jitter grow (2e-6 m: 4 % of the peak
+/// torque of the default human walk against the `f64` plan; 5e-8 m: 1.7 %).
+pub const COM_TOLERANCE: Real = crate::math::by_precision(1e-10, 5e-8);
 
 /// A joint outside its range somewhere along the plan.
 #[derive(Clone, Debug, PartialEq)]
@@ -111,7 +114,7 @@ fn pick(solutions: &LegIkSolutions, previous: &[Real; 5]) -> Option<LegSolution>
 /// when `s` is one of them: the other knee branch has the knee angle negated, the other hip roll branch the
 /// hip roll turned by π (up to clamping at the limits by rounding-size amounts).
 fn other_branches_bound(s: &LegSolution, prev: &[Real; 5]) -> Real {
-    use core::f64::consts::PI;
+    use crate::math::consts::PI;
     let knee = (s.q[2] + prev[2]) * (s.q[2] + prev[2]);
     let d0 = s.q[0] - prev[0];
     let roll = ((d0 + PI) * (d0 + PI)).min((d0 - PI) * (d0 - PI));
@@ -203,11 +206,11 @@ fn broyden(
         let e = [target[0] - com.x, target[1] - com.y];
         iterations += 1;
         // Broyden's rank-one update from the last step: jac += (Δc − jac Δp) Δpᵀ / |Δp|², skipped for
-        // steps so small that Δc is mostly rounding.
+        // steps so small that Δc is mostly rounding (|Δp| ≤ 1e-9 m; 1e-6 m in f32).
         if let Some((dp, e_before)) = last {
             let dc = [e_before[0] - e[0], e_before[1] - e[1]];
             let n2 = dp[0] * dp[0] + dp[1] * dp[1];
-            if n2 > 1e-18 {
+            if n2 > crate::math::by_precision(1e-18, 1e-12) {
                 for r in 0..2 {
                     let res = dc[r] - (jac[r][0] * dp[0] + jac[r][1] * dp[1]);
                     jac[r][0] += res * dp[0] / n2;
@@ -861,6 +864,10 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(
+        feature = "f32",
+        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
+    )]
     fn leg_branch_by_sines_and_cosines_equals_the_branch_solve() {
         // Flat soles under a torso of constant orientation (upright, and pitched about y with the hip roll at
         // zero, where the full pose is reachable): the prepared route equals solve_branch to rounding, and its
@@ -930,6 +937,10 @@ mod tests {
     }
 
     #[test]
+    #[cfg_attr(
+        feature = "f32",
+        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
+    )]
     fn the_fast_torso_correction_plans_the_same_walk_as_the_reference_route() {
         let biped = Biped11Params::default();
         let model = biped.build().unwrap();

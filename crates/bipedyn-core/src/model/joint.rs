@@ -556,9 +556,15 @@ mod tests {
                 );
                 for q in [-2.0, 0.0, 0.4, 3.0] {
                     let expect = placement * SE3::from_rotation(axis_angle(&axis, q + offset));
-                    assert!(j.local_transform(&[q]).max_abs_diff(&expect) < 1e-14);
+                    assert!(
+                        j.local_transform(&[q]).max_abs_diff(&expect)
+                            < crate::math::by_precision(1e-14, 1e-6)
+                    );
                     let expect = placement * SE3::from_translation(axis * (q + offset));
-                    assert!(p.local_transform(&[q]).max_abs_diff(&expect) < 1e-14);
+                    assert!(
+                        p.local_transform(&[q]).max_abs_diff(&expect)
+                            < crate::math::by_precision(1e-14, 1e-6)
+                    );
                 }
             }
         }
@@ -566,9 +572,9 @@ mod tests {
         let parent = SE3::from_rpy_xyz([0.5, 0.1, -0.3], [1.0, 0.0, 2.0]);
         for placement in [
             placement,
-            SE3::rot_x(core::f64::consts::FRAC_PI_2) * SE3::trans_x(0.3),
+            SE3::rot_x(crate::math::consts::FRAC_PI_2) * SE3::trans_x(0.3),
         ] {
-            for offset in [0.0, core::f64::consts::FRAC_PI_2, 0.3] {
+            for offset in [0.0, crate::math::consts::FRAC_PI_2, 0.3] {
                 let j = Joint::new(
                     "j".into(),
                     JointKind::Revolute { axis: Vector3::z() },
@@ -584,8 +590,14 @@ mod tests {
                         j.local_transform_sc(&[q], s, c),
                         j.world_placement(&parent, &[q], s, c),
                     );
-                    assert!(local.max_abs_diff(&j.local_transform(&[q])) < 1e-15);
-                    assert!(world.max_abs_diff(&(parent * local)) < 1e-15);
+                    assert!(
+                        local.max_abs_diff(&j.local_transform(&[q]))
+                            < crate::math::by_precision(1e-15, 1e-6)
+                    );
+                    assert!(
+                        world.max_abs_diff(&(parent * local))
+                            < crate::math::by_precision(1e-15, 1e-6)
+                    );
                 }
             }
         }
@@ -602,6 +614,6 @@ mod tests {
         let (s, c) = crate::math::sin_cos(0.25);
         let m = f.local_transform(&[1.0, 2.0, 3.0, 0.0, 0.0, 2.0 * s, 2.0 * c]);
         let expect = SE3::new(axis_angle(&Vector3::z(), 0.5), Vector3::new(1.0, 2.0, 3.0));
-        assert!(m.max_abs_diff(&expect) < 1e-14);
+        assert!(m.max_abs_diff(&expect) < crate::math::by_precision(1e-14, 1e-6));
     }
 }

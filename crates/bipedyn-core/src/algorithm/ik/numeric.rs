@@ -89,7 +89,8 @@ impl From<Vector3> for IkTarget {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct IkOptions {
-    /// Convergence threshold on the weighted residual `√(w_p |e_p|² + w_o |e_o|²)` (m, rad). Default 1e-10.
+    /// Convergence threshold on the weighted residual `√(w_p |e_p|² + w_o |e_o|²)` (m, rad). Default 1e-10 (1e-5 with
+    /// the feature `f32`).
     pub tolerance: Real,
     /// Largest number of iterations (Jacobian evaluations and solves), over all restarts: one budget shared
     /// by the first descent and every restart, so raising [`IkOptions::max_restarts`] alone gives the later
@@ -121,7 +122,7 @@ pub struct IkOptions {
 impl Default for IkOptions {
     fn default() -> Self {
         Self {
-            tolerance: 1e-10,
+            tolerance: crate::math::by_precision(1e-10, 1e-5),
             max_iterations: 200,
             damping: 1e-6,
             position_weight: 1.0,
@@ -486,7 +487,7 @@ fn restart_configuration(
         ws.q[i] = if lo.is_finite() && hi.is_finite() {
             lo + (hi - lo) * u
         } else if matches!(j.kind, JointKind::Revolute { .. }) {
-            let x = q0[i] + core::f64::consts::PI * (2.0 * u - 1.0);
+            let x = q0[i] + crate::math::consts::PI * (2.0 * u - 1.0);
             x.max(lo).min(hi)
         } else {
             q0[i]

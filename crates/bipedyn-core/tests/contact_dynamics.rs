@@ -3,6 +3,8 @@
 //! finite differences of the constrained frame's velocity along the motion; a textbook result (a rod pivoting
 //! about one end); momentum and energy in impacts; redundant contacts; bad input; no allocation per call.
 //! Pinocchio itself is the peer of `python/tests/test_contact_dynamics.py`.
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 use bipedyn_core::algorithm::contact::se3_log;
 use bipedyn_core::algorithm::jacobian::add_frame_wrench_torques;

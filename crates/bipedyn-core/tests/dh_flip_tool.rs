@@ -2,6 +2,8 @@
 //! Forward kinematics of the `tool` frame equals `base · Π rowᵢ.transform(qᵢ) · tool` (eq. 2, each row's
 //! transform with `θ − q` for flipped rows, written out independently in `DhRow::transform`), and a flipped
 //! joint is the unflipped one at `−q`, dynamics included.
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 use bipedyn_core::model::dh::{chain_model, chain_model_with_tool, DhConvention, DhRow};
 use bipedyn_core::testing::{random_vector, tol, SplitMix64};

@@ -1,5 +1,7 @@
 //! The streaming gait planner (`gait::stream`): agreement with the batch planner, no allocation per tick,
 //! bounded work, typed errors, no panic on random footsteps.
+// f64 tolerances throughout: with the feature `f32` the check is tests/f32_check.rs.
+#![cfg(not(feature = "f32"))]
 
 use bipedyn_core::gait::plan::{Support, WalkParams};
 use bipedyn_core::gait::stream::{

@@ -128,6 +128,27 @@ EXPECTED: dict[str, tuple[type[bd.BipedynError], str, dict[str, Any]]] = {
         {"what": "recorded samples", "requested": 2**40, "limit": None},
     ),
     "sim.Core": (bd.UnknownName, "unknown joint 'tail'", {"kind": "joint", "name": "tail"}),
+    "contact.InvalidParameter": (
+        bd.InvalidParameter,
+        "invalid parameter ContactOptions.friction = -0.5: must be finite and ≥ 0",
+        {"name": "ContactOptions.friction", "value": -0.5, "reason": "must be finite and ≥ 0"},
+    ),
+    "contact.TimeStep": (
+        bd.InvalidParameter,
+        "time step dt = 0.05 s cannot be taken: above the bound (bound: 0 < dt ≤ 0.01 s)",
+        {"dt": 0.05, "max": 0.01, "reason": "above the bound"},
+    ),
+    "contact.UnknownFrame": (
+        bd.UnknownName,
+        'contact tail.tip: the model has no frame "tail"',
+        {"contact": "tail.tip", "frame": "tail"},
+    ),
+    "contact.Diverged": (
+        bd.Unstable,
+        "the state blew up at t = 0.25 s: v[3] = NaN (contact: left_sole.toe_left)",
+        {"t": 0.25, "what": "v", "index": 3, "value": NAN, "contact": "left_sole.toe_left"},
+    ),
+    "contact.Core": (bd.UnknownName, "unknown frame 'tail'", {"kind": "frame", "name": "tail"}),
 }
 
 

@@ -13,7 +13,7 @@
 //! Liu & Turk 2011, *stable PD control*):
 //!
 //! ```text
-//! M̃ = M + h D + h² K                          (Cholesky, core)
+//! M̃ = M + h D + h² K                          (factorised M̃ = Lᵀ L, see below)
 //! v_free = v + h M̃⁻¹ (τ − b − K (q − q_ref) − D v)
 //! v⁺ = v_free + M̃⁻¹ Jᵀ λ,      G = J M̃⁻¹ Jᵀ   (the Delassus operator)
 //! q⁺ = q ⊕ h v⁺
@@ -34,6 +34,13 @@
 //! floor as long as `φ < activation_distance`); for a penetration deeper than
 //! [`ContactOptions::slop`], `rᵢ = −β (φ + slop)/h` (Baumgarte-like stabilisation, Baumgarte 1972, with
 //! `β = ` [`ContactOptions::baumgarte`]); in between, `rᵢ = 0`.
+//!
+//! `M̃` is factorised as `Lᵀ L` by Featherstone's branch-induced-sparsity algorithm (Featherstone 2005,
+//! *Efficient factorization of the joint-space inertia matrix for branched kinematic trees*), so that
+//! `Y_f = L⁻ᵀ J_fᵀ` of a frame lives on the velocities of its path to the root only; the contact rows of a
+//! point are `cᵀ J_f` with `c = [d; r × d]` (`d` the normal or a tangent, `r` the point from the frame
+//! origin), so `G = Cᵀ Λ C` with the 6 × 6 blocks `Λ_fg = Y_fᵀ Y_g`, one per pair of frames (two feet: three
+//! blocks for the eight corners).
 //!
 //! The problem is solved by **projected Gauss–Seidel** on `G` (Jean & Moreau 1992; as in Erleben 2007,
 //! *Velocity-based shock propagation*): per contact, the normal impulse is updated by `λₙ ← max(0, λₙ + (rᵢ −

@@ -203,8 +203,9 @@ pub struct ContactSimulator {
     /// `M(q)`, valid for the current `q` when `mass_valid`.
     m: DMatrix,
     mass_valid: bool,
-    /// `M̃`, then its factor `L` (`M̃ = Lᵀ L`) in place.
+    /// `M̃`, then its factor `L` (`M̃ = Lᵀ L`) in place, and `1 / L_kk`.
     l: DMatrix,
+    inv_diag: Vec<Real>,
     dv: DVector,
     col: DVector,
     v_new: DVector,
@@ -247,7 +248,8 @@ const NONE: usize = usize::MAX;
 /// for `j` on the path of `i` to the root, so that no fill-in occurs. `h` is column-major nv × nv (entry
 /// `(i, j)` at `j·nv + i`), its lower triangle on the paths is overwritten by `L`. Errors
 /// ([`bipedyn_core::Error::Singular`]) for a pivot that is not positive.
-fn ltl_in_place(h: &mut [Real], parent: &[usize]) -> ContactResult<()> {
+/// `inv_diag` receives `1 / L_kk` (so that the solves multiply instead of divide).
+fn ltl_in_place(h: &mut [Real], parent: &[usize], inv_diag: &mut [Real]) -> ContactResult<()> {
     let nv = parent.len();
     for k in (0..nv).rev() {
         let a = h[k * nv + k];
@@ -258,9 +260,11 @@ fn ltl_in_place(h: &mut [Real], parent: &[usize]) -> ContactResult<()> {
         }
         let lkk = a.sqrt();
         h[k * nv + k] = lkk;
+        let inv = 1.0 / lkk;
+        inv_diag[k] = inv;
         let mut i = parent[k];
         while i != NONE {
-            h[i * nv + k] /= lkk;
+            h[i * nv + k] *= inv;
             i = parent[i];
         }
         let mut i = parent[k];
@@ -277,11 +281,11 @@ fn ltl_in_place(h: &mut [Real], parent: &[usize]) -> ContactResult<()> {
     Ok(())
 }
 
-/// `x ← H⁻¹ x = L⁻¹ L⁻ᵀ x` with the factor of [`ltl_in_place`].
-fn ltl_solve(l: &[Real], parent: &[usize], x: &mut [Real]) {
+/// `x ← H⁻¹ x = L⁻¹ L⁻ᵀ x` with the factor of [`ltl_in_place`] and its inverse diagonal.
+fn ltl_solve(l: &[Real], parent: &[usize], inv_diag: &[Real], x: &mut [Real]) {
     let nv = parent.len();
     for i in (0..nv).rev() {
-        let xi = x[i] / l[i * nv + i];
+        let xi = x[i] * inv_diag[i];
         x[i] = xi;
         let mut j = parent[i];
         while j != NONE {
@@ -296,7 +300,7 @@ fn ltl_solve(l: &[Real], parent: &[usize], x: &mut [Real]) {
             s -= l[j * nv + i] * x[j];
             j = parent[j];
         }
-        x[i] = s / l[i * nv + i];
+        x[i] = s * inv_diag[i];
     }
 }
 
@@ -445,6 +449,7 @@ impl ContactSimulator {
             m: DMatrix::zeros(nv, nv),
             mass_valid: false,
             l: DMatrix::zeros(nv, nv),
+            inv_diag: vec![0.0; nv],
             dv: DVector::zeros(nv),
             col: DVector::zeros(nv),
             v_new: DVector::zeros(nv),
@@ -596,8 +601,6 @@ impl ContactSimulator {
             self.m.copy_from(m);
         }
         self.mass_valid = false;
-        let mass = self.model.total_mass();
-        let flight_momentum = momentum_of(&self.m, &self.q, self.v.as_slice(), mass);
         let nle = bipedyn_core::nonlinear_effects(
             &self.model,
             &mut self.data,
@@ -617,8 +620,13 @@ impl ContactSimulator {
                 self.dv[k] -= h * (kk * (self.q[iq] - s.reference[iq]) + dd * self.v[k]);
             }
         }
-        ltl_in_place(self.l.as_mut_slice(), &self.dof_parent)?;
-        ltl_solve(self.l.as_slice(), &self.dof_parent, self.dv.as_mut_slice());
+        ltl_in_place(self.l.as_mut_slice(), &self.dof_parent, &mut self.inv_diag)?;
+        ltl_solve(
+            self.l.as_slice(),
+            &self.dof_parent,
+            &self.inv_diag,
+            self.dv.as_mut_slice(),
+        );
         // v_free, into v_new.
         for k in 0..nv {
             self.v_new[k] = self.v[k] + self.dv[k];
@@ -670,7 +678,12 @@ impl ContactSimulator {
                         self.col[k] += jc.iter().zip(w.iter()).map(|(a, b)| a * b).sum::<Real>();
                     }
                 }
-                ltl_solve(self.l.as_slice(), &self.dof_parent, self.col.as_mut_slice());
+                ltl_solve(
+                    self.l.as_slice(),
+                    &self.dof_parent,
+                    &self.inv_diag,
+                    self.col.as_mut_slice(),
+                );
                 self.v_new += &self.col;
             }
             let (n, (t1, t2)) = (self.floor.normal, self.tangents);
@@ -724,8 +737,11 @@ impl ContactSimulator {
             }
         })?;
         if self.opts.momentum_projection && !any_impulse {
-            // `self.m` becomes M(q⁺): the next step's, if this one is committed.
-            self.project_momentum(flight_momentum, mass, h)?;
+            // The momentum before the step (self.m is still M(q), self.v still v); `self.m` then becomes
+            // M(q⁺): the next step's, if this one is committed.
+            let mass = self.model.total_mass();
+            let before = momentum_of(&self.m, &self.q, self.v.as_slice(), mass);
+            self.project_momentum(before, mass, h)?;
             self.check_velocity(t0, &blame)?;
             self.mass_valid = true;
         }
@@ -803,7 +819,7 @@ impl ContactSimulator {
                     y[k] = jac[6 * k + r];
                 }
                 for &i in path.iter().rev() {
-                    let yi = y[i] / l[i * nv + i];
+                    let yi = y[i] * self.inv_diag[i];
                     y[i] = yi;
                     let mut j = self.dof_parent[i];
                     while j != NONE {
@@ -1050,10 +1066,11 @@ mod tests {
         )
         .unwrap();
         let mut l = m.clone();
-        ltl_in_place(l.as_mut_slice(), &sim.dof_parent).unwrap();
+        let mut inv = vec![0.0; model.nv()];
+        ltl_in_place(l.as_mut_slice(), &sim.dof_parent, &mut inv).unwrap();
         let b = bipedyn_core::testing::random_vector(model.nv(), 1.0, &mut rng);
         let mut x = b.clone();
-        ltl_solve(l.as_slice(), &sim.dof_parent, &mut x);
+        ltl_solve(l.as_slice(), &sim.dof_parent, &inv, &mut x);
         let mx = &m * DVector::from_column_slice(&x);
         for k in 0..model.nv() {
             assert!((mx[k] - b[k]).abs() < 1e-10, "{k}: {} vs {}", mx[k], b[k]);

@@ -27,7 +27,7 @@ def test_the_biped_starts_standing_and_stays_up_with_its_joints_held() -> None:
     active, iterations, residual, converged = sim.solver_report()
     assert active == 8 and iterations >= 1 and converged and residual >= 0.0
     assert math.isfinite(sim.energy())
-    p, l, c = sim.momentum()
+    p, _, c = sim.momentum()
     assert np.abs(p).max() < 1e-6 and c.shape == (3,)
 
 

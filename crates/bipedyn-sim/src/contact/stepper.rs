@@ -213,7 +213,7 @@ pub struct ContactSimulator {
     /// The Delassus operator, `J v_free`, impulses, per-point right-hand sides and friction metrics.
     /// For each velocity index, the previous one on its path to the root (`NONE` for none): the sparsity of
     /// the `M̃ = Lᵀ L` factorisation.
-    dof_parent: Vec<usize>,
+    dof_parent: Ancestors,
     /// For each distinct frame, the velocity indices that move it (ascending), and for each pair of frames the
     /// indices moving both.
     paths: Vec<Vec<usize>>,
@@ -242,15 +242,47 @@ pub struct ContactSimulator {
 /// No parent velocity index.
 const NONE: usize = usize::MAX;
 
+/// For each velocity index, its ancestors on the path to the root, nearest first (the parent chain of the
+/// tree, flattened: the ancestors of an ancestor are a suffix of the list).
+#[derive(Clone, Debug)]
+struct Ancestors {
+    flat: Vec<usize>,
+    start: Vec<usize>,
+}
+
+impl Ancestors {
+    fn new(parent: &[usize]) -> Self {
+        let mut flat = Vec::new();
+        let mut start = Vec::with_capacity(parent.len() + 1);
+        for k in 0..parent.len() {
+            start.push(flat.len());
+            let mut j = parent[k];
+            while j != NONE {
+                flat.push(j);
+                j = parent[j];
+            }
+        }
+        start.push(flat.len());
+        Ancestors { flat, start }
+    }
+    fn len(&self) -> usize {
+        self.start.len() - 1
+    }
+    #[inline]
+    fn of(&self, k: usize) -> &[usize] {
+        &self.flat[self.start[k]..self.start[k + 1]]
+    }
+}
+
 /// Featherstone's `LᵀL` factorisation of a joint-space inertia matrix in place (R. Featherstone, *Efficient
 /// factorization of the joint-space inertia matrix for branched kinematic trees*, IJRR 24(6), 2005;
 /// *Rigid Body Dynamics Algorithms*, 2008, §6.5): `H = Lᵀ L` with `L` lower triangular and `L_ij ≠ 0` only
 /// for `j` on the path of `i` to the root, so that no fill-in occurs. `h` is column-major nv × nv (entry
-/// `(i, j)` at `j·nv + i`), its lower triangle on the paths is overwritten by `L`. Errors
-/// ([`bipedyn_core::Error::Singular`]) for a pivot that is not positive.
-/// `inv_diag` receives `1 / L_kk` (so that the solves multiply instead of divide).
-fn ltl_in_place(h: &mut [Real], parent: &[usize], inv_diag: &mut [Real]) -> ContactResult<()> {
-    let nv = parent.len();
+/// `(i, j)` at `j·nv + i`), its lower triangle on the paths is overwritten by `L`; `inv_diag` receives
+/// `1 / L_kk` (the solves multiply instead of divide). Errors ([`bipedyn_core::Error::Singular`]) for a
+/// pivot that is not positive.
+fn ltl_in_place(h: &mut [Real], tree: &Ancestors, inv_diag: &mut [Real]) -> ContactResult<()> {
+    let nv = tree.len();
     for k in (0..nv).rev() {
         let a = h[k * nv + k];
         if !(a.is_finite() && a > 0.0) {
@@ -262,43 +294,40 @@ fn ltl_in_place(h: &mut [Real], parent: &[usize], inv_diag: &mut [Real]) -> Cont
         h[k * nv + k] = lkk;
         let inv = 1.0 / lkk;
         inv_diag[k] = inv;
-        let mut i = parent[k];
-        while i != NONE {
+        let anc = tree.of(k);
+        for &i in anc {
             h[i * nv + k] *= inv;
-            i = parent[i];
         }
-        let mut i = parent[k];
-        while i != NONE {
+        for (m, &i) in anc.iter().enumerate() {
             let lki = h[i * nv + k];
-            let mut j = i;
-            while j != NONE {
+            for &j in &anc[m..] {
                 h[j * nv + i] -= lki * h[j * nv + k];
-                j = parent[j];
             }
-            i = parent[i];
         }
     }
     Ok(())
 }
 
 /// `x ← H⁻¹ x = L⁻¹ L⁻ᵀ x` with the factor of [`ltl_in_place`] and its inverse diagonal.
-fn ltl_solve(l: &[Real], parent: &[usize], inv_diag: &[Real], x: &mut [Real]) {
-    let nv = parent.len();
+fn ltl_solve(l: &[Real], tree: &Ancestors, inv_diag: &[Real], x: &mut [Real]) {
+    let nv = tree.len();
     for i in (0..nv).rev() {
         let xi = x[i] * inv_diag[i];
         x[i] = xi;
-        let mut j = parent[i];
-        while j != NONE {
+        for &j in tree.of(i) {
             x[j] -= l[j * nv + i] * xi;
-            j = parent[j];
         }
     }
+    ltl_forward(l, tree, inv_diag, x);
+}
+
+/// `x ← L⁻¹ x` (the second half of [`ltl_solve`]).
+fn ltl_forward(l: &[Real], tree: &Ancestors, inv_diag: &[Real], x: &mut [Real]) {
+    let nv = tree.len();
     for i in 0..nv {
         let mut s = x[i];
-        let mut j = parent[i];
-        while j != NONE {
+        for &j in tree.of(i) {
             s -= l[j * nv + i] * x[j];
-            j = parent[j];
         }
         x[i] = s * inv_diag[i];
     }
@@ -404,6 +433,7 @@ impl ContactSimulator {
             }
             last_dof[i] = prev;
         }
+        let ancestors = Ancestors::new(&dof_parent);
         let nf = frames.len();
         let mut paths = Vec::with_capacity(nf);
         for &f in &frames {
@@ -453,7 +483,7 @@ impl ContactSimulator {
             dv: DVector::zeros(nv),
             col: DVector::zeros(nv),
             v_new: DVector::zeros(nv),
-            dof_parent,
+            dof_parent: ancestors,
             paths,
             common,
             yf: vec![0.0; 6 * nf * nv],
@@ -670,15 +700,21 @@ impl ContactSimulator {
                 }
             }
             if any_impulse {
+                // M̃⁻¹ Jᵀ λ = L⁻¹ (L⁻ᵀ Jᵀ λ) = L⁻¹ Σ_f Y_f w_f: only the forward half of a solve.
                 self.col.fill(0.0);
                 for (slot, w) in self.wrench.iter().enumerate() {
-                    let jac = self.jac[slot].as_slice();
-                    for &k in &self.paths[slot] {
-                        let jc = &jac[6 * k..6 * k + 6];
-                        self.col[k] += jc.iter().zip(w.iter()).map(|(a, b)| a * b).sum::<Real>();
+                    if !self.jac_done[slot] {
+                        continue;
+                    }
+                    for r in 0..6 {
+                        let wr = w[r];
+                        let y = &self.yf[(6 * slot + r) * nv..(6 * slot + r + 1) * nv];
+                        for &k in &self.paths[slot] {
+                            self.col[k] += y[k] * wr;
+                        }
                     }
                 }
-                ltl_solve(
+                ltl_forward(
                     self.l.as_slice(),
                     &self.dof_parent,
                     &self.inv_diag,
@@ -821,10 +857,8 @@ impl ContactSimulator {
                 for &i in path.iter().rev() {
                     let yi = y[i] * self.inv_diag[i];
                     y[i] = yi;
-                    let mut j = self.dof_parent[i];
-                    while j != NONE {
+                    for &j in self.dof_parent.of(i) {
                         y[j] -= l[j * nv + i] * yi;
-                        j = self.dof_parent[j];
                     }
                 }
             }

@@ -218,9 +218,9 @@ pub struct ContactSimulator {
     /// indices moving both.
     paths: Vec<Vec<usize>>,
     common: Vec<Vec<usize>>,
-    /// `Y_f = L⁻ᵀ J_fᵀ` of each distinct frame (6 columns of length nv each), `J_f v_free`, the blocks
+    /// `Y_f = L⁻ᵀ J_fᵀ` of each distinct frame (nv rows of 6 at `f·nv`), `J_f v_free`, the blocks
     /// `Λ_fg = Y_fᵀ Y_g` and the wrench `Σ cᵢ λᵢ` on each frame.
-    yf: Vec<Real>,
+    yf: Vec<Vector6>,
     jv: Vec<Vector6>,
     blocks: Vec<Matrix6>,
     wrench: Vec<Vector6>,
@@ -486,7 +486,7 @@ impl ContactSimulator {
             dof_parent: ancestors,
             paths,
             common,
-            yf: vec![0.0; 6 * nf * nv],
+            yf: vec![Vector6::zeros(); nf * nv],
             jv: vec![Vector6::zeros(); nf],
             blocks: vec![Matrix6::zeros(); nf * nf],
             wrench: vec![Vector6::zeros(); nf],
@@ -706,12 +706,9 @@ impl ContactSimulator {
                     if !self.jac_done[slot] {
                         continue;
                     }
-                    for r in 0..6 {
-                        let wr = w[r];
-                        let y = &self.yf[(6 * slot + r) * nv..(6 * slot + r + 1) * nv];
-                        for &k in &self.paths[slot] {
-                            self.col[k] += y[k] * wr;
-                        }
+                    let y = &self.yf[slot * nv..(slot + 1) * nv];
+                    for &k in &self.paths[slot] {
+                        self.col[k] += y[k].dot(w);
                     }
                 }
                 ltl_forward(
@@ -849,18 +846,17 @@ impl ContactSimulator {
                 }
             }
             self.jv[slot] = jv;
-            for r in 0..6 {
-                let y = &mut self.yf[(6 * slot + r) * nv..(6 * slot + r + 1) * nv];
-                for &k in path {
-                    y[k] = jac[6 * k + r];
+            // Lᵀ Y = Jᵀ from the leaf up, six right-hand sides at once: row i of Y is
+            // (J_fᵀ row i − Σ_{k below i on the path} L_ki · row k) / L_ii.
+            let y = &mut self.yf[slot * nv..(slot + 1) * nv];
+            for (m, &i) in path.iter().enumerate().rev() {
+                let c = &jac[6 * i..6 * i + 6];
+                let mut acc = Vector6::new(c[0], c[1], c[2], c[3], c[4], c[5]);
+                let li = &l[i * nv..(i + 1) * nv];
+                for &k in &path[m + 1..] {
+                    acc -= y[k] * li[k];
                 }
-                for &i in path.iter().rev() {
-                    let yi = y[i] * self.inv_diag[i];
-                    y[i] = yi;
-                    for &j in self.dof_parent.of(i) {
-                        y[j] -= l[j * nv + i] * yi;
-                    }
-                }
+                y[i] = acc * self.inv_diag[i];
             }
         }
         // Λ_fg = Y_fᵀ Y_g over the velocities moving both frames.
@@ -871,12 +867,8 @@ impl ContactSimulator {
                 }
                 let both = &self.common[fa * nf + fb];
                 let mut blk = Matrix6::zeros();
-                for r in 0..6 {
-                    let ya = &self.yf[(6 * fa + r) * nv..(6 * fa + r + 1) * nv];
-                    for c in 0..6 {
-                        let yb = &self.yf[(6 * fb + c) * nv..(6 * fb + c + 1) * nv];
-                        blk[(r, c)] = both.iter().map(|&k| ya[k] * yb[k]).sum();
-                    }
+                for &k in both {
+                    blk += self.yf[fa * nv + k] * self.yf[fb * nv + k].transpose();
                 }
                 self.blocks[fa * nf + fb] = blk;
                 self.blocks[fb * nf + fa] = blk.transpose();

@@ -231,7 +231,7 @@ fn biped() -> (Biped11Params, ContactSimulator, Vec<Real>) {
 #[test]
 fn the_biped_stands_on_both_soles_with_its_weight_shared() {
     let (_, mut sim, q) = biped();
-    sim.set_state(&q, &vec![0.0; 17], 0.0).unwrap();
+    sim.set_state(&q, &[0.0; 17], 0.0).unwrap();
     sim.set_joint_spring(Some(JointSpring {
         stiffness: 2000.0,
         damping: 50.0,

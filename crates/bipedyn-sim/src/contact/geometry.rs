@@ -65,7 +65,11 @@ impl Floor {
             });
         }
         Floor::new(
-            Vector3::new(angle.sin(), 0.0, angle.cos()),
+            Vector3::new(
+                bipedyn_core::math::sin(angle),
+                0.0,
+                bipedyn_core::math::cos(angle),
+            ),
             Vector3::zeros(),
         )
     }

@@ -90,7 +90,9 @@
 mod geometry;
 mod stepper;
 
-pub use geometry::{box_contact_points, box_model, sole_contact_points, ContactPointSpec, Floor};
+pub use geometry::{
+    box_contact_points, box_model, sole_contact_points, ContactPointSpec, Floor, BOX_FRAME,
+};
 pub use stepper::{
     ContactOptions, ContactSimulator, ContactState, JointSpring, SolverReport, MAX_DT, MAX_SPEED,
 };

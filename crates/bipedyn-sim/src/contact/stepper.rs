@@ -6,6 +6,7 @@ use alloc::string::String;
 use alloc::vec;
 use alloc::vec::Vec;
 
+use bipedyn_core::math::sqrt;
 use bipedyn_core::math::{DMatrix, DVector, Matrix3, Matrix6, Matrix6xX, Real, Vector3, Vector6};
 use bipedyn_core::model::free_flyer_transform;
 use bipedyn_core::{Data, FrameIndex, JointKind, Model, ReferenceFrame};
@@ -290,7 +291,7 @@ fn ltl_in_place(h: &mut [Real], tree: &Ancestors, inv_diag: &mut [Real]) -> Cont
                 what: format!("LᵀL factorisation of M(q): pivot {k} = {a:e}"),
             }));
         }
-        let lkk = a.sqrt();
+        let lkk = sqrt(a);
         h[k * nv + k] = lkk;
         let inv = 1.0 / lkk;
         inv_diag[k] = inv;
@@ -726,9 +727,9 @@ impl ContactSimulator {
                 let s = &mut self.states[i];
                 s.force = (n * ln + t1 * l1 + t2 * l2) / h;
                 s.normal_force = ln / h;
-                s.tangential_force = (l1 * l1 + l2 * l2).sqrt() / h;
-                s.sliding = ln > 0.0
-                    && (l1 * l1 + l2 * l2).sqrt() >= self.opts.friction * ln * (1.0 - 1e-9);
+                s.tangential_force = sqrt(l1 * l1 + l2 * l2) / h;
+                s.sliding =
+                    ln > 0.0 && sqrt(l1 * l1 + l2 * l2) >= self.opts.friction * ln * (1.0 - 1e-9);
                 let size = ln.abs() + l1.abs() + l2.abs();
                 if biggest.is_none() || size > best {
                     best = size;
@@ -929,7 +930,7 @@ impl ContactSimulator {
                 self.g[(r + 2, r + 2)],
             );
             let half = 0.5 * (g11 - g22);
-            let lmax = 0.5 * (g11 + g22) + (half * half + g12 * g12).sqrt();
+            let lmax = 0.5 * (g11 + g22) + sqrt(half * half + g12 * g12);
             self.tt_inv[a] = if lmax > 0.0 { 1.0 / lmax } else { 0.0 };
         }
         Ok(())
@@ -945,7 +946,7 @@ impl ContactSimulator {
             let w = self.warm[i];
             let ln = w[0].max(0.0);
             let (mut l1, mut l2) = (w[1], w[2]);
-            let nt = (l1 * l1 + l2 * l2).sqrt();
+            let nt = sqrt(l1 * l1 + l2 * l2);
             if nt > mu * ln {
                 let s = if nt > 0.0 { mu * ln / nt } else { 0.0 };
                 l1 *= s;
@@ -987,7 +988,7 @@ impl ContactSimulator {
                 let mut l1 = o1 - w * ut1;
                 let mut l2 = o2 - w * ut2;
                 let lim = mu * ln;
-                let nt = (l1 * l1 + l2 * l2).sqrt();
+                let nt = sqrt(l1 * l1 + l2 * l2);
                 if nt > lim {
                     let s = if nt > 0.0 { lim / nt } else { 0.0 };
                     l1 *= s;

@@ -3,7 +3,7 @@ SHELL := /bin/bash
 CARGO ?= cargo
 NOSTD_TARGET_DIR ?= target/nostd
 
-.PHONY: demo test rust-test py-test py-install lint nostd bench py-bench fuzz clean
+.PHONY: demo test rust-test py-test py-install lint nostd bench py-bench contact-bench fuzz clean
 
 ## Python: a virtual environment with the wheel built from this tree and its dependencies (from PyPI).
 VENV ?= .venv
@@ -64,6 +64,11 @@ bench:
 ## Python-side benchmarks: the overhead of one stride call, batch throughput on 1 and 2 cores.
 py-bench: py-install
 	$(PY) python/bench/bench_python.py
+
+## The contact simulator against MuJoCo's mj_step on the same biped11 (needs mujoco, in requirements-test.txt).
+contact-bench: py-install
+	$(PY) -m pip install -q -r requirements-test.txt
+	$(PY) python/bench/bench_contact.py
 
 ## Fuzzing (cargo-fuzz, its own workspace in fuzz/): each target FUZZ_SECONDS (default 60) from its seeds.
 FUZZ_SECONDS ?= 60

@@ -45,13 +45,16 @@ def mujoco_biped(params: bd.Biped11Params, q: np.ndarray) -> tuple[mujoco.MjMode
     return m, d
 
 
-def per_step(f, repeat: int = 7) -> float:
-    runs = []
+def per_step(fs, repeat: int = 15) -> list[float]:
+    """Median seconds per step of each of `fs`, the runs interleaved so that a change of the machine's load
+    affects all alike."""
+    runs: list[list[float]] = [[] for _ in fs]
     for _ in range(repeat):
-        t0 = time.perf_counter()
-        f()
-        runs.append((time.perf_counter() - t0) / N)
-    return statistics.median(runs)
+        for f, r in zip(fs, runs):
+            t0 = time.perf_counter()
+            f()
+            r.append((time.perf_counter() - t0) / N)
+    return [statistics.median(r) for r in runs]
 
 
 def main() -> None:
@@ -65,8 +68,7 @@ def main() -> None:
     mujoco.mj_step(m, d, nstep=500)
     active = sim.solver_report()[0]
     assert active == 8 and d.ncon >= 8, (active, d.ncon)
-    t_bd = per_step(lambda: sim.step(N))
-    t_mj = per_step(lambda: mujoco.mj_step(m, d, nstep=N))
+    t_bd, t_mj = per_step([lambda: sim.step(N), lambda: mujoco.mj_step(m, d, nstep=N)])
     print(f"biped11, both soles in contact, dt = {DT * 1e3:g} ms ({active} bipedyn contacts, {d.ncon} MuJoCo contacts)")
     print("| simulator | one step (µs) |")
     print("|---|---|")

@@ -178,6 +178,27 @@ EXPECTED: dict[str, tuple[type[bd.BipedynError], str, dict[str, Any]]] = {
         {"time": 2.5, "residual": 0.001},
     ),
     "stream.NonFiniteResult": (bd.NonFinite, "at t = 2.5 s: a planned value is not finite", {"time": 2.5}),
+    "contact.InvalidParameter": (
+        bd.InvalidParameter,
+        "invalid parameter ContactOptions.friction = -0.5: must be finite and ≥ 0",
+        {"name": "ContactOptions.friction", "value": -0.5, "reason": "must be finite and ≥ 0"},
+    ),
+    "contact.TimeStep": (
+        bd.InvalidParameter,
+        "time step dt = 0.05 s cannot be taken: above the bound (bound: 0 < dt ≤ 0.01 s)",
+        {"dt": 0.05, "max": 0.01, "reason": "above the bound"},
+    ),
+    "contact.UnknownFrame": (
+        bd.UnknownName,
+        'contact tail.tip: the model has no frame "tail"',
+        {"contact": "tail.tip", "frame": "tail"},
+    ),
+    "contact.Diverged": (
+        bd.Unstable,
+        "the state blew up at t = 0.25 s: v[3] = NaN (contact: left_sole.toe_left)",
+        {"t": 0.25, "what": "v", "index": 3, "value": NAN, "contact": "left_sole.toe_left"},
+    ),
+    "contact.Core": (bd.UnknownName, "unknown frame 'tail'", {"kind": "frame", "name": "tail"}),
 }
 
 

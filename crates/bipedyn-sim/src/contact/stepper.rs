@@ -6,6 +6,7 @@ use alloc::string::String;
 use alloc::vec;
 use alloc::vec::Vec;
 
+use bipedyn_core::math::sqrt;
 use bipedyn_core::math::{DMatrix, DVector, Matrix3, Matrix6, Matrix6xX, Real, Vector3, Vector6};
 use bipedyn_core::model::free_flyer_transform;
 use bipedyn_core::{Data, FrameIndex, JointKind, Model, ReferenceFrame};
@@ -203,8 +204,9 @@ pub struct ContactSimulator {
     /// `M(q)`, valid for the current `q` when `mass_valid`.
     m: DMatrix,
     mass_valid: bool,
-    /// `M̃`, then its factor `L` (`M̃ = Lᵀ L`) in place.
+    /// `M̃`, then its factor `L` (`M̃ = Lᵀ L`) in place, and `1 / L_kk`.
     l: DMatrix,
+    inv_diag: Vec<Real>,
     dv: DVector,
     col: DVector,
     v_new: DVector,
@@ -212,14 +214,14 @@ pub struct ContactSimulator {
     /// The Delassus operator, `J v_free`, impulses, per-point right-hand sides and friction metrics.
     /// For each velocity index, the previous one on its path to the root (`NONE` for none): the sparsity of
     /// the `M̃ = Lᵀ L` factorisation.
-    dof_parent: Vec<usize>,
+    dof_parent: Ancestors,
     /// For each distinct frame, the velocity indices that move it (ascending), and for each pair of frames the
     /// indices moving both.
     paths: Vec<Vec<usize>>,
     common: Vec<Vec<usize>>,
-    /// `Y_f = L⁻ᵀ J_fᵀ` of each distinct frame (6 columns of length nv each), `J_f v_free`, the blocks
+    /// `Y_f = L⁻ᵀ J_fᵀ` of each distinct frame (nv rows of 6 at `f·nv`), `J_f v_free`, the blocks
     /// `Λ_fg = Y_fᵀ Y_g` and the wrench `Σ cᵢ λᵢ` on each frame.
-    yf: Vec<Real>,
+    yf: Vec<Vector6>,
     jv: Vec<Vector6>,
     blocks: Vec<Matrix6>,
     wrench: Vec<Vector6>,
@@ -241,14 +243,47 @@ pub struct ContactSimulator {
 /// No parent velocity index.
 const NONE: usize = usize::MAX;
 
+/// For each velocity index, its ancestors on the path to the root, nearest first (the parent chain of the
+/// tree, flattened: the ancestors of an ancestor are a suffix of the list).
+#[derive(Clone, Debug)]
+struct Ancestors {
+    flat: Vec<usize>,
+    start: Vec<usize>,
+}
+
+impl Ancestors {
+    fn new(parent: &[usize]) -> Self {
+        let mut flat = Vec::new();
+        let mut start = Vec::with_capacity(parent.len() + 1);
+        for k in 0..parent.len() {
+            start.push(flat.len());
+            let mut j = parent[k];
+            while j != NONE {
+                flat.push(j);
+                j = parent[j];
+            }
+        }
+        start.push(flat.len());
+        Ancestors { flat, start }
+    }
+    fn len(&self) -> usize {
+        self.start.len() - 1
+    }
+    #[inline]
+    fn of(&self, k: usize) -> &[usize] {
+        &self.flat[self.start[k]..self.start[k + 1]]
+    }
+}
+
 /// Featherstone's `LᵀL` factorisation of a joint-space inertia matrix in place (R. Featherstone, *Efficient
 /// factorization of the joint-space inertia matrix for branched kinematic trees*, IJRR 24(6), 2005;
 /// *Rigid Body Dynamics Algorithms*, 2008, §6.5): `H = Lᵀ L` with `L` lower triangular and `L_ij ≠ 0` only
 /// for `j` on the path of `i` to the root, so that no fill-in occurs. `h` is column-major nv × nv (entry
-/// `(i, j)` at `j·nv + i`), its lower triangle on the paths is overwritten by `L`. Errors
-/// ([`bipedyn_core::Error::Singular`]) for a pivot that is not positive.
-fn ltl_in_place(h: &mut [Real], parent: &[usize]) -> ContactResult<()> {
-    let nv = parent.len();
+/// `(i, j)` at `j·nv + i`), its lower triangle on the paths is overwritten by `L`; `inv_diag` receives
+/// `1 / L_kk` (the solves multiply instead of divide). Errors ([`bipedyn_core::Error::Singular`]) for a
+/// pivot that is not positive.
+fn ltl_in_place(h: &mut [Real], tree: &Ancestors, inv_diag: &mut [Real]) -> ContactResult<()> {
+    let nv = tree.len();
     for k in (0..nv).rev() {
         let a = h[k * nv + k];
         if !(a.is_finite() && a > 0.0) {
@@ -256,47 +291,46 @@ fn ltl_in_place(h: &mut [Real], parent: &[usize]) -> ContactResult<()> {
                 what: format!("LᵀL factorisation of M(q): pivot {k} = {a:e}"),
             }));
         }
-        let lkk = a.sqrt();
+        let lkk = sqrt(a);
         h[k * nv + k] = lkk;
-        let mut i = parent[k];
-        while i != NONE {
-            h[i * nv + k] /= lkk;
-            i = parent[i];
+        let inv = 1.0 / lkk;
+        inv_diag[k] = inv;
+        let anc = tree.of(k);
+        for &i in anc {
+            h[i * nv + k] *= inv;
         }
-        let mut i = parent[k];
-        while i != NONE {
+        for (m, &i) in anc.iter().enumerate() {
             let lki = h[i * nv + k];
-            let mut j = i;
-            while j != NONE {
+            for &j in &anc[m..] {
                 h[j * nv + i] -= lki * h[j * nv + k];
-                j = parent[j];
             }
-            i = parent[i];
         }
     }
     Ok(())
 }
 
-/// `x ← H⁻¹ x = L⁻¹ L⁻ᵀ x` with the factor of [`ltl_in_place`].
-fn ltl_solve(l: &[Real], parent: &[usize], x: &mut [Real]) {
-    let nv = parent.len();
+/// `x ← H⁻¹ x = L⁻¹ L⁻ᵀ x` with the factor of [`ltl_in_place`] and its inverse diagonal.
+fn ltl_solve(l: &[Real], tree: &Ancestors, inv_diag: &[Real], x: &mut [Real]) {
+    let nv = tree.len();
     for i in (0..nv).rev() {
-        let xi = x[i] / l[i * nv + i];
+        let xi = x[i] * inv_diag[i];
         x[i] = xi;
-        let mut j = parent[i];
-        while j != NONE {
+        for &j in tree.of(i) {
             x[j] -= l[j * nv + i] * xi;
-            j = parent[j];
         }
     }
+    ltl_forward(l, tree, inv_diag, x);
+}
+
+/// `x ← L⁻¹ x` (the second half of [`ltl_solve`]).
+fn ltl_forward(l: &[Real], tree: &Ancestors, inv_diag: &[Real], x: &mut [Real]) {
+    let nv = tree.len();
     for i in 0..nv {
         let mut s = x[i];
-        let mut j = parent[i];
-        while j != NONE {
+        for &j in tree.of(i) {
             s -= l[j * nv + i] * x[j];
-            j = parent[j];
         }
-        x[i] = s / l[i * nv + i];
+        x[i] = s * inv_diag[i];
     }
 }
 
@@ -400,6 +434,7 @@ impl ContactSimulator {
             }
             last_dof[i] = prev;
         }
+        let ancestors = Ancestors::new(&dof_parent);
         let nf = frames.len();
         let mut paths = Vec::with_capacity(nf);
         for &f in &frames {
@@ -445,13 +480,14 @@ impl ContactSimulator {
             m: DMatrix::zeros(nv, nv),
             mass_valid: false,
             l: DMatrix::zeros(nv, nv),
+            inv_diag: vec![0.0; nv],
             dv: DVector::zeros(nv),
             col: DVector::zeros(nv),
             v_new: DVector::zeros(nv),
-            dof_parent,
+            dof_parent: ancestors,
             paths,
             common,
-            yf: vec![0.0; 6 * nf * nv],
+            yf: vec![Vector6::zeros(); nf * nv],
             jv: vec![Vector6::zeros(); nf],
             blocks: vec![Matrix6::zeros(); nf * nf],
             wrench: vec![Vector6::zeros(); nf],
@@ -596,8 +632,6 @@ impl ContactSimulator {
             self.m.copy_from(m);
         }
         self.mass_valid = false;
-        let mass = self.model.total_mass();
-        let flight_momentum = momentum_of(&self.m, &self.q, self.v.as_slice(), mass);
         let nle = bipedyn_core::nonlinear_effects(
             &self.model,
             &mut self.data,
@@ -617,8 +651,13 @@ impl ContactSimulator {
                 self.dv[k] -= h * (kk * (self.q[iq] - s.reference[iq]) + dd * self.v[k]);
             }
         }
-        ltl_in_place(self.l.as_mut_slice(), &self.dof_parent)?;
-        ltl_solve(self.l.as_slice(), &self.dof_parent, self.dv.as_mut_slice());
+        ltl_in_place(self.l.as_mut_slice(), &self.dof_parent, &mut self.inv_diag)?;
+        ltl_solve(
+            self.l.as_slice(),
+            &self.dof_parent,
+            &self.inv_diag,
+            self.dv.as_mut_slice(),
+        );
         // v_free, into v_new.
         for k in 0..nv {
             self.v_new[k] = self.v[k] + self.dv[k];
@@ -662,15 +701,23 @@ impl ContactSimulator {
                 }
             }
             if any_impulse {
+                // M̃⁻¹ Jᵀ λ = L⁻¹ (L⁻ᵀ Jᵀ λ) = L⁻¹ Σ_f Y_f w_f: only the forward half of a solve.
                 self.col.fill(0.0);
                 for (slot, w) in self.wrench.iter().enumerate() {
-                    let jac = self.jac[slot].as_slice();
+                    if !self.jac_done[slot] {
+                        continue;
+                    }
+                    let y = &self.yf[slot * nv..(slot + 1) * nv];
                     for &k in &self.paths[slot] {
-                        let jc = &jac[6 * k..6 * k + 6];
-                        self.col[k] += jc.iter().zip(w.iter()).map(|(a, b)| a * b).sum::<Real>();
+                        self.col[k] += y[k].dot(w);
                     }
                 }
-                ltl_solve(self.l.as_slice(), &self.dof_parent, self.col.as_mut_slice());
+                ltl_forward(
+                    self.l.as_slice(),
+                    &self.dof_parent,
+                    &self.inv_diag,
+                    self.col.as_mut_slice(),
+                );
                 self.v_new += &self.col;
             }
             let (n, (t1, t2)) = (self.floor.normal, self.tangents);
@@ -680,9 +727,9 @@ impl ContactSimulator {
                 let s = &mut self.states[i];
                 s.force = (n * ln + t1 * l1 + t2 * l2) / h;
                 s.normal_force = ln / h;
-                s.tangential_force = (l1 * l1 + l2 * l2).sqrt() / h;
-                s.sliding = ln > 0.0
-                    && (l1 * l1 + l2 * l2).sqrt() >= self.opts.friction * ln * (1.0 - 1e-9);
+                s.tangential_force = sqrt(l1 * l1 + l2 * l2) / h;
+                s.sliding =
+                    ln > 0.0 && sqrt(l1 * l1 + l2 * l2) >= self.opts.friction * ln * (1.0 - 1e-9);
                 let size = ln.abs() + l1.abs() + l2.abs();
                 if biggest.is_none() || size > best {
                     best = size;
@@ -724,8 +771,11 @@ impl ContactSimulator {
             }
         })?;
         if self.opts.momentum_projection && !any_impulse {
-            // `self.m` becomes M(q⁺): the next step's, if this one is committed.
-            self.project_momentum(flight_momentum, mass, h)?;
+            // The momentum before the step (self.m is still M(q), self.v still v); `self.m` then becomes
+            // M(q⁺): the next step's, if this one is committed.
+            let mass = self.model.total_mass();
+            let before = momentum_of(&self.m, &self.q, self.v.as_slice(), mass);
+            self.project_momentum(before, mass, h)?;
             self.check_velocity(t0, &blame)?;
             self.mass_valid = true;
         }
@@ -797,20 +847,17 @@ impl ContactSimulator {
                 }
             }
             self.jv[slot] = jv;
-            for r in 0..6 {
-                let y = &mut self.yf[(6 * slot + r) * nv..(6 * slot + r + 1) * nv];
-                for &k in path {
-                    y[k] = jac[6 * k + r];
+            // Lᵀ Y = Jᵀ from the leaf up, six right-hand sides at once: row i of Y is
+            // (J_fᵀ row i − Σ_{k below i on the path} L_ki · row k) / L_ii.
+            let y = &mut self.yf[slot * nv..(slot + 1) * nv];
+            for (m, &i) in path.iter().enumerate().rev() {
+                let c = &jac[6 * i..6 * i + 6];
+                let mut acc = Vector6::new(c[0], c[1], c[2], c[3], c[4], c[5]);
+                let li = &l[i * nv..(i + 1) * nv];
+                for &k in &path[m + 1..] {
+                    acc -= y[k] * li[k];
                 }
-                for &i in path.iter().rev() {
-                    let yi = y[i] / l[i * nv + i];
-                    y[i] = yi;
-                    let mut j = self.dof_parent[i];
-                    while j != NONE {
-                        y[j] -= l[j * nv + i] * yi;
-                        j = self.dof_parent[j];
-                    }
-                }
+                y[i] = acc * self.inv_diag[i];
             }
         }
         // Λ_fg = Y_fᵀ Y_g over the velocities moving both frames.
@@ -821,12 +868,8 @@ impl ContactSimulator {
                 }
                 let both = &self.common[fa * nf + fb];
                 let mut blk = Matrix6::zeros();
-                for r in 0..6 {
-                    let ya = &self.yf[(6 * fa + r) * nv..(6 * fa + r + 1) * nv];
-                    for c in 0..6 {
-                        let yb = &self.yf[(6 * fb + c) * nv..(6 * fb + c + 1) * nv];
-                        blk[(r, c)] = both.iter().map(|&k| ya[k] * yb[k]).sum();
-                    }
+                for &k in both {
+                    blk += self.yf[fa * nv + k] * self.yf[fb * nv + k].transpose();
                 }
                 self.blocks[fa * nf + fb] = blk;
                 self.blocks[fb * nf + fa] = blk.transpose();
@@ -887,7 +930,7 @@ impl ContactSimulator {
                 self.g[(r + 2, r + 2)],
             );
             let half = 0.5 * (g11 - g22);
-            let lmax = 0.5 * (g11 + g22) + (half * half + g12 * g12).sqrt();
+            let lmax = 0.5 * (g11 + g22) + sqrt(half * half + g12 * g12);
             self.tt_inv[a] = if lmax > 0.0 { 1.0 / lmax } else { 0.0 };
         }
         Ok(())
@@ -903,7 +946,7 @@ impl ContactSimulator {
             let w = self.warm[i];
             let ln = w[0].max(0.0);
             let (mut l1, mut l2) = (w[1], w[2]);
-            let nt = (l1 * l1 + l2 * l2).sqrt();
+            let nt = sqrt(l1 * l1 + l2 * l2);
             if nt > mu * ln {
                 let s = if nt > 0.0 { mu * ln / nt } else { 0.0 };
                 l1 *= s;
@@ -945,7 +988,7 @@ impl ContactSimulator {
                 let mut l1 = o1 - w * ut1;
                 let mut l2 = o2 - w * ut2;
                 let lim = mu * ln;
-                let nt = (l1 * l1 + l2 * l2).sqrt();
+                let nt = sqrt(l1 * l1 + l2 * l2);
                 if nt > lim {
                     let s = if nt > 0.0 { lim / nt } else { 0.0 };
                     l1 *= s;
@@ -1050,10 +1093,11 @@ mod tests {
         )
         .unwrap();
         let mut l = m.clone();
-        ltl_in_place(l.as_mut_slice(), &sim.dof_parent).unwrap();
+        let mut inv = vec![0.0; model.nv()];
+        ltl_in_place(l.as_mut_slice(), &sim.dof_parent, &mut inv).unwrap();
         let b = bipedyn_core::testing::random_vector(model.nv(), 1.0, &mut rng);
         let mut x = b.clone();
-        ltl_solve(l.as_slice(), &sim.dof_parent, &mut x);
+        ltl_solve(l.as_slice(), &sim.dof_parent, &inv, &mut x);
         let mx = &m * DVector::from_column_slice(&x);
         for k in 0..model.nv() {
             assert!((mx[k] - b[k]).abs() < 1e-10, "{k}: {} vs {}", mx[k], b[k]);

@@ -32,6 +32,7 @@ use alloc::format;
 use alloc::vec::Vec;
 
 use super::plan::{Support, WalkParams};
+use super::sample::GaitSample;
 use super::support::{MarginCache, Point2};
 use super::walk::{WalkModel, WalkPlan, NQ};
 use super::GaitPlanner;
@@ -119,31 +120,235 @@ pub fn walk_dynamics(biped: &Biped11Params, plan: &WalkPlan) -> Result<WalkDynam
     Ok(out)
 }
 
-/// What the replay derives from the model once (the sole joints, the torso's children, the world
-/// gravity, the sole centre) and its reusable memory.
-pub(crate) struct DynamicsWorkspace {
+/// The inverse dynamics of one instant of a walk on the current support (see the module docs): what
+/// [`SupportDynamics::sample`] returns.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SampleDynamics {
+    /// ZMP of the full multibody model on the floor (m).
+    pub zmp: Point2,
+    /// Total vertical ground force (N), > 0.
+    pub vertical_force: Real,
+    /// Fraction of the ground force carried by the left foot (1 in left single support, 0 in right).
+    pub left_load: Real,
+    /// Contact wrench on the left sole `[f; n]`, world axes, moment about the sole origin (N, N·m).
+    pub left_wrench: [Real; 6],
+    /// Contact wrench on the right sole.
+    pub right_wrench: [Real; 6],
+    /// Joint torques (N·m), biped11 `q` order: `τ = RNEA(q, q̇, q̈)[joints] − Σ (Jₖᵀ wₖ)[joints]`.
+    pub torque: [Real; NQ],
+    /// Largest mismatch between the contact wrenches and the wrench the torso's motion needs (N or N·m; a
+    /// consistency check, rounding only).
+    pub wrench_residual: Real,
+}
+
+/// Why [`SupportDynamics::sample`] has no answer. A small value (no allocation): a controller calls it
+/// every tick.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SampleError {
+    /// The model, its data or the sample do not fit (a [`Error::ModelDataMismatch`], [`Error::SizeMismatch`]
+    /// or [`Error::NonFinite`]: none of them allocates).
+    Input(Error),
+    /// The motion needs a vertical ground force ≤ 0 (or NaN): the feet would have to pull the robot down.
+    FeetPull {
+        /// When (s, the sample's time).
+        time: Real,
+        /// The vertical force the motion needs (N).
+        vertical_force: Real,
+    },
+}
+
+impl From<SampleError> for Error {
+    fn from(e: SampleError) -> Error {
+        match e {
+            SampleError::Input(e) => e,
+            SampleError::FeetPull {
+                time,
+                vertical_force,
+            } => Error::Unstable {
+                time,
+                reason: format!(
+                    "the feet would have to pull the robot down (vertical force {vertical_force:.3} N)"
+                ),
+            },
+        }
+    }
+}
+
+/// The per-instant inverse dynamics of biped11 on its current support (one or both soles on the ground),
+/// the routine of the planner's replay ([`walk_dynamics`]) made public for controllers: what it derives from
+/// the model once (the sole joints, the torso's children, the world gravity, the sole centre) and its memory
+/// (built once; [`SupportDynamics::sample`] then allocates nothing).
+#[derive(Clone, Debug)]
+pub struct SupportDynamics {
     /// Joints carrying the left and the right sole.
     sole_joints: [JointIndex; 2],
     root_children: Vec<JointIndex>,
-    /// World gravity (the model's gravity with the torso upright), restored after every replay.
+    /// World gravity (the model's gravity with the torso upright), restored after every sample.
     gravity: Vector3,
     /// Sole frame to sole centre along x (m).
     foot_centre: Real,
+    /// The structure fingerprint of the model it was built for.
+    structure: u64,
     /// Generalised contact forces `Σ Jᵀ w` of one sample.
     gen: Vec<Real>,
-    margins: MarginCache,
 }
 
-impl DynamicsWorkspace {
-    /// For `model`, biped11 built from `biped`.
-    pub(crate) fn new(model: &Model, biped: &Biped11Params) -> Result<Self> {
+impl SupportDynamics {
+    /// For `model`, biped11 built from `biped` ([`Biped11Params::build`]); [`Error::InvalidModel`] if the
+    /// model does not have the `NQ` joints of biped11.
+    pub fn new(model: &Model, biped: &Biped11Params) -> Result<Self> {
+        if model.nq() != NQ || model.nv() != NQ {
+            return Err(Error::InvalidModel {
+                reason: format!(
+                    "the support dynamics are for biped11 ({NQ} joints), the model has nq = {}",
+                    model.nq()
+                ),
+            });
+        }
         let (lf, rf) = (model.frame_id(LEFT_SOLE)?, model.frame_id(RIGHT_SOLE)?);
         Ok(Self {
             sole_joints: [model.frame(lf)?.parent, model.frame(rf)?.parent],
             root_children: model.children(0).to_vec(),
             gravity: model.gravity(),
             foot_centre: 0.5 * biped.foot_length - biped.heel_to_ankle,
+            structure: model.structure,
             gen: alloc::vec![0.0; model.nv()],
+        })
+    }
+
+    /// The inverse dynamics of instant `s` of a walk on its support `s.support` (module docs): the torso at
+    /// `s.torso` translating with acceleration `s.torso_acceleration` without turning, the joints at
+    /// `s.q`, `s.qd`, `s.qdd`, the soles at `s.left_sole`, `s.right_sole` (their centres split the load in
+    /// double support). `model` (whose gravity it sets for the computation and restores) and `data` are
+    /// those it was built for ([`SampleError::Input`] with [`Error::ModelDataMismatch`] otherwise); a sample
+    /// with a NaN or infinite entry is [`Error::NonFinite`]. Allocates nothing; the work is one fixed-base
+    /// RNEA plus one pass down each loaded leg.
+    pub fn sample(
+        &mut self,
+        model: &mut Model,
+        data: &mut Data,
+        s: &GaitSample,
+    ) -> core::result::Result<SampleDynamics, SampleError> {
+        data.check_model(model).map_err(SampleError::Input)?;
+        if model.structure != self.structure {
+            return Err(SampleError::Input(Error::ModelDataMismatch {
+                what: "structure",
+                model: model.structure,
+                data: self.structure,
+            }));
+        }
+        check_sample(s).map_err(SampleError::Input)?;
+        let r = self.sample_unchecked(model, data, s);
+        model.gravity = self.gravity;
+        r
+    }
+
+    /// [`SupportDynamics::sample`] without its checks, leaving the model's gravity at the sample's apparent
+    /// gravity.
+    fn sample_unchecked(
+        &mut self,
+        fixed: &mut Model,
+        data: &mut Data,
+        s: &GaitSample,
+    ) -> core::result::Result<SampleDynamics, SampleError> {
+        let [lj, rj] = self.sole_joints;
+        let gravity = self.gravity;
+        let foot_centre = self.foot_centre;
+        let (gen, root_children) = (&mut self.gen, &self.root_children);
+        let t = s.torso;
+        let r = t.rotation;
+        // The torso translates without turning: in its frame the walk is the fixed-base biped11 under the
+        // apparent gravity g − a_torso (see the module docs).
+        let apparent = r.transpose() * (gravity - Vector3::from(s.torso_acceleration));
+        // (Set in place: `Model::with_gravity` would move the whole model twice per sample.)
+        fixed.gravity = apparent;
+        rnea_unchecked(fixed, data, &s.q, &s.qd, Some(&s.qdd));
+        // The wrench the torso's support must supply (torso frame, about its origin): the torso link's own
+        // `I₀ a₀` (at rest, accelerating by −g′) plus what its children's joints transmit.
+        let base = root_wrench(fixed, data, root_children, &apparent);
+        let tau = &data.tau;
+        let f_w = r * base.linear;
+        let n_w = r * base.angular + t.translation.cross(&f_w);
+        if f_w.z.is_nan() || f_w.z <= 0.0 {
+            return Err(SampleError::FeetPull {
+                time: s.time,
+                vertical_force: f_w.z,
+            });
+        }
+        let zmp = [-n_w.y / f_w.z, n_w.x / f_w.z];
+        let m_z = n_w.z - (zmp[0] * f_w.y - zmp[1] * f_w.x);
+        // Load distribution.
+        let sole_pos =
+            |s: &crate::SE3| Vector3::new(s.translation.x, s.translation.y, s.translation.z);
+        let (ol, or) = (sole_pos(&s.left_sole), sole_pos(&s.right_sole));
+        let (cl, cr) = ([ol.x + foot_centre, ol.y], [or.x + foot_centre, or.y]);
+        let (alpha, w0l, w0r) = distribute_load(s.support, &f_w, &zmp, m_z, &cl, &cr);
+        // Reported about the sole origins (world axes).
+        let about = |w: &Force, o: &Vector3| {
+            let n = w.angular - o.cross(&w.linear);
+            [w.linear.x, w.linear.y, w.linear.z, n.x, n.y, n.z]
+        };
+        let wl = about(&w0l, &ol);
+        let wr = about(&w0r, &or);
+        // τ = RNEA − Σ Jᵀ w, the wrenches in the torso frame about its origin; their sum must balance the
+        // torso's (residual).
+        let to_torso = |w: &Force| t.inv_act_force(w);
+        let (wtl, wtr) = (to_torso(&w0l), to_torso(&w0r));
+        gen.fill(0.0);
+        // A foot without load (single support) contributes exactly zero.
+        if alpha != 0.0 {
+            add_contact_torques(fixed, data, lj, &wtl, gen);
+        }
+        if alpha != 1.0 {
+            add_contact_torques(fixed, data, rj, &wtr, gen);
+        }
+        let balance = base - (wtl + wtr);
+        let mut residual: Real = 0.0;
+        for k in 0..3 {
+            residual = residual
+                .max(balance.linear[k].abs())
+                .max(balance.angular[k].abs());
+        }
+        let mut tj = [0.0; NQ];
+        for k in 0..NQ {
+            tj[k] = tau[k] - gen[k];
+        }
+        Ok(SampleDynamics {
+            zmp,
+            vertical_force: f_w.z,
+            left_load: alpha,
+            left_wrench: wl,
+            right_wrench: wr,
+            torque: tj,
+            wrench_residual: residual,
+        })
+    }
+}
+
+/// [`Error::NonFinite`] unless every number of `s` that the dynamics read is finite (allocation-free).
+fn check_sample(s: &GaitSample) -> Result<()> {
+    crate::check::finite_slice("sample.q", &s.q)?;
+    crate::check::finite_slice("sample.qd", &s.qd)?;
+    crate::check::finite_slice("sample.qdd", &s.qdd)?;
+    crate::check::finite_slice("sample.torso_acceleration", &s.torso_acceleration)?;
+    crate::check::finite_slice("sample.torso", s.torso.translation.as_slice())?;
+    crate::check::finite_slice("sample.torso", s.torso.rotation.as_slice())?;
+    crate::check::finite_slice("sample.left_sole", s.left_sole.translation.as_slice())?;
+    crate::check::finite_slice("sample.right_sole", s.right_sole.translation.as_slice())?;
+    Ok(())
+}
+
+/// What the replay derives from the model once (the support dynamics) and its reusable memory.
+pub(crate) struct DynamicsWorkspace {
+    support: SupportDynamics,
+    margins: MarginCache,
+}
+
+impl DynamicsWorkspace {
+    /// For `model`, biped11 built from `biped`.
+    pub(crate) fn new(model: &Model, biped: &Biped11Params) -> Result<Self> {
+        Ok(Self {
+            support: SupportDynamics::new(model, biped)?,
             margins: MarginCache::new(),
         })
     }
@@ -160,7 +365,7 @@ pub(crate) fn replay(
     interrupt: crate::interrupt::Interrupt,
 ) -> Result<()> {
     let r = replay_samples(kinematics, ws, plan, out, interrupt);
-    kinematics.model.gravity = ws.gravity;
+    kinematics.model.gravity = ws.support.gravity;
     r?;
     crate::algorithm::torque_profile::summarize_profile_with(
         &kinematics.model,
@@ -188,6 +393,7 @@ fn check_plan(plan: &WalkPlan) -> Result<()> {
         ),
         ("plan.task.left_sole", plan.task.left_sole.len()),
         ("plan.task.right_sole", plan.task.right_sole.len()),
+        ("plan.task.zmp_reference", plan.task.zmp_reference.len()),
     ] {
         if len != n {
             return Err(Error::SizeMismatch {
@@ -212,7 +418,9 @@ fn check_plan(plan: &WalkPlan) -> Result<()> {
     Ok(())
 }
 
-/// The per-sample part of [`replay`] (everything but the torque profile's summary).
+/// The per-sample part of [`replay`] (everything but the torque profile's summary): one
+/// [`SupportDynamics::sample`] per sample (unchecked: [`check_plan`] has checked them all) and the margin of
+/// its ZMP.
 fn replay_samples(
     kinematics: &mut WalkModel,
     ws: &mut DynamicsWorkspace,
@@ -221,98 +429,36 @@ fn replay_samples(
     interrupt: crate::interrupt::Interrupt,
 ) -> Result<()> {
     let (fixed, data) = (&mut kinematics.model, &mut kinematics.data);
-    let [lj, rj] = ws.sole_joints;
-    let gravity = ws.gravity;
     let n = plan.q.len();
-    let foot_centre = ws.foot_centre;
     out.clear_and_reserve(&plan.task.time);
     check_plan(plan)?;
-    let (gen, margins, root_children) = (&mut ws.gen, &mut ws.margins, &ws.root_children);
+    let (support, margins) = (&mut ws.support, &mut ws.margins);
     for i in 0..n {
         if interrupt.is_raised() {
             return Err(Error::Interrupted {
                 during: "gait dynamics",
             });
         }
-        let t = plan.torso[i];
-        let r = t.rotation;
-        // The torso translates without turning: in its frame the walk is the fixed-base biped11 under the
-        // apparent gravity g − a_torso (see the module docs).
-        let apparent = r.transpose() * (gravity - Vector3::from(plan.torso_acceleration[i]));
-        // (Set in place: `Model::with_gravity` would move the whole model twice per sample.)
-        fixed.gravity = apparent;
-        rnea_unchecked(fixed, data, &plan.q[i], &plan.qd[i], Some(&plan.qdd[i]));
-        // The wrench the torso's support must supply (torso frame, about its origin): the torso link's own
-        // `I₀ a₀` (at rest, accelerating by −g′) plus what its children's joints transmit.
-        let base = root_wrench(fixed, data, root_children, &apparent);
-        let tau = &data.tau;
-        let f_w = r * base.linear;
-        let n_w = r * base.angular + t.translation.cross(&f_w);
-        let time = plan.task.time[i];
-        if f_w.z.is_nan() || f_w.z <= 0.0 {
-            return Err(Error::Unstable {
-                time,
-                reason: format!(
-                    "the feet would have to pull the robot down (vertical force {:.3} N)",
-                    f_w.z
-                ),
-            });
-        }
-        let zmp = [-n_w.y / f_w.z, n_w.x / f_w.z];
-        let m_z = n_w.z - (zmp[0] * f_w.y - zmp[1] * f_w.x);
-        let margin = margins.margin(plan.task.support_polygon(i), &zmp);
+        let sample = plan.sample(i).ok_or(Error::IndexOutOfRange {
+            kind: "plan sample",
+            index: i,
+            len: n,
+        })?;
+        let d = support.sample_unchecked(fixed, data, &sample)?;
+        let margin = margins.margin(plan.task.support_polygon(i), &d.zmp);
         if margin < out.min_margin {
             out.min_margin = margin;
-            out.min_margin_time = time;
+            out.min_margin_time = sample.time;
         }
-        // Load distribution.
-        let sole_pos =
-            |s: &crate::SE3| Vector3::new(s.translation.x, s.translation.y, s.translation.z);
-        let (ol, or) = (
-            sole_pos(&plan.task.left_sole[i]),
-            sole_pos(&plan.task.right_sole[i]),
-        );
-        let (cl, cr) = ([ol.x + foot_centre, ol.y], [or.x + foot_centre, or.y]);
-        let (alpha, w0l, w0r) = distribute_load(plan.task.support[i], &f_w, &zmp, m_z, &cl, &cr);
-        // Reported about the sole origins (world axes).
-        let about = |w: &Force, o: &Vector3| {
-            let n = w.angular - o.cross(&w.linear);
-            [w.linear.x, w.linear.y, w.linear.z, n.x, n.y, n.z]
-        };
-        let wl = about(&w0l, &ol);
-        let wr = about(&w0r, &or);
-        // τ = RNEA − Σ Jᵀ w; the free-flyer rows must balance (residual).
-        // τ = RNEA − Σ Jᵀ w, the wrenches in the torso frame about its origin; their sum must balance the
-        // torso's (residual).
-        let to_torso = |w: &Force| t.inv_act_force(w);
-        let (wtl, wtr) = (to_torso(&w0l), to_torso(&w0r));
-        gen.fill(0.0);
-        // A foot without load (single support) contributes exactly zero.
-        if alpha != 0.0 {
-            add_contact_torques(fixed, data, lj, &wtl, gen);
-        }
-        if alpha != 1.0 {
-            add_contact_torques(fixed, data, rj, &wtr, gen);
-        }
-        let balance = base - (wtl + wtr);
-        for k in 0..3 {
-            out.wrench_residual = out
-                .wrench_residual
-                .max(balance.linear[k].abs())
-                .max(balance.angular[k].abs());
-        }
-        let mut tj = [0.0; NQ];
-        for k in 0..NQ {
-            tj[k] = tau[k] - gen[k];
-        }
-        out.profile.torque.extend_from_slice(&tj);
-        out.zmp.push(zmp);
+        out.wrench_residual = out.wrench_residual.max(d.wrench_residual);
+        out.profile.torque.extend_from_slice(&d.torque);
+        out.zmp.push(d.zmp);
         out.zmp_margin.push(margin);
-        out.vertical_force.push(f_w.z);
-        out.left_load.push(alpha);
-        out.left_wrench.push(wl);
-        out.right_wrench.push(wr);
-        out.torque.push(tj);
+        out.vertical_force.push(d.vertical_force);
+        out.left_load.push(d.left_load);
+        out.left_wrench.push(d.left_wrench);
+        out.right_wrench.push(d.right_wrench);
+        out.torque.push(d.torque);
     }
     Ok(())
 }
@@ -498,6 +644,55 @@ mod tests {
             }
             assert!(slow[8..].iter().any(|x| x.abs() > 1.0));
         }
+    }
+    #[test]
+    fn support_dynamics_of_each_sample_is_the_replay_bit_for_bit() {
+        let biped = Biped11Params::default();
+        let params = WalkParams {
+            steps: 2,
+            ..WalkParams::for_biped(&biped)
+        };
+        let walk = plan(&biped, &params).unwrap();
+        let mut model = biped.build().unwrap();
+        let mut data = Data::new(&model);
+        let mut sd = SupportDynamics::new(&model, &biped).unwrap();
+        let g = model.gravity();
+        for i in 0..walk.plan.len() {
+            let d = sd
+                .sample(&mut model, &mut data, &walk.plan.sample(i).unwrap())
+                .unwrap();
+            assert_eq!(d.torque, walk.dynamics.torque[i], "sample {i}");
+            assert_eq!(d.zmp, walk.dynamics.zmp[i]);
+            assert_eq!(d.left_wrench, walk.dynamics.left_wrench[i]);
+            assert_eq!(d.right_wrench, walk.dynamics.right_wrench[i]);
+            assert_eq!(d.left_load, walk.dynamics.left_load[i]);
+            assert!(d.wrench_residual <= walk.dynamics.wrench_residual);
+        }
+        assert_eq!(model.gravity(), g, "gravity restored");
+        // Bad input is a value: a NaN, another model's data, a motion that pulls on the feet.
+        let mut s = walk.plan.sample(3).unwrap();
+        s.qd[4] = Real::NAN;
+        let e = sd.sample(&mut model, &mut data, &s).unwrap_err();
+        assert!(matches!(
+            e,
+            SampleError::Input(Error::NonFinite {
+                what: "sample.qd",
+                index: 4,
+                ..
+            })
+        ));
+        let other = crate::testing::humanoid_tree(1);
+        let mut other_data = Data::new(&other);
+        assert!(matches!(
+            sd.sample(&mut model, &mut other_data, &walk.plan.sample(3).unwrap()),
+            Err(SampleError::Input(Error::ModelDataMismatch { .. }))
+        ));
+        let mut s = walk.plan.sample(3).unwrap();
+        s.torso_acceleration[2] = -30.0;
+        let e = sd.sample(&mut model, &mut data, &s).unwrap_err();
+        assert!(matches!(e, SampleError::FeetPull { vertical_force, .. } if vertical_force < 0.0));
+        assert!(matches!(Error::from(e), Error::Unstable { .. }));
+        assert_eq!(model.gravity(), g, "gravity restored after an error");
     }
     #[test]
     fn walk_dynamics_equal_the_free_flyer_rnea_and_the_jacobian_transpose() {

@@ -2,6 +2,7 @@
 //! controller ([`crate::controller`]); errors are for bad input at construction and for bad logs.
 
 use alloc::string::String;
+use alloc::vec::Vec;
 use bipedyn_core::math::Real;
 
 /// Everything that can go wrong in bipedyn-control. Each variant names what is at fault.
@@ -20,6 +21,35 @@ pub enum Error {
         /// What is required of it.
         reason: &'static str,
     },
+    // --- The walking controller (crate::controller). ---
+    /// The planned walk needs more speed or torque than the model's limits allow (the controller built with
+    /// [`LimitPolicy::Reject`](crate::controller::LimitPolicy::Reject)): every joint and quantity at fault.
+    #[error("the planned walk exceeds the servos' limits ({} excess(es)): {}", .excesses.len(), Excesses(.excesses))]
+    PlanExceedsServos {
+        /// The joints and quantities beyond their limits, with their peaks.
+        excesses: Vec<crate::controller::LimitExcess>,
+    },
+    /// The walk (or reference source) cannot be tracked: too few samples, non-uniform sample times, …
+    #[error("invalid walk: {reason}")]
+    InvalidWalk {
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+/// Shows a list of limit excesses separated by `; `.
+struct Excesses<'a>(&'a [crate::controller::LimitExcess]);
+
+impl core::fmt::Display for Excesses<'_> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        for (k, e) in self.0.iter().enumerate() {
+            if k > 0 {
+                f.write_str("; ")?;
+            }
+            write!(f, "{e}")?;
+        }
+        Ok(())
+    }
 }
 
 /// `Result` with [`Error`].

@@ -305,44 +305,22 @@ impl Default for ControllerOptions {
     }
 }
 
-/// Converts a core check's error into this crate's (its [`Error::InvalidParameter`] for parameter checks).
-fn param(r: bipedyn_core::Result<()>) -> Result<()> {
-    r.map_err(|e| match e {
-        bipedyn_core::Error::InvalidParameter {
-            name,
-            value,
-            reason,
-        } => Error::InvalidParameter {
-            name,
-            value,
-            reason,
-        },
-        e => Error::Core(e),
-    })
-}
-
 impl ControllerOptions {
     /// Checks the options; the error names the field (`ControllerOptions.tracking_bound`, …).
     pub fn validate(&self) -> Result<()> {
-        use bipedyn_core::check::{non_negative, positive};
-        param(non_negative(
-            "ControllerOptions.range_tolerance",
-            self.range_tolerance,
-        ))?;
+        use crate::servo::{non_negative, positive};
+        non_negative("ControllerOptions.range_tolerance", self.range_tolerance)?;
         for (name, x) in [
             ("ControllerOptions.tracking_bound", self.tracking_bound),
             ("ControllerOptions.tilt_bound", self.tilt_bound),
         ] {
             // Infinite turns the check off; NaN and ≤ 0 are refused.
             if x != Real::INFINITY {
-                param(positive(name, x))?;
+                positive(name, x)?;
             }
         }
-        param(positive(
-            "ControllerOptions.max_tick_interval",
-            self.max_tick_interval,
-        ))?;
-        param(positive("ControllerOptions.stop_ramp", self.stop_ramp))
+        positive("ControllerOptions.max_tick_interval", self.max_tick_interval)?;
+        positive("ControllerOptions.stop_ramp", self.stop_ramp)
     }
 }
 

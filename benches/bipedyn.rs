@@ -3,6 +3,7 @@
 
 use criterion::{criterion_group, criterion_main};
 
+mod controller;
 mod dynamics;
 mod gait;
 mod ik;
@@ -16,6 +17,7 @@ criterion_group!(
     dynamics::dynamics,
     ik::benches,
     gait::benches,
-    sim::benches
+    sim::benches,
+    controller::benches
 );
 criterion_main!(benches, dynamics::cpu);

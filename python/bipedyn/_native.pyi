@@ -1559,6 +1559,90 @@ def plan_walk(params: WalkParams) -> WalkResult:
     polygon, `Unreachable` when a sole pose is out of reach. Returns a `WalkResult`.
     """
 
+# --- bipedyn-control: the walking controller ---
+@final
+class ControllerOutput:
+    """The commands of one tick (`WalkingController.tick`), arrays of shape (11,) in biped11 ``q`` order."""
+    @property
+    def time(self) -> float:
+        """The tick's time (s)."""
+    @property
+    def state(self) -> Literal["standing", "walking", "stopping", "hold", "fault"]:
+        """The state after this tick."""
+    @property
+    def fault(self) -> str | None:
+        """The fault's kind when ``state == "fault"`` (``"tracking_error"``, ``"non_finite"`` …), else None."""
+    @property
+    def fault_detail(self) -> str | None:
+        """The fault with its fields, else None."""
+    @property
+    def walk_time(self) -> float:
+        """The walk time of the reference (s)."""
+    @property
+    def support(self) -> Literal["double", "left", "right"]:
+        """The support of the reference."""
+    @property
+    def position(self) -> _FloatArray:
+        """Position targets (rad)."""
+    @property
+    def velocity(self) -> _FloatArray:
+        """Velocity targets (rad/s)."""
+    @property
+    def torque(self) -> _FloatArray:
+        """Feedforward torques from the inverse dynamics of the current support (N·m)."""
+    @property
+    def tracking_error(self) -> _FloatArray:
+        """Measured minus reference position (rad)."""
+    @property
+    def clamped_position(self) -> int:
+        """Joints whose position target was clamped into its range (bit k for joint k)."""
+    @property
+    def clamped_velocity(self) -> int:
+        """Joints whose velocity target was clamped to its limit."""
+    @property
+    def clamped_torque(self) -> int:
+        """Joints whose torque was clamped to its limit."""
+    @property
+    def missing_ticks(self) -> int:
+        """Consecutive ticks without positions so far."""
+
+@final
+class WalkingController:
+    """The walking controller of bipedyn-control: built once from a biped and walking parameters (it plans the
+    walk), then `tick` at the servo rate. Options (keyword): ``range_tolerance``, ``tracking_bound``,
+    ``max_tick_interval``, ``tilt_bound``, ``stop_ramp`` (float), ``max_missing_ticks`` (int),
+    ``limit_policy`` (``"reject"`` or ``"clamp"``).
+    """
+    def __new__(cls, biped: Biped11Params, walk_params: WalkParams, **options: Any) -> WalkingController: ...
+    def tick(
+        self,
+        t: float,
+        q: npt.ArrayLike | None,
+        qd: npt.ArrayLike | None = None,
+        imu: npt.ArrayLike | None = None,
+    ) -> ControllerOutput:
+        """One tick at ``t`` (s) with the measured ``q`` (rad), ``qd`` (rad/s) and the IMU's unit quaternion
+        ``[x, y, z, w]``; None for a missing measurement. Bad input is a fault, never an exception."""
+    def request_start(self) -> bool:
+        """Starts or resumes walking at the next tick; False if refused."""
+    def request_stop(self) -> bool:
+        """Stops at the next tick (finishes the step, then stands on both feet); False if not walking."""
+    def request_hold(self) -> None:
+        """Emergency hold at the next tick."""
+    def reset(self) -> None:
+        """Leaves hold or fault for standing at the walk's first posture."""
+    @property
+    def state(self) -> Literal["standing", "walking", "stopping", "hold", "fault"]:
+        """The state."""
+    @property
+    def duration(self) -> float:
+        """The walk's duration (s)."""
+    @property
+    def plan_excesses(self) -> list[dict[str, Any]]:
+        """The planned speeds and torques beyond the model's limits (``joint``, ``quantity``, ``peak``,
+        ``time``, ``limit``)."""
+# --- end bipedyn-control ---
+
 def _panic_for_tests(message: str) -> None: ...
 def _panic_in_thread_for_tests(message: str) -> None: ...
 def _raise_for_tests(name: str) -> None: ...

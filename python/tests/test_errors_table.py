@@ -128,6 +128,34 @@ EXPECTED: dict[str, tuple[type[bd.BipedynError], str, dict[str, Any]]] = {
         {"what": "recorded samples", "requested": 2**40, "limit": None},
     ),
     "sim.Core": (bd.UnknownName, "unknown joint 'tail'", {"kind": "joint", "name": "tail"}),
+    # bipedyn-control
+    "control.Core": (bd.UnknownName, "unknown frame 'left_sole'", {"kind": "frame", "name": "left_sole"}),
+    "control.InvalidParameter": (
+        bd.InvalidParameter,
+        "invalid parameter ControllerOptions.stop_ramp = 0: must be finite and > 0",
+        {"name": "ControllerOptions.stop_ramp", "value": 0.0, "reason": "must be finite and > 0"},
+    ),
+    "control.InvalidLog": (
+        bd.InvalidParameter,
+        "servo log 1: time[3]: must increase",
+        {"log": 1, "field": "time", "index": 3, "reason": "must increase"},
+    ),
+    "control.Unidentifiable": (
+        bd.NotConverged,
+        "servo fit: viscous, no_load_speed cannot be identified from these logs: only their sum acts",
+        {"parameters": "viscous, no_load_speed", "reason": "only their sum acts"},
+    ),
+    "control.PlanExceedsServos": (
+        bd.JointLimit,
+        "the planned walk exceeds the servos' limits (1 excess(es)): "
+        "left_hip_pitch speed 4.4000 rad/s at 2.500 s (limit 3.0000 rad/s)",
+        {"excesses": ["left_hip_pitch speed 4.4000 rad/s at 2.500 s (limit 3.0000 rad/s)"]},
+    ),
+    "control.InvalidWalk": (
+        bd.ArgumentValueError,
+        "invalid walk: a walk needs at least 2 samples",
+        {"reason": "a walk needs at least 2 samples"},
+    ),
 }
 
 

@@ -1,6 +1,7 @@
 //! Instruction-count harness (benches/icount/run.sh): `bipedyn-icount OP N` runs OP N times; callgrind totals
 //! of N and 0 runs give the instructions per call. OPs: fk, rnea, crba, aba (biped11), h31_rnea, h31_crba,
-//! h31_aba (the seeded 31-DOF humanoid tree), stride_simplest, stride_biped, stride_powered.
+//! h31_aba (the seeded 31-DOF humanoid tree), stride_simplest, stride_biped, stride_powered, ctrl_ds, ctrl_ss (one
+//! walking-controller tick of the servo robot in double and in single support, between two samples).
 use bipedyn::model::biped11;
 use bipedyn::sim::math::SVec;
 use bipedyn::sim::stride::{fixed_point, stride, FixedPointOptions, StrideOptions};
@@ -8,7 +9,31 @@ use bipedyn::sim::walkers::{
     BipedParams, PassiveBiped, PoweredBiped, SimplestParams, SimplestWalker, Walker,
 };
 use bipedyn::{aba, crba, forward_kinematics, rnea, Data};
+use bipedyn::control::controller::{ControllerOptions, State, TickInput, WalkingController};
+use bipedyn::gait::dynamics::plan;
+use bipedyn::gait::plan::{Support, WalkParams};
 use std::hint::black_box;
+
+/// The servo robot walking its default plan, ticked up to halfway between two samples in `support` after the
+/// first step has started (the set-up of the criterion group `controller_tick`, benches/controller.rs).
+fn controller_at(support: Support) -> (WalkingController, TickInput) {
+    let biped = biped11::Biped11Params::servo_robot();
+    let walk = plan(&biped, &WalkParams::for_biped(&biped)).unwrap();
+    let mut c = WalkingController::new(&biped, &walk, &ControllerOptions::default()).unwrap();
+    c.request_start().unwrap();
+    let task = &walk.plan.task;
+    let first_step = task.support.iter().position(|s| *s != Support::Double).unwrap();
+    let i = (first_step + 100..walk.plan.len())
+        .find(|&i| task.support[i] == support && task.support[i + 1] == support)
+        .unwrap();
+    for k in 0..=i {
+        c.tick(&TickInput::new(task.time[k], walk.plan.q[k], walk.plan.qd[k]));
+    }
+    let t = 0.5 * (task.time[i] + task.time[i + 1]);
+    let input = TickInput::new(t, walk.plan.q[i], walk.plan.qd[i]);
+    assert_eq!(c.tick(&input).state, State::Walking);
+    (c, input)
+}
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
@@ -72,6 +97,17 @@ fn main() {
             let g = fixed_point(&w, &w.guess(), &FixedPointOptions::default(), &opts).unwrap();
             for _ in 0..n {
                 stride(&w, black_box(&g.x), &opts).unwrap();
+            }
+        }
+        "ctrl_ds" | "ctrl_ss" => {
+            let support = if op == "ctrl_ds" {
+                Support::Double
+            } else {
+                Support::Left
+            };
+            let (mut c, input) = controller_at(support);
+            for _ in 0..n {
+                black_box(c.tick(black_box(&input)).torque[3]);
             }
         }
         other => {

@@ -626,20 +626,12 @@ fn a_million_ticks_allocate_nothing() {
                 c.output().position
             });
             brought_back = false;
-            let out = c.tick(&input);
-            match out.state {
+            let state = c.tick(&input).state;
+            match state {
                 // Walking, stopping, resuming and holding for the first 100,000 ticks (about 80 walks), then
                 // standing.
-                State::Standing if k < 100_000 => {
-                    if c.request_start().is_ok() {
-                        walks += 1;
-                    }
-                }
-                State::Walking if k % 1777 == 0 => {
-                    if c.request_stop().is_ok() {
-                        stops += 1;
-                    }
-                }
+                State::Standing if k < 100_000 && c.request_start().is_ok() => walks += 1,
+                State::Walking if k % 1777 == 0 && c.request_stop().is_ok() => stops += 1,
                 State::Walking if k % 25_001 == 0 => {
                     c.request_hold();
                     holds += 1;
@@ -738,7 +730,7 @@ fn random_input_never_panics_and_commands_stay_finite() {
                 let _ = c.request_stop();
             }
             2 => c.request_hold(),
-            3 | 4 | 5 => c.reset(),
+            3..=5 => c.reset(),
             _ => {}
         }
         if matches!(out.state, State::Fault(_)) && rng.below(3) == 0 {

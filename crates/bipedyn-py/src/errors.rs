@@ -15,6 +15,7 @@
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+use bipedyn_control::Error as ControlError;
 use bipedyn_core::Error;
 use bipedyn_sim::Error as SimError;
 use pyo3::prelude::*;
@@ -432,12 +433,79 @@ impl<T> IntoPy<T> for bipedyn_sim::Result<T> {
     }
 }
 
+// --- bipedyn-control (made by the controller's branch; the servo rows are the servo helper's variants) ---
+impl Attr for Vec<bipedyn_control::controller::LimitExcess> {
+    fn attr(&self, py: Python<'_>) -> Py<PyAny> {
+        let rows: Vec<String> = self.iter().map(|e| e.to_string()).collect();
+        obj(py, rows)
+    }
+}
+
+error_table! {
+    /// The row of a bipedyn-control error: its exception class and attributes (a core error inside: the
+    /// core's).
+    fn control_row, const CONTROL_ROWS, fn control_examples(py, e: &ControlError) {
+        "control.Core": ControlError::Core(c) => core_row(py, c).1,
+            example ControlError::Core(Error::UnknownName { kind: "frame", name: "left_sole".into() });
+        "control.InvalidParameter": ControlError::InvalidParameter { name, value, reason } =>
+            (Kind::InvalidParameter, attrs![py; name, value, reason]),
+            example ControlError::InvalidParameter {
+                name: "ControllerOptions.stop_ramp".into(),
+                value: 0.0,
+                reason: "must be finite and > 0",
+            };
+        "control.InvalidLog": ControlError::InvalidLog { log, field, index, reason } =>
+            (Kind::InvalidParameter, attrs![py; log, field, index, reason]),
+            example ControlError::InvalidLog { log: 1, field: "time", index: 3, reason: "must increase" };
+        "control.Unidentifiable": ControlError::Unidentifiable { parameters, reason } =>
+            (Kind::NotConverged, attrs![py; parameters, reason]),
+            example ControlError::Unidentifiable {
+                parameters: "viscous, no_load_speed".into(),
+                reason: "only their sum acts",
+            };
+        "control.PlanExceedsServos": ControlError::PlanExceedsServos { excesses } =>
+            (Kind::JointLimit, attrs![py; excesses]),
+            example ControlError::PlanExceedsServos {
+                excesses: vec![bipedyn_control::controller::LimitExcess {
+                    joint: 2,
+                    quantity: bipedyn_control::controller::Quantity::Speed,
+                    peak: 4.4,
+                    time: 2.5,
+                    limit: 3.0,
+                }],
+            };
+        "control.InvalidWalk": ControlError::InvalidWalk { reason } =>
+            (Kind::ArgumentValue, attrs![py; reason]),
+            example ControlError::InvalidWalk { reason: "a walk needs at least 2 samples".into() };
+    }
+}
+
+/// Converts a bipedyn-control error into its Python exception (class per variant, fields as attributes).
+pub fn control_error(e: &ControlError) -> PyErr {
+    Python::attach(|py| {
+        let (_, (kind, attrs)) = control_row(py, e);
+        make(py, kind, &e.to_string(), &attrs)
+    })
+}
+
+impl<T> IntoPy<T> for bipedyn_control::Result<T> {
+    fn py(self) -> PyResult<T> {
+        self.map_err(|e| control_error(&e))
+    }
+}
+// --- end bipedyn-control ---
+
 /// The walker bindings' name of [`IntoPy`] (one trait for both crates' results).
 pub use self::IntoPy as SimPy;
 
 /// The rows of both error tables (core, then simulator), in order: a hidden test hook.
 pub fn example_rows() -> Vec<&'static str> {
-    CORE_ROWS.iter().chain(SIM_ROWS).copied().collect()
+    CORE_ROWS
+        .iter()
+        .chain(SIM_ROWS)
+        .chain(CONTROL_ROWS)
+        .copied()
+        .collect()
 }
 
 /// Raises the example of the table row `row` through the same mapping as every binding (a hidden test hook);
@@ -446,6 +514,7 @@ pub fn raise_example(row: &str) -> PyResult<()> {
     Python::attach(|py| {
         let core = CORE_ROWS.iter().position(|r| *r == row);
         let sim = SIM_ROWS.iter().position(|r| *r == row);
+        let control = CONTROL_ROWS.iter().position(|r| *r == row);
         let (hit, e) = match (core, sim) {
             (Some(i), _) => {
                 let e = core_examples().swap_remove(i);
@@ -455,7 +524,13 @@ pub fn raise_example(row: &str) -> PyResult<()> {
                 let e = sim_examples().swap_remove(i);
                 (sim_row(py, &e).0, sim_error(&e))
             }
-            (None, None) => return Err(err(Kind::ArgumentValue, format!("no error row {row:?}"))),
+            (None, None) => match control {
+                Some(i) => {
+                    let e = control_examples().swap_remove(i);
+                    (control_row(py, &e).0, control_error(&e))
+                }
+                None => return Err(err(Kind::ArgumentValue, format!("no error row {row:?}"))),
+            },
         };
         if hit == row {
             Err(e)

@@ -5,6 +5,7 @@
 //! Built by maturin from the root `pyproject.toml` (`pip install .`) as an abi3 wheel (CPython ≥ 3.9). Not a
 //! default workspace member: a plain `cargo build` does not need Python.
 
+mod control;
 mod convert;
 mod dynamics;
 mod errors;
@@ -108,6 +109,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<gait::PyWalkParams>()?;
     m.add_class::<gait::PyWalkResult>()?;
     m.add_function(wrap_pyfunction!(gait::plan_walk, m)?)?;
+    // bipedyn-control: the walking controller.
+    m.add_class::<control::controller::PyWalkingController>()?;
+    m.add_class::<control::controller::PyControllerOutput>()?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(_raise_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(_error_kinds_for_tests, m)?)?;

@@ -161,6 +161,25 @@ pub enum Fault {
     },
 }
 
+impl Fault {
+    /// A short snake-case name of the kind: `non_finite`, `missing_measurement`, `time_backwards`,
+    /// `late_tick`, `out_of_range`, `tracking_error`, `bad_orientation`, `tilt`, `reference`, `dynamics`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Fault::NonFinite { .. } => "non_finite",
+            Fault::MissingMeasurement { .. } => "missing_measurement",
+            Fault::TimeBackwards { .. } => "time_backwards",
+            Fault::LateTick { .. } => "late_tick",
+            Fault::OutOfRange { .. } => "out_of_range",
+            Fault::TrackingError { .. } => "tracking_error",
+            Fault::BadOrientation { .. } => "bad_orientation",
+            Fault::Tilt { .. } => "tilt",
+            Fault::Reference => "reference",
+            Fault::Dynamics { .. } => "dynamics",
+        }
+    }
+}
+
 /// What the controller is doing.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -319,7 +338,10 @@ impl ControllerOptions {
                 positive(name, x)?;
             }
         }
-        positive("ControllerOptions.max_tick_interval", self.max_tick_interval)?;
+        positive(
+            "ControllerOptions.max_tick_interval",
+            self.max_tick_interval,
+        )?;
         positive("ControllerOptions.stop_ramp", self.stop_ramp)
     }
 }
@@ -558,7 +580,7 @@ impl<R: ReferenceSource> WalkingController<R> {
         let dynamics = SupportDynamics::new(&model, biped)?;
         let soles = [model.frame_id(LEFT_SOLE)?, model.frame_id(RIGHT_SOLE)?];
         let d = source.duration();
-        if !(d >= 0.0) {
+        if d.is_nan() || d < 0.0 {
             return Err(Error::InvalidWalk {
                 reason: format!("the reference's duration must be ≥ 0, it is {d} s"),
             });
@@ -826,7 +848,7 @@ impl<R: ReferenceSource> WalkingController<R> {
                 });
             }
             let norm = sqrt(imu.iter().map(|x| x * x).sum::<Real>());
-            if !((norm - 1.0).abs() <= 1e-3) {
+            if norm.is_nan() || (norm - 1.0).abs() > 1e-3 {
                 return Err(Fault::BadOrientation { norm });
             }
             let n = [imu[0] / norm, imu[1] / norm, imu[2] / norm, imu[3] / norm];
@@ -838,7 +860,7 @@ impl<R: ReferenceSource> WalkingController<R> {
                 measured_z.cross(&reference_z).norm(),
                 measured_z.dot(&reference_z),
             );
-            if !(angle <= self.options.tilt_bound) {
+            if angle.is_nan() || angle > self.options.tilt_bound {
                 return Err(Fault::Tilt {
                     angle,
                     bound: self.options.tilt_bound,
@@ -898,7 +920,7 @@ impl<R: ReferenceSource> WalkingController<R> {
         }
         for j in 0..NQ {
             let error = self.out.tracking_error[j];
-            if !(error.abs() <= self.options.tracking_bound) {
+            if error.is_nan() || error.abs() > self.options.tracking_bound {
                 return Err(Fault::TrackingError {
                     joint: j,
                     error,
@@ -968,7 +990,7 @@ impl<R: ReferenceSource> WalkingController<R> {
                 } else {
                     Timing::Running { t0: t, s0: s }
                 };
-                return self.clamp_to_end(t, s, if slowing { 0.0 } else { 1.0 }, 0.0, duration);
+                return self.clamp_to_end(s, if slowing { 0.0 } else { 1.0 }, 0.0, duration);
             }
         }
         if self.state == State::Stopping && matches!(self.timing, Timing::Running { .. }) {
@@ -989,13 +1011,12 @@ impl<R: ReferenceSource> WalkingController<R> {
                 }
             }
         }
-        self.clamp_to_end(t, s, rate, rate_dot, duration)
+        self.clamp_to_end(s, rate, rate_dot, duration)
     }
 
     /// At or past the end of the walk: Standing at its last posture.
     fn clamp_to_end(
         &mut self,
-        _t: Real,
         s: Real,
         rate: Real,
         rate_dot: Real,

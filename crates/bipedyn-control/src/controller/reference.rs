@@ -129,7 +129,7 @@ impl PlannedWalk {
         let time = &plan.task.time;
         let t0 = time[0];
         let dt = (time[n - 1] - t0) / (n - 1) as Real;
-        if !(dt > 0.0) {
+        if dt.is_nan() || dt <= 0.0 {
             return Err(Error::InvalidWalk {
                 reason: format!(
                     "the sample times must increase (first {t0} s, last {} s)",

@@ -36,6 +36,8 @@ __all__ = [
     "WalkParams",
     "WalkResult",
     "plan_walk",
+    "WalkingController",
+    "ControllerOutput",
     "_panic_for_tests",
     "_panic_in_thread_for_tests",
     "_raise_for_tests",

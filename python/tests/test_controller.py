@@ -16,7 +16,7 @@ import bipedyn as bd
 def servo() -> tuple[bd.Biped11Params, bd.WalkParams, bd.WalkResult]:
     biped = bd.Biped11Params.servo_robot()
     params = bd.WalkParams.for_biped(biped).replace(steps=2)
-    return biped, params, bd.gait.plan(biped, params)
+    return biped, params, bd.gait.plan(params=params)
 
 
 def test_commands_are_the_plan_at_its_sample_times(

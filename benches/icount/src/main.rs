@@ -1,7 +1,10 @@
 //! Instruction-count harness (benches/icount/run.sh): `bipedyn-icount OP N` runs OP N times; callgrind totals
 //! of N and 0 runs give the instructions per call. OPs: fk, rnea, crba, aba (biped11), h31_rnea, h31_crba,
-//! h31_aba (the seeded 31-DOF humanoid tree), stride_simplest, stride_biped, stride_powered, ctrl_ds, ctrl_ss (one
-//! walking-controller tick of the servo robot in double and in single support, between two samples).
+//! h31_aba (the seeded 31-DOF humanoid tree), stride_simplest, stride_biped, stride_powered, stream (one tick
+//! of the streaming gait planner of the servo robot, walking), stream_human (of the human-scale biped),
+//! stream_pitched (the servo robot with its torso leaning by 0.1 rad: the reference route of the correction),
+//! ctrl_ds, ctrl_ss (one walking-controller tick of the servo robot in double and in single support, between
+//! two samples).
 use bipedyn::model::biped11;
 use bipedyn::sim::math::SVec;
 use bipedyn::sim::stride::{fixed_point, stride, FixedPointOptions, StrideOptions};
@@ -108,6 +111,39 @@ fn main() {
             let (mut c, input) = controller_at(support);
             for _ in 0..n {
                 black_box(c.tick(black_box(&input)).torque[3]);
+            }
+        }
+        "stream" | "stream_human" | "stream_pitched" => {
+            // One tick of the streaming gait planner while walking (steps kept queued), primed in the set-up.
+            let biped = if op != "stream_human" {
+                biped11::Biped11Params::servo_robot()
+            } else {
+                biped11::Biped11Params::default()
+            };
+            let params = bipedyn::gait::plan::WalkParams {
+                // A leaning torso: the torso correction by its reference route at every sample.
+                torso_pitch: if op == "stream_pitched" { 0.1 } else { 0.0 },
+                ..bipedyn::gait::plan::WalkParams::for_biped(&biped)
+            };
+            let mut s = bipedyn::gait::stream::StreamingPlanner::new(
+                &biped,
+                &params,
+                &bipedyn::gait::stream::StreamOptions::default(),
+            )
+            .unwrap();
+            let mut k = 0;
+            let mut push = |s: &mut bipedyn::gait::StreamingPlanner| {
+                while s.queued_steps() < 4 {
+                    k += 1;
+                    let y = if k % 2 == 1 { -biped.l7 } else { biped.l2 };
+                    s.push_step([k as f64 * params.step_length, y]).unwrap();
+                }
+            };
+            push(&mut s);
+            s.start().unwrap();
+            for _ in 0..n {
+                push(&mut s);
+                black_box(s.next().unwrap());
             }
         }
         other => {

@@ -14,6 +14,7 @@ mod gait;
 mod ik;
 mod model;
 mod params;
+mod stream;
 mod urdf;
 mod walkers;
 mod watch;
@@ -109,6 +110,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<gait::PyWalkParams>()?;
     m.add_class::<gait::PyWalkResult>()?;
     m.add_function(wrap_pyfunction!(gait::plan_walk, m)?)?;
+    m.add_class::<stream::PyStreamingPlanner>()?;
     // bipedyn-control: the walking controller.
     m.add_class::<control::controller::PyWalkingController>()?;
     m.add_class::<control::controller::PyControllerOutput>()?;

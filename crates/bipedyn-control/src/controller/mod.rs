@@ -54,10 +54,19 @@
 //! | a position target outside the joint range | clamped, reported in [`TickOutput::clamped_position`] |
 //!
 //! Requests are taken at the next tick; one that cannot be honoured is refused at once ([`Refusal`]).
+//!
+//! # Reference sources
+//!
+//! [`WalkingController::new`] tracks a walk planned by the batch planner ([`PlannedWalk`]);
+//! [`WalkingController::with_source`] takes any [`ReferenceSource`], such as [`StreamedWalk`], the core's
+//! streaming planner (steps pushed while walking, through [`WalkingController::source_mut`]). A stream has
+//! no end: after its closing step the controller stays Walking on a standing reference.
 
 mod reference;
+mod streamed;
 
 pub use reference::{PlannedWalk, ReferenceSource};
+pub use streamed::{StreamedWalk, MAX_PULLS_PER_TICK};
 
 use alloc::format;
 use alloc::vec::Vec;
@@ -648,6 +657,11 @@ impl<R: ReferenceSource> WalkingController<R> {
         &self.source
     }
 
+    /// The reference source, mutable: e.g. a [`StreamedWalk`]'s planner, to push steps.
+    pub fn source_mut(&mut self) -> &mut R {
+        &mut self.source
+    }
+
     /// The joints and quantities of the plan beyond the model's limits (empty unless built with
     /// [`LimitPolicy::Clamp`] from such a plan).
     pub fn plan_excesses(&self) -> &[LimitExcess] {
@@ -997,7 +1011,8 @@ impl<R: ReferenceSource> WalkingController<R> {
             let s_clamped = s.min(duration);
             if let Ok(r) = self.source.reference(s_clamped) {
                 let end = self.source.phase_end(s_clamped);
-                if r.support == Support::Double && end < duration {
+                // A source that does not know its phases (infinite end): the ramp takes `stop_ramp`.
+                if r.support == Support::Double && (end < duration || end == Real::INFINITY) {
                     let span = self.options.stop_ramp.min(2.0 * (end - s_clamped));
                     if span >= 0.25 * self.options.stop_ramp {
                         self.timing = Timing::Ramp {

@@ -22,8 +22,8 @@ pub trait ReferenceSource {
     fn reference(&mut self, s: Real) -> core::result::Result<GaitSample, Fault>;
 
     /// When the support phase in force at walk time `s` ends (s): the next change of
-    /// [`GaitSample::support`], or the end of the walk. The controller's stop uses it to slow down inside a
-    /// double-support phase.
+    /// [`GaitSample::support`], or the end of the walk; `Real::INFINITY` if the source does not know. The
+    /// controller's stop uses it to slow down inside a double-support phase.
     fn phase_end(&self, s: Real) -> Real;
 
     /// The walk's duration (s); `Real::INFINITY` for an endless source.
@@ -225,6 +225,45 @@ fn hermite(u: Real) -> ([Real; 4], [Real; 4]) {
     )
 }
 
+/// The reference at walk time `s` strictly between the samples `a` and `b` (`a.time < s < b.time`), by the
+/// interpolation of [`PlannedWalk`]'s docs: cubic Hermite for the joint angles and the torso position (with
+/// their derivatives for the velocities), linear for the accelerations, the soles' positions and the ZMP
+/// reference; the orientations and the support of `a`.
+pub(crate) fn interpolate(a: &GaitSample, b: &GaitSample, s: Real) -> GaitSample {
+    let h = b.time - a.time;
+    let u = (s - a.time) / h;
+    let (w, dw) = hermite(u);
+    let mut r = *a;
+    r.time = s;
+    for k in 0..NQ {
+        r.q[k] = w[0] * a.q[k] + w[1] * h * a.qd[k] + w[2] * b.q[k] + w[3] * h * b.qd[k];
+        r.qd[k] = (dw[0] * a.q[k] + dw[2] * b.q[k]) / h + dw[1] * a.qd[k] + dw[3] * b.qd[k];
+        r.qdd[k] = a.qdd[k] + u * (b.qdd[k] - a.qdd[k]);
+    }
+    let mut p = Vector3::zeros();
+    for k in 0..3 {
+        let (pa, pb) = (a.torso.translation[k], b.torso.translation[k]);
+        let (va, vb) = (a.torso_velocity[k], b.torso_velocity[k]);
+        p[k] = w[0] * pa + w[1] * h * va + w[2] * pb + w[3] * h * vb;
+        r.torso_velocity[k] = (dw[0] * pa + dw[2] * pb) / h + dw[1] * va + dw[3] * vb;
+        let (aa, ab) = (a.torso_acceleration[k], b.torso_acceleration[k]);
+        r.torso_acceleration[k] = aa + u * (ab - aa);
+    }
+    r.torso = SE3::new(a.torso.rotation, p);
+    let lerp = |x: &SE3, y: &SE3| {
+        SE3::new(
+            x.rotation,
+            x.translation + (y.translation - x.translation) * u,
+        )
+    };
+    r.left_sole = lerp(&a.left_sole, &b.left_sole);
+    r.right_sole = lerp(&a.right_sole, &b.right_sole);
+    for k in 0..2 {
+        r.zmp_reference[k] = a.zmp_reference[k] + u * (b.zmp_reference[k] - a.zmp_reference[k]);
+    }
+    r
+}
+
 impl ReferenceSource for PlannedWalk {
     fn reference(&mut self, s: Real) -> core::result::Result<GaitSample, Fault> {
         let plan = &self.walk.plan;
@@ -238,38 +277,7 @@ impl ReferenceSource for PlannedWalk {
         }
         let a = sample(i)?;
         let b = sample(i + 1)?;
-        let h = plan.task.time[i + 1] - t_i;
-        let u = (s - t_i) / h;
-        let (w, dw) = hermite(u);
-        let mut r = a;
-        r.time = s;
-        for k in 0..NQ {
-            r.q[k] = w[0] * a.q[k] + w[1] * h * a.qd[k] + w[2] * b.q[k] + w[3] * h * b.qd[k];
-            r.qd[k] = (dw[0] * a.q[k] + dw[2] * b.q[k]) / h + dw[1] * a.qd[k] + dw[3] * b.qd[k];
-            r.qdd[k] = a.qdd[k] + u * (b.qdd[k] - a.qdd[k]);
-        }
-        let mut p = Vector3::zeros();
-        for k in 0..3 {
-            let (pa, pb) = (a.torso.translation[k], b.torso.translation[k]);
-            let (va, vb) = (a.torso_velocity[k], b.torso_velocity[k]);
-            p[k] = w[0] * pa + w[1] * h * va + w[2] * pb + w[3] * h * vb;
-            r.torso_velocity[k] = (dw[0] * pa + dw[2] * pb) / h + dw[1] * va + dw[3] * vb;
-            let (aa, ab) = (a.torso_acceleration[k], b.torso_acceleration[k]);
-            r.torso_acceleration[k] = aa + u * (ab - aa);
-        }
-        r.torso = SE3::new(a.torso.rotation, p);
-        let lerp = |x: &SE3, y: &SE3| {
-            SE3::new(
-                x.rotation,
-                x.translation + (y.translation - x.translation) * u,
-            )
-        };
-        r.left_sole = lerp(&a.left_sole, &b.left_sole);
-        r.right_sole = lerp(&a.right_sole, &b.right_sole);
-        for k in 0..2 {
-            r.zmp_reference[k] = a.zmp_reference[k] + u * (b.zmp_reference[k] - a.zmp_reference[k]);
-        }
-        Ok(r)
+        Ok(interpolate(&a, &b, s))
     }
 
     fn phase_end(&self, s: Real) -> Real {

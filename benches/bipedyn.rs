@@ -3,6 +3,8 @@
 
 use criterion::{criterion_group, criterion_main};
 
+mod contact;
+mod contact_dynamics;
 mod controller;
 mod dynamics;
 mod gait;
@@ -18,6 +20,13 @@ criterion_group!(
     ik::benches,
     gait::benches,
     sim::benches,
+    contact::benches,
+    contact_dynamics::benches,
     controller::benches
 );
-criterion_main!(benches, dynamics::cpu);
+criterion::criterion_group! {
+    name = contact_cpu;
+    config = criterion::Criterion::default().with_measurement(dynamics::ThreadCpuTime);
+    targets = contact_dynamics::benches_cpu
+}
+criterion_main!(benches, dynamics::cpu, contact_cpu);

@@ -12,6 +12,7 @@ __all__ = [
     "__version__",
     "Segment",
     "JointLimits",
+    "JointDrive",
     "Biped11Limits",
     "Biped11Params",
     "Model",
@@ -37,6 +38,15 @@ __all__ = [
     "WalkResult",
     "StreamingPlanner",
     "plan_walk",
+    "ServoCalibration",
+    "Clamp",
+    "ServoBank",
+    "ServoParams",
+    "HobbyServo",
+    "ServoFit",
+    "fit_servo",
+    "ContactSimulator",
+    "biped11_urdf_with_soles",
     "WalkingController",
     "ControllerOutput",
     "_panic_for_tests",
@@ -63,6 +73,7 @@ _BifurcationKind = Literal["period_doubling", "fold", "neimark_sacker"]
 _Attractor = Literal["periodic", "chaotic", "not converged", "fell"]
 _Controller = Union[None, "HipPD", Callable[[float, "_FloatArray"], float]]
 _Reference = Literal["world", "local"]
+_ContactKind = Literal["3d", "6d"]
 _Support = Literal["left", "right", "double"]
 _Side = Literal["left", "right"]
 
@@ -130,6 +141,52 @@ class JointLimits:
         """Largest effort (N·m or N)."""
 
 @final
+class JointDrive:
+    """The drive of a 1-DOF joint, joint side: armature (reflected rotor inertia G²·Jm), viscous and Coulomb
+    friction, gear ratio and motor-side limits (``bipedyn_core::JointDrive``).
+
+    Parameters
+    ----------
+    armature : float
+        Reflected rotor inertia G²·Jm (kg·m², or kg for a prismatic joint), ≥ 0; on the diagonal of M.
+    damping : float
+        Viscous friction B (N·m·s/rad or N·s/m), ≥ 0.
+    friction : float
+        Coulomb friction Tc (N·m or N), ≥ 0.
+    gear_ratio : float
+        Gear ratio G (motor turns per joint turn), > 0; it does not enter the dynamics.
+    motor_velocity_limit, motor_effort_limit : float
+        Top motor speed (rad/s at the motor) and torque (N·m at the motor), > 0; infinity for none.
+    """
+    def __new__(
+        cls,
+        armature: float = ...,
+        damping: float = ...,
+        friction: float = ...,
+        gear_ratio: float = ...,
+        motor_velocity_limit: float = ...,
+        motor_effort_limit: float = ...,
+    ) -> JointDrive: ...
+    @property
+    def armature(self) -> float:
+        """Reflected rotor inertia G²·Jm (kg·m² or kg)."""
+    @property
+    def damping(self) -> float:
+        """Viscous friction B (N·m·s/rad or N·s/m)."""
+    @property
+    def friction(self) -> float:
+        """Coulomb friction Tc (N·m or N)."""
+    @property
+    def gear_ratio(self) -> float:
+        """Gear ratio G."""
+    @property
+    def motor_velocity_limit(self) -> float:
+        """Top motor speed (rad/s at the motor)."""
+    @property
+    def motor_effort_limit(self) -> float:
+        """Top motor torque (N·m at the motor)."""
+
+@final
 class Biped11Limits:
     """Joint limits of biped11 per joint group (both legs share them).
 
@@ -192,7 +249,8 @@ class Biped11Params:
     ``l7``, ``l9``, ``l10`` (the right leg's: each follows its left counterpart unless given too, so the legs
     stay symmetric unless asked), ``ankle_height``, ``foot_length``, ``foot_width``,
     ``heel_to_ankle`` (float); the segments ``torso``, ``pelvis``, ``hip_link``, ``thigh``, ``shank``,
-    ``ankle_link``, ``foot`` (`Segment`); ``limits`` (`Biped11Limits`). The result is validated: a bad value
+    ``ankle_link``, ``foot`` (`Segment`); ``limits`` (`Biped11Limits`); ``drive`` (`JointDrive`, every
+    joint's). The result is validated: a bad value
     raises `InvalidParameter` naming the field, an unknown keyword raises `TypeError`. A set that differs
     from the one it started from gets its own name, ``<preset name>-custom``, unless ``name`` is given.
     """
@@ -218,6 +276,7 @@ class Biped11Params:
         ankle_link: Segment = ...,
         foot: Segment = ...,
         limits: Biped11Limits = ...,
+        drive: JointDrive = ...,
     ) -> Biped11Params: ...
     @staticmethod
     def human(height: float = 1.75, mass: float = 70.0) -> Biped11Params:
@@ -228,7 +287,8 @@ class Biped11Params:
     @staticmethod
     def servo_robot() -> Biped11Params:
         """A 0.33 m, 1.4 kg hobby-servo biped in the style of the paper's acrylic robot (1.5 N·m, 5.2 rad/s
-        servos).
+        servos), with estimated servo drives (`drive`: gear 200, armature 0.008 kg·m², Coulomb friction
+        0.05 N·m, damping 0.004 N·m·s/rad; see ``bipedyn_core::model::biped11::SERVO_DRIVE``).
         """
     def replace(
         self,
@@ -252,6 +312,7 @@ class Biped11Params:
         ankle_link: Segment = ...,
         foot: Segment = ...,
         limits: Biped11Limits = ...,
+        drive: JointDrive = ...,
     ) -> Biped11Params:
         """A validated copy with some fields replaced (keywords as in the constructor)."""
     def build(self) -> Model:
@@ -318,6 +379,9 @@ class Biped11Params:
     @property
     def limits(self) -> Biped11Limits:
         """Joint limits."""
+    @property
+    def drive(self) -> JointDrive:
+        """The drive of every joint (the servo preset's are estimates; none for the human)."""
 
 @final
 class Model:
@@ -345,6 +409,12 @@ class Model:
         inertias: npt.ArrayLike | None = None,
         name: str = ...,
         base: npt.ArrayLike | None = None,
+        armature: npt.ArrayLike | None = None,
+        damping: npt.ArrayLike | None = None,
+        friction: npt.ArrayLike | None = None,
+        gear_ratio: npt.ArrayLike | None = None,
+        flip: Sequence[bool] | None = None,
+        tool: npt.ArrayLike | None = None,
     ) -> Model:
         """A serial chain from a Denavit–Hartenberg table.
 
@@ -375,6 +445,18 @@ class Model:
             Model name.
         base : array_like, shape (4, 4), optional
             Placement of the D-H frame 0 in the root frame (default identity).
+        armature, damping, friction : array_like, shape (N,), optional
+            The joints' drives, joint side: reflected rotor inertia G²·Jm (kg·m² or kg), viscous damping
+            (N·m·s/rad or N·s/m) and Coulomb friction (N·m or N); default 0. From Robotics Toolbox's
+            motor-side ``Jm, G, B, Tc``: ``armature = G² Jm``, ``damping = G² B``, ``friction = |G| Tc``.
+        gear_ratio : array_like, shape (N,), optional
+            Gear ratios G > 0 (default 1); they do not enter the dynamics.
+        flip : list of bool, optional
+            Joints that move the other way (Robotics Toolbox's ``flip``): the row's variable is ``θ − q``
+            (``d − q``) instead of ``θ + q``; default none.
+        tool : array_like, shape (4, 4), optional
+            Placement of the frame ``tool`` in the last D-H frame (Robotics Toolbox's ``robot.tool``; default
+            identity).
         """
     @property
     def name(self) -> str:
@@ -430,8 +512,20 @@ class Model:
     def effort_limits(self) -> _FloatArray:
         """Effort limits, shape (nv,)."""
     @property
+    def armature(self) -> _FloatArray:
+        """The drives' armature (reflected rotor inertia G²·Jm, kg·m² or kg) per DOF, shape (nv,)."""
+    @property
+    def damping(self) -> _FloatArray:
+        """The drives' viscous damping B (N·m·s/rad or N·s/m) per DOF, shape (nv,)."""
+    @property
+    def friction(self) -> _FloatArray:
+        """The drives' Coulomb friction Tc (N·m or N) per DOF, shape (nv,)."""
+    @property
     def gravity(self) -> _FloatArray:
-        """Gravity acceleration in the root frame (m/s²), shape (3,)."""
+        """Gravity acceleration in the root frame (m/s²), shape (3,). Default ``(0, 0, −9.80665)``: standard
+        gravity along −z for every model (URDF has no gravity; D-H and biped11 models too); change it with
+        `with_gravity`.
+        """
     @property
     def total_mass(self) -> float:
         """Total mass (kg), root link included."""
@@ -442,9 +536,21 @@ class Model:
     def params(self) -> Biped11Params | None:
         """The parameters a biped11 model was built from (None for other models)."""
     def neutral(self) -> _FloatArray:
-        """The neutral configuration (zeros; identity quaternions for free-flyers), shape (nq,)."""
+        """The neutral configuration (zeros; identity quaternions for free-flyers), shape (nq,), whatever the
+        joint limits (`ik`'s default seed is this moved inside them).
+        """
     def with_gravity(self, g: npt.ArrayLike) -> Model:
         """The same model with another gravity vector ``g`` (root frame, shape (3,))."""
+    def with_drives(
+        self,
+        *,
+        armature: npt.ArrayLike | None = None,
+        damping: npt.ArrayLike | None = None,
+        friction: npt.ArrayLike | None = None,
+    ) -> Model:
+        """The same model with the drives' ``armature`` (kg·m² or kg), viscous ``damping`` (N·m·s/rad or
+        N·s/m) and Coulomb ``friction`` (N·m or N) replaced, each of shape (nv,) (``None`` keeps them).
+        """
     def frame_id(self, name: str) -> int:
         """Index of the frame called ``name``."""
     def joint_id(self, name: str) -> int:
@@ -515,7 +621,9 @@ class Model:
     ) -> _FloatArray:
         """Coriolis matrix C(q, q̇) of eq. 25, shape (nv, nv), with ``C q̇`` the velocity torques and
         ``Ḋ − 2C`` skew-symmetric. ``method``: ``"spatial"`` (default, O(n²) from spatial quantities) or
-        ``"christoffel"`` (``C_kj = Σ_i C[i, j, k] q̇_i`` from eq. 23).
+        ``"christoffel"`` (``C_kj = Σ_i C[i, j, k] q̇_i`` from eq. 23). A Coriolis matrix is not unique: the
+        two give the same ``C q̇`` and both make ``Ḋ − 2C`` skew, but differ as matrices; Robotics Toolbox's
+        ``coriolis`` is the Christoffel one. Neither depends on the drives' armature (a constant).
         """
     def gravity_torques(self, q: npt.ArrayLike) -> _FloatArray:
         """Generalised gravity g(q) = ∂P/∂q (eq. 24), shape (nv,): the torques that hold the robot still."""
@@ -523,11 +631,32 @@ class Model:
         """Nonlinear effects C(q, q̇) q̇ + g(q), shape (nv,)."""
     def rnea(self, q: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> _FloatArray:
         """Inverse dynamics τ = D(q) q̈ + C(q, q̇) q̇ + g(q) (eq. 25) by recursive Newton–Euler, shape (nv,).
-        ``q``: (nq,), ``v``, ``a``: (nv,).
+        ``q``: (nq,), ``v``, ``a``: (nv,). D includes the drives' `armature`, but no friction (as Pinocchio's
+        ``rnea``; `rnea_with_friction` adds it).
         """
     def aba(self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike) -> _FloatArray:
-        """Forward dynamics q̈ = D⁻¹ (τ − C q̇ − g) by the articulated-body algorithm, shape (nv,). Raises
-        `Singular` when a joint moves a massless subtree.
+        """Forward dynamics q̈ = D⁻¹ (τ − C q̇ − g) by the articulated-body algorithm, shape (nv,), with the
+        drives' `armature` in D and no friction (`aba_with_friction` adds it). Raises `Singular` when a joint
+        moves a massless subtree.
+        """
+    def rnea_with_friction(self, q: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> _FloatArray:
+        """Inverse dynamics with the drives' friction, shape (nv,): `rnea` (armature included) plus the friction
+        torques ``B q̇ + Tc sign(q̇)`` with the set-valued Coulomb law (``sign(0) = 0``, the centre of
+        ``[−Tc, Tc]``), as Robotics Toolbox's ``rne``. ``q``: (nq,), ``v``, ``a``: (nv,).
+        """
+    def aba_with_friction(
+        self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike, *, epsilon: float
+    ) -> _FloatArray:
+        """Forward dynamics with the drives' friction, shape (nv,): `aba` (armature included) under
+        ``τ − B q̇ − Tc tanh(q̇/epsilon)``, the smooth Coulomb law (``epsilon`` > 0, rad/s or m/s) that keeps
+        the equations of motion an ODE.
+        """
+    def friction_torques(
+        self, v: npt.ArrayLike, *, coulomb: Literal["sign", "tanh"] = ..., epsilon: float | None = None
+    ) -> _FloatArray:
+        """The drives' friction torques ``B q̇ + Tc σ(q̇)`` (N·m or N), shape (nv,): ``coulomb="sign"``
+        (default; set-valued, ``σ(0) = 0``) or ``"tanh"`` (smooth, ``σ = tanh(q̇/epsilon)``, ``epsilon``
+        required).
         """
     def forward_dynamics(
         self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike, *, method: Literal["aba", "cholesky"] = ...
@@ -584,6 +713,43 @@ class Model:
         gravity ``gravity`` (shape (3,), in the new root frame; default (0, 0, −9.80665)). Returns
         ``(model, q_index, q_sign)``: old ``q[k]`` is ``q_sign[k] * q_new[q_index[k]]``.
         """
+    # ---- Constrained and impulse dynamics (crates/bipedyn-py/src/contact.rs). ----
+    def constrained_dynamics(
+        self,
+        q: npt.ArrayLike,
+        v: npt.ArrayLike,
+        tau: npt.ArrayLike,
+        contacts: Sequence[tuple[str, _ContactKind] | tuple[str, _ContactKind, _Reference]],
+        *,
+        baumgarte: tuple[float, float] = ...,
+        anchor_q: npt.ArrayLike | None = None,
+        mu: float = 0.0,
+        tolerance: float = 1e-12,
+        max_iterations: int = 100,
+    ) -> tuple[_FloatArray, _FloatArray]:
+        """Forward dynamics under rigid contact constraints: ``(ddq, forces)`` with ``M ddq + h = tau + Jᵀ forces``
+        and ``J ddq + J̇ v = −kd J v − kp e`` (Pinocchio's ``constraintDynamics``).
+
+        ``contacts``: ``(frame, kind)`` or ``(frame, kind, reference)``; ``kind`` ``"3d"`` (point, force in N) or
+        ``"6d"`` (flat sole: force N then moment N·m about the frame origin); ``reference`` ``"local"`` (default)
+        or ``"world"``. ``baumgarte = (kp, kd)`` (1/s², 1/s); ``anchor_q``: the configuration whose frame
+        placements the ``kp`` term holds the contacts at. ``mu > 0`` resolves redundant contacts by the proximal
+        iteration; with ``mu = 0`` they raise ``Singular``.
+        """
+    def impulse_dynamics(
+        self,
+        q: npt.ArrayLike,
+        v: npt.ArrayLike,
+        contacts: Sequence[tuple[str, _ContactKind] | tuple[str, _ContactKind, _Reference]],
+        *,
+        restitution: float = 0.0,
+        mu: float = 0.0,
+        tolerance: float = 1e-12,
+        max_iterations: int = 100,
+    ) -> tuple[_FloatArray, _FloatArray]:
+        """Impulse dynamics of a rigid impact: ``(v_after, impulses)`` with ``M (v_after − v) = Jᵀ impulses`` and
+        ``J v_after = −restitution · J v`` (Pinocchio's ``impulseDynamics``); ``restitution`` in [0, 1].
+        """
     def ik(
         self,
         frame: _FrameRef,
@@ -609,11 +775,15 @@ class Model:
         target : array_like
             A pose of shape (4, 4) (6 equations) or a position of shape (3,) (orientation free), root frame.
         q0 : array_like, shape (nq,), optional
-            Seed (default the neutral configuration).
+            Seed (default `neutral` moved inside the joint limits: a coordinate whose 0 is outside its range
+            starts at the middle of the range).
         tolerance, max_iterations, damping, position_weight, orientation_weight, max_step, respect_limits,
         max_restarts, restart_seed
             Solver options (validated; see ``IkOptions`` in the Rust docs). Defaults: 1e-10, 200, 1e-6, 1, 1,
-            0.5, True, 10, 0.
+            0.5, True, 10, 0. ``max_iterations`` is one budget shared by the first descent and all
+            ``max_restarts`` restarts: raising ``max_restarts`` alone gives the restarts nothing to spend, so
+            raise both (issue 20 reports Robotics Toolbox's UR5: 86 of 100 random poses converge whether
+            ``max_restarts`` is raised or not, 100 of 100 when both are).
 
         Returns an `IkResult` (non-convergence is not an error; call ``require_converged()``).
         """
@@ -1617,6 +1787,377 @@ def plan_walk(params: WalkParams) -> WalkResult:
     polygon, `Unreachable` when a sole pose is out of reach. Returns a `WalkResult`.
     """
 
+# --- bipedyn-control: servos (crates/bipedyn-py/src/control/servo.rs) ---
+_Direction = Literal["normal", "reversed"]
+_ClampLimit = Literal["angle_min", "angle_max", "pulse_min", "pulse_max"]
+_ServoParam = Literal["kp", "stall_torque", "no_load_speed", "deadband", "inertia", "viscous", "coulomb"]
+_Logs = npt.ArrayLike | Sequence[npt.ArrayLike]
+
+@final
+class ServoCalibration:
+    """The calibration of one servo: servo angle ``φ = s·θ + zero_offset`` for joint angle θ (``s = +1`` for
+    direction ``"normal"``, −1 for ``"reversed"``), pulse width ``p = centre_pulse + pulse_per_rad·φ``.
+    """
+    def __new__(
+        cls,
+        *,
+        zero_offset: float = 0.0,
+        direction: _Direction | None = None,
+        pulse_per_rad: float = ...,
+        centre_pulse: float = 1500.0,
+        pulse_min: float = 500.0,
+        pulse_max: float = 2500.0,
+        angle_min: float = ...,
+        angle_max: float = ...,
+    ) -> ServoCalibration: ...
+    @staticmethod
+    def for_joint(limits: JointLimits, direction: _Direction | None = None) -> ServoCalibration:
+        """A typical hobby servo (500–2500 µs over 180°, centre 1500 µs) on a joint of range ``limits`` (a
+        `JointLimits`), the middle of the range at the centre pulse.
+        """
+    @property
+    def zero_offset(self) -> float:
+        """Servo angle at joint angle 0 (rad)."""
+    @property
+    def direction(self) -> _Direction:
+        """Mounting direction, ``"normal"`` or ``"reversed"``."""
+    @property
+    def pulse_per_rad(self) -> float:
+        """Pulse width per radian (µs/rad)."""
+    @property
+    def centre_pulse(self) -> float:
+        """Pulse width at servo angle 0 (µs)."""
+    @property
+    def pulse_min(self) -> float:
+        """Shortest pulse (µs)."""
+    @property
+    def pulse_max(self) -> float:
+        """Longest pulse (µs)."""
+    @property
+    def angle_min(self) -> float:
+        """Lowest joint angle (rad)."""
+    @property
+    def angle_max(self) -> float:
+        """Highest joint angle (rad)."""
+    def pulse_of(self, angle: float) -> float:
+        """The pulse width (µs) for joint angle ``angle`` (rad), without clamping."""
+    def angle_of(self, pulse: float) -> float:
+        """The joint angle (rad) for pulse width ``pulse`` (µs): the exact inverse of `pulse_of`."""
+    def to_pulse(self, angle: float) -> tuple[float, list[Clamp]]:
+        """The pulse width (µs) for ``angle`` (rad) clamped to the joint range, then to the pulse limits, and the
+        list of clamps applied (`Clamp`, index 0, joint ``""``; empty if none).
+        """
+    def to_dict(self) -> dict[str, Any]:
+        """The fields as a dict (the constructor's keyword arguments)."""
+    def __reduce__(self) -> tuple[Any, tuple[()]]: ...
+
+@final
+class Clamp:
+    """One clamp of a conversion: the joint (its ``index`` in the bank and name ``joint``), the ``limit``
+    (``"angle_min"``, ``"angle_max"`` — rad — or ``"pulse_min"``, ``"pulse_max"`` — µs), the value
+    ``requested`` and the value ``applied``; ``excess`` = |requested − applied|.
+    """
+    @property
+    def index(self) -> int:
+        """Index of the joint in the bank."""
+    @property
+    def joint(self) -> str:
+        """Name of the joint."""
+    @property
+    def limit(self) -> _ClampLimit:
+        """The limit applied: ``"angle_min"``, ``"angle_max"``, ``"pulse_min"`` or ``"pulse_max"``."""
+    @property
+    def requested(self) -> float:
+        """The value asked for (rad for an angle limit, µs for a pulse limit)."""
+    @property
+    def applied(self) -> float:
+        """The value used: the limit."""
+    @property
+    def excess(self) -> float:
+        """By how much the request exceeded the limit, |requested − applied|."""
+
+@final
+class ServoBank:
+    """The calibrations of every servo of a robot, by joint name. ``ServoBank(names, calibrations)`` or
+    `ServoBank.for_biped`. ``to_pulses(angles)`` returns the pulse widths and the list of clamps (never
+    silent); ``to_angles(pulses)`` is the exact inverse (no clamping).
+    """
+    def __new__(cls, names: Sequence[str], calibrations: Sequence[ServoCalibration]) -> ServoBank: ...
+    @staticmethod
+    def for_biped(params: Biped11Params | None = None) -> ServoBank:
+        """Typical hobby servos on every joint of biped11 (``JOINT_NAMES`` order) with the joint ranges of
+        ``params`` (a `Biped11Params`; default the servo robot preset).
+        """
+    @property
+    def names(self) -> list[str]:
+        """The joints' names."""
+    @property
+    def calibrations(self) -> list[ServoCalibration]:
+        """The calibrations, in the order of `names`."""
+    def __len__(self) -> int: ...
+    def to_pulses(self, angles: npt.ArrayLike) -> tuple[_FloatArray, list[Clamp]]:
+        """Pulse widths (µs), shape (n,), for the joint angles ``angles`` (rad), shape (n,), each clamped to its
+        joint range and pulse limits; with the list of clamps applied (`Clamp`, empty if none).
+        """
+    def to_angles(self, pulses: npt.ArrayLike) -> _FloatArray:
+        """Joint angles (rad), shape (n,), for the pulse widths ``pulses`` (µs), shape (n,): the exact inverse."""
+
+@final
+class ServoParams:
+    """Parameters of the hobby-servo model (SI units, output shaft). Keyword arguments: the fields, every one
+    left out keeps the value of `ServoParams.servo_robot` — ``kp`` (N·m/rad), ``stall_torque`` (N·m),
+    ``no_load_speed`` (rad/s), ``deadband`` (half-width, rad), ``inertia`` (kg·m²), ``viscous``
+    (N·m·s/rad), ``coulomb`` (N·m), ``command_rate`` (Hz; 0: sampled at every step), ``command_quantum`` and
+    ``sensor_quantum`` (rad; 0: none), ``max_substep`` (s). A bad value raises `InvalidParameter` naming it
+    (``ServoParams.kp`` …).
+    """
+    def __new__(cls, **kwargs: float) -> ServoParams: ...
+    @staticmethod
+    def servo_robot() -> ServoParams:
+        """The servos of ``Biped11Params.servo_robot()``: 1.5 N·m stall torque, 5.2 rad/s no-load speed (the
+        preset's limits), the rest estimates for a "15 kg·cm" analog servo on 50 Hz PWM (see the Rust docs of
+        ``ServoParams::servo_robot``).
+        """
+    @staticmethod
+    def smart_bus(rate: float) -> ServoParams:
+        """The same motor as a smart servo on a bus sampled at ``rate`` Hz (e.g. 333, 1000), 12-bit encoder."""
+    @property
+    def kp(self) -> float:
+        """Proportional gain (N·m/rad)."""
+    @property
+    def stall_torque(self) -> float:
+        """Stall torque (N·m)."""
+    @property
+    def no_load_speed(self) -> float:
+        """No-load speed (rad/s)."""
+    @property
+    def deadband(self) -> float:
+        """Deadband half-width (rad)."""
+    @property
+    def inertia(self) -> float:
+        """Output-referred inertia (kg·m²)."""
+    @property
+    def viscous(self) -> float:
+        """Viscous friction (N·m·s/rad)."""
+    @property
+    def coulomb(self) -> float:
+        """Coulomb friction (N·m)."""
+    @property
+    def command_rate(self) -> float:
+        """Command sampling rate (Hz; 0: every step)."""
+    @property
+    def command_quantum(self) -> float:
+        """Command resolution (rad; 0: none)."""
+    @property
+    def sensor_quantum(self) -> float:
+        """Sensor resolution (rad; 0: none)."""
+    @property
+    def max_substep(self) -> float:
+        """Longest integration substep (s)."""
+    @property
+    def back_emf(self) -> float:
+        """Back-EMF constant ``stall_torque / no_load_speed`` (N·m·s/rad)."""
+    @property
+    def damping_ratio(self) -> float:
+        """Damping ratio of the unsaturated loop."""
+    @property
+    def natural_frequency(self) -> float:
+        """Natural frequency of the unsaturated loop (rad/s)."""
+    def torque_speed_line(self, speed: float) -> float:
+        """Motor torque at full duty and speed ``speed`` (rad/s): ``stall_torque·(1 − speed/no_load_speed)``."""
+    def drive(self, error: float) -> float:
+        """The drive torque (N·m) for a position error ``error`` (rad), after the deadband, saturated at the
+        stall torque.
+        """
+    def to_dict(self) -> dict[str, float]:
+        """The fields as a dict (the constructor's keyword arguments)."""
+    def replace(self, **kwargs: float) -> ServoParams:
+        """The same parameters with some fields changed (validated)."""
+    def __reduce__(self) -> tuple[Any, tuple[()]]: ...
+
+@final
+class HobbyServo:
+    """A hobby position servo (see `ServoParams`), at rest at angle 0. ``set_command(angle)`` puts a command on
+    the line, ``step(dt, load_torque=0)`` advances the model (the servo samples the command at its rate);
+    ``simulate(time, command, load=None)`` runs a whole command log from the current state.
+    """
+    def __new__(cls, params: ServoParams | None = None) -> HobbyServo: ...
+    @property
+    def params(self) -> ServoParams:
+        """The parameters."""
+    @property
+    def angle(self) -> float:
+        """Output angle (rad)."""
+    @property
+    def velocity(self) -> float:
+        """Output speed (rad/s)."""
+    @property
+    def measured(self) -> float:
+        """The angle as the servo's sensor reads it (rad)."""
+    @property
+    def held_command(self) -> float:
+        """The command the servo holds (rad)."""
+    @property
+    def motor_torque(self) -> float:
+        """Motor torque at the end of the last step (N·m, friction not included)."""
+    @property
+    def state(self) -> dict[str, float]:
+        """The state as a dict: ``angle``, ``velocity``, ``command``, ``held``, ``until_sample``."""
+    def set_command(self, angle: float) -> None:
+        """Puts ``angle`` (rad) on the command line."""
+    def step(self, dt: float, load_torque: float = 0.0) -> None:
+        """Advances by ``dt`` seconds (0 < dt ≤ 10) under the external torque ``load_torque`` (N·m)."""
+    def reset(self, angle: float = 0.0) -> None:
+        """At rest at ``angle`` (rad), holding it."""
+    def simulate(self, time: npt.ArrayLike, command: npt.ArrayLike, load: npt.ArrayLike | None = None) -> _FloatArray:
+        """Runs a command log from the current state: over ``[time[i], time[i+1]]`` the command ``command[i]``
+        (rad) is on the line and the load ``load[i]`` (N·m; default 0) acts. Returns the angle at every time
+        (rad), shape (n,), the first being the current one.
+        """
+
+@final
+class ServoFit:
+    """The result of `fit_servo`: the fitted ``params`` (a `ServoParams`), the fitted ``parameters`` (names) with
+    their ``values`` and ``standard_errors`` (dicts by name, the parameters' units), ``correlation`` (n × n),
+    the fitted ``initial_angles`` of the logs (rad), ``residual_sum_of_squares`` (rad²), ``residual_rms``
+    (rad), ``residual_count``, ``iterations`` and ``converged``.
+    """
+    @property
+    def params(self) -> ServoParams:
+        """The fitted parameters (the initial ones with the fitted fields replaced)."""
+    @property
+    def parameters(self) -> list[_ServoParam]:
+        """Names of the fitted parameters, in the order of the fit."""
+    @property
+    def values(self) -> dict[_ServoParam, float]:
+        """Fitted values by name."""
+    @property
+    def standard_errors(self) -> dict[_ServoParam, float]:
+        """Standard errors by name (from ``s²·(JᵀJ)⁻¹``)."""
+    @property
+    def correlation(self) -> _FloatArray:
+        """Correlation matrix of the fitted parameters, shape (n, n)."""
+    @property
+    def initial_angles(self) -> _FloatArray:
+        """The fitted initial angle of each log (rad), shape (logs,)."""
+    @property
+    def residual_sum_of_squares(self) -> float:
+        """Sum of squared residuals (rad²)."""
+    @property
+    def residual_rms(self) -> float:
+        """Root-mean-square residual (rad)."""
+    @property
+    def residual_count(self) -> int:
+        """Number of residuals (every sample of every log)."""
+    @property
+    def iterations(self) -> int:
+        """Levenberg–Marquardt iterations done."""
+    @property
+    def converged(self) -> bool:
+        """Whether a convergence test was met."""
+
+def fit_servo(
+    time: _Logs,
+    command: _Logs,
+    measured: _Logs,
+    load: _Logs | Sequence[npt.ArrayLike | None] | None = None,
+    *,
+    initial: ServoParams | None = None,
+    parameters: Sequence[_ServoParam] | None = None,
+    max_iterations: int = 100,
+    tolerance: float = 1e-10,
+) -> ServoFit:
+    """Fits the servo model to logged responses by Levenberg–Marquardt over the simulated response (Marquardt
+    1963, Moré 1978). ``time`` (s), ``command`` (rad) and ``measured`` (rad) are each a 1-D array (one log),
+    a 2-D array or a list of 1-D arrays (one per log); ``load`` (N·m, optional) a known external torque per
+    sample, in the same form (a list may hold None for an unloaded log). Times must increase (non-uniform
+    sampling is fine). ``initial`` (a `ServoParams`, default the servo robot's) is the starting point and
+    holds the fixed parameters; ``parameters`` the names to fit (default ``kp``, ``stall_torque``,
+    ``no_load_speed``, ``deadband``, ``inertia``, ``coulomb``). A bad log raises `InvalidLog` naming the
+    log, field and index; parameters the logs cannot determine raise `Unidentifiable`.
+    """
+# --- end bipedyn-control: servos ---
+
+@final
+class ContactSimulator:
+    """A contact simulator (velocity-level time-stepper, Coulomb friction in the circular cone, hard contact;
+    Rust docs of ``bipedyn_sim::contact``) for a model with a free-flyer root, on a flat or sloped floor.
+
+    ``robot`` is a `Biped11Params` (biped11 on a free-flyer, the four corners of each sole as contacts,
+    standing at rest on the floor) or a `Model` whose joint 1 is a free-flyer, with ``points`` a sequence of
+    ``(frame, corner, [x, y, z])`` (m, frame coordinates). The floor passes through ``floor_point`` (m,
+    default the origin) with normal ``floor_normal`` (default +z). Options (keywords): ``dt`` (s, 0 < dt ≤
+    0.01), ``friction`` (≥ 0), ``baumgarte`` (0, 1], ``slop`` (m), ``activation_distance`` (m),
+    ``max_iterations``, ``tolerance``, ``momentum_projection``. Raises `UnknownName` (a contact on an unknown
+    frame, naming it), `InvalidParameter` (a bad option or time step, naming the bound), `Unstable` (a step
+    that blows up, with ``t`` and ``contact``).
+    """
+    def __new__(
+        cls,
+        robot: Biped11Params | Model,
+        *,
+        points: Sequence[tuple[str, str, npt.ArrayLike]] | None = None,
+        floor_normal: npt.ArrayLike | None = None,
+        floor_point: npt.ArrayLike | None = None,
+        **options: float | int | bool,
+    ) -> Self: ...
+    @staticmethod
+    def box(
+        mass: float,
+        size: npt.ArrayLike,
+        *,
+        floor_normal: npt.ArrayLike | None = None,
+        floor_point: npt.ArrayLike | None = None,
+        **options: float | int | bool,
+    ) -> ContactSimulator:
+        """A homogeneous box of ``mass`` (kg) and edge lengths ``size`` (m) on a free-flyer, its eight corners as
+        contacts, centred at the origin at rest."""
+    @property
+    def model(self) -> Model:
+        """The model simulated (a copy)."""
+    @property
+    def options(self) -> dict[str, Any]:
+        """The options, as the constructor's keywords."""
+    @property
+    def q(self) -> _FloatArray:
+        """Configuration (nq): free-flyer ``[x, y, z, qx, qy, qz, qw]`` (m), then the joints (rad)."""
+    @property
+    def v(self) -> _FloatArray:
+        """Velocity (nv): the free-flyer's body-frame twist ``[v, ω]``, then the joints."""
+    @property
+    def t(self) -> float:
+        """Simulation time (s)."""
+    def set_state(self, q: npt.ArrayLike, v: npt.ArrayLike, t: float = 0.0) -> None:
+        """Sets ``q`` (nq), ``v`` (nv) and the time ``t`` (s)."""
+    def set_joint_spring(
+        self, stiffness: float | None, damping: float = 0.0, reference: npt.ArrayLike | None = None
+    ) -> None:
+        """Joint springs ``τ = −K (q − reference) − D v`` on every joint but the free-flyer (N·m/rad, N·m·s/rad;
+        ``reference`` default the current ``q``), integrated implicitly; ``stiffness=None`` removes them."""
+    def step(self, n: int = 1, tau: npt.ArrayLike | None = None) -> None:
+        """Advances ``n`` steps with joint torques ``tau`` (nv − 6, N·m; default zero)."""
+    @property
+    def contact_names(self) -> list[str]:
+        """``frame.corner`` of each contact point."""
+    def contact_forces(self) -> _FloatArray:
+        """(n, 3) force of the floor on each point in the last step (N, world axes)."""
+    def contact_positions(self) -> _FloatArray:
+        """(n, 3) world position of each point at the last step's start (m)."""
+    def normal_forces(self) -> _FloatArray:
+        """(n,) normal force of each point in the last step (N)."""
+    def distances(self) -> _FloatArray:
+        """(n,) signed distance of each point to the floor at the last step's start (m; < 0 inside)."""
+    def sliding(self) -> list[bool]:
+        """Whether each point slid in the last step."""
+    def solver_report(self) -> tuple[int, int, float, bool]:
+        """``(active contacts, Gauss–Seidel sweeps, residual, converged)`` of the last step."""
+    def energy(self) -> float:
+        """Mechanical energy T + V (J)."""
+    def momentum(self) -> tuple[_FloatArray, _FloatArray, _FloatArray]:
+        """``(linear momentum, angular momentum about the centre of mass, centre of mass)``, world, SI."""
+
+def biped11_urdf_with_soles(params: Biped11Params | None = None, thickness: float = 0.01) -> str:
+    """URDF of biped11 with a collision box of ``thickness`` (m) under each sole (bottom face = the sole)."""
 # --- bipedyn-control: the walking controller ---
 @final
 class ControllerOutput:

@@ -3,6 +3,7 @@
 //! h31_aba (the seeded 31-DOF humanoid tree), stride_simplest, stride_biped, stride_powered, stream (one tick
 //! of the streaming gait planner of the servo robot, walking), stream_human (of the human-scale biped),
 //! stream_pitched (the servo robot with its torso leaning by 0.1 rad: the reference route of the correction),
+//! contact_fd and contact_impulse (biped11 on a free flyer held at both soles by 6-D contacts),
 //! ctrl_ds, ctrl_ss (one walking-controller tick of the servo robot in double and in single support, between
 //! two samples).
 use bipedyn::model::biped11;
@@ -144,6 +145,28 @@ fn main() {
             for _ in 0..n {
                 push(&mut s);
                 black_box(s.next().unwrap());
+            }
+        }
+        "contact_fd" | "contact_impulse" => {
+            use bipedyn::{Baumgarte, Contact, ContactData, ProximalSettings, ReferenceFrame};
+            let ff = bipedyn::add_free_flyer(&model, "base").unwrap();
+            let mut d = Data::new(&ff);
+            let mut qf = ff.neutral();
+            qf[7..].copy_from_slice(&q);
+            let vf: Vec<f64> = (0..ff.nv()).map(|i| 0.3 * (i as f64 + 2.0).cos()).collect();
+            let contacts = [biped11::LEFT_SOLE, biped11::RIGHT_SOLE]
+                .iter()
+                .map(|f| Contact::surface(&ff, f, ReferenceFrame::Local).unwrap())
+                .collect();
+            let mut cd = ContactData::new(&ff, contacts).unwrap();
+            let (gains, prox) = (Baumgarte { kp: 0.0, kd: 10.0 }, ProximalSettings::default());
+            for _ in 0..n {
+                if op == "contact_fd" {
+                    bipedyn::constrained_dynamics(&ff, &mut d, &mut cd, black_box(&qf), &vf, &vf, &gains, &prox)
+                        .unwrap();
+                } else {
+                    bipedyn::impulse_dynamics(&ff, &mut d, &mut cd, black_box(&qf), &vf, 0.0, &prox).unwrap();
+                }
             }
         }
         other => {

@@ -17,6 +17,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use bipedyn_control::Error as ControlError;
 use bipedyn_core::Error;
+use bipedyn_sim::contact::ContactError;
 use bipedyn_sim::Error as SimError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
@@ -72,10 +73,14 @@ pub enum Kind {
     /// `MissingDependency(BipedynError, ImportError)`: an optional dependency (the `plot` extra) is not
     /// installed.
     MissingDependency,
+    /// `InvalidLog(BipedynError, ValueError)`: a logged servo response that cannot be fitted.
+    InvalidLog,
+    /// `Unidentifiable(Singular)`: the logs do not determine the servo parameters asked for.
+    Unidentifiable,
 }
 
 impl Kind {
-    const COUNT: usize = 22;
+    const COUNT: usize = 24;
 
     /// Every kind, in declaration order (the tests raise each one).
     pub const ALL: [Kind; Kind::COUNT] = [
@@ -101,6 +106,8 @@ impl Kind {
         Kind::ArgumentValue,
         Kind::ArgumentOverflow,
         Kind::MissingDependency,
+        Kind::InvalidLog,
+        Kind::Unidentifiable,
     ];
 
     fn index(self) -> usize {
@@ -132,6 +139,8 @@ impl Kind {
             Kind::ArgumentValue => "ArgumentValueError",
             Kind::ArgumentOverflow => "ArgumentOverflow",
             Kind::MissingDependency => "MissingDependency",
+            Kind::InvalidLog => "InvalidLog",
+            Kind::Unidentifiable => "Unidentifiable",
         }
     }
 }
@@ -391,6 +400,105 @@ error_table! {
     }
 }
 
+error_table! {
+    /// The row of a bipedyn-control error: its exception class and attributes (a core error inside: the
+    /// core's). One row per variant, alphabetical.
+    fn control_row, const CONTROL_ROWS, fn control_examples(py, e: &ControlError) {
+        "control.Core": ControlError::Core(c) => core_row(py, c).1,
+            example ControlError::Core(Error::SizeMismatch { what: "angles", expected: 11, got: 10 });
+        "control.InvalidLog": ControlError::InvalidLog { log, field, index, reason } =>
+            (Kind::InvalidLog, attrs![py; log, field, index, reason]),
+            example ControlError::InvalidLog {
+                log: 1,
+                field: "time",
+                index: 40,
+                reason: "not after the previous time (times must increase)",
+            };
+        "control.InvalidParameter": ControlError::InvalidParameter { name, value, reason } =>
+            (Kind::InvalidParameter, attrs![py; name, value, reason]),
+            example ControlError::InvalidParameter {
+                name: "ServoParams.kp".into(),
+                value: -1.0,
+                reason: "must be finite and > 0",
+            };
+        "control.Unidentifiable": ControlError::Unidentifiable { parameters, reason } =>
+            (Kind::Unidentifiable, attrs![py; parameters, reason]),
+            example ControlError::Unidentifiable {
+                parameters: "no_load_speed, viscous".into(),
+                reason: "a combination of them leaves the response unchanged",
+            };
+        // The walking controller's (crate::controller).
+        "control.PlanExceedsServos": ControlError::PlanExceedsServos { excesses } =>
+            (Kind::JointLimit, attrs![py; excesses]),
+            example ControlError::PlanExceedsServos {
+                excesses: vec![bipedyn_control::controller::LimitExcess {
+                    joint: 2,
+                    quantity: bipedyn_control::controller::Quantity::Speed,
+                    peak: 4.4,
+                    time: 2.5,
+                    limit: 3.0,
+                }],
+            };
+        "control.InvalidWalk": ControlError::InvalidWalk { reason } =>
+            (Kind::ArgumentValue, attrs![py; reason]),
+            example ControlError::InvalidWalk { reason: "a walk needs at least 2 samples".into() };
+    }
+}
+
+/// The walking controller's limit excesses as a list of their one-line descriptions.
+impl Attr for Vec<bipedyn_control::controller::LimitExcess> {
+    fn attr(&self, py: Python<'_>) -> Py<PyAny> {
+        let rows: Vec<String> = self.iter().map(|e| e.to_string()).collect();
+        obj(py, rows)
+    }
+}
+
+/// Converts a bipedyn-control error into its Python exception (class per variant, fields as attributes).
+pub fn control_error(e: &ControlError) -> PyErr {
+    Python::attach(|py| {
+        let (_, (kind, attrs)) = control_row(py, e);
+        make(py, kind, &e.to_string(), &attrs)
+    })
+}
+
+error_table! {
+    /// The row of a contact-simulator error (a core error inside: the core's).
+    fn contact_row, const CONTACT_ROWS, fn contact_examples(py, e: &ContactError) {
+        "contact.InvalidParameter": ContactError::InvalidParameter { name, value, reason } =>
+            (Kind::InvalidParameter, attrs![py; name, value, reason]),
+            example ContactError::InvalidParameter {
+                name: "ContactOptions.friction".into(),
+                value: -0.5,
+                reason: "must be finite and ≥ 0",
+            };
+        "contact.TimeStep": ContactError::TimeStep { dt, max, reason } =>
+            (Kind::InvalidParameter, attrs![py; dt, max, reason]),
+            example ContactError::TimeStep { dt: 0.05, max: 0.01, reason: "above the bound" };
+        "contact.UnknownFrame": ContactError::UnknownFrame { contact, frame } =>
+            (Kind::UnknownName, attrs![py; contact, frame]),
+            example ContactError::UnknownFrame { contact: "tail.tip".into(), frame: "tail".into() };
+        "contact.Diverged": ContactError::Diverged { t, what, index, value, contact } =>
+            (Kind::Unstable, attrs![py; t, what, index, value, contact]),
+            example ContactError::Diverged {
+                t: 0.25,
+                what: "v",
+                index: 3,
+                value: f64::NAN,
+                contact: "left_sole.toe_left".into(),
+            };
+        "contact.Core": ContactError::Core(c) => core_row(py, c).1,
+            example ContactError::Core(Error::UnknownName { kind: "frame", name: "tail".into() });
+    }
+}
+
+/// Converts a contact-simulator error into its Python exception (class per variant, fields as attributes).
+pub fn contact_error(e: &ContactError) -> PyErr {
+    Python::attach(|py| {
+        let (_, (kind, attrs)) = contact_row(py, e);
+        make(py, kind, &e.to_string(), &attrs)
+    })
+}
+
 // The streaming gait planner's errors (`bipedyn_core::gait::stream`).
 use bipedyn_core::gait::stream::StreamError;
 
@@ -486,77 +594,22 @@ impl<T> IntoPy<T> for bipedyn_sim::Result<T> {
     }
 }
 
-// --- bipedyn-control (made by the controller's branch; the servo rows are the servo helper's variants) ---
-impl Attr for Vec<bipedyn_control::controller::LimitExcess> {
-    fn attr(&self, py: Python<'_>) -> Py<PyAny> {
-        let rows: Vec<String> = self.iter().map(|e| e.to_string()).collect();
-        obj(py, rows)
-    }
-}
-
-error_table! {
-    /// The row of a bipedyn-control error: its exception class and attributes (a core error inside: the
-    /// core's).
-    fn control_row, const CONTROL_ROWS, fn control_examples(py, e: &ControlError) {
-        "control.Core": ControlError::Core(c) => core_row(py, c).1,
-            example ControlError::Core(Error::UnknownName { kind: "frame", name: "left_sole".into() });
-        "control.InvalidParameter": ControlError::InvalidParameter { name, value, reason } =>
-            (Kind::InvalidParameter, attrs![py; name, value, reason]),
-            example ControlError::InvalidParameter {
-                name: "ControllerOptions.stop_ramp".into(),
-                value: 0.0,
-                reason: "must be finite and > 0",
-            };
-        "control.InvalidLog": ControlError::InvalidLog { log, field, index, reason } =>
-            (Kind::InvalidParameter, attrs![py; log, field, index, reason]),
-            example ControlError::InvalidLog { log: 1, field: "time", index: 3, reason: "must increase" };
-        "control.Unidentifiable": ControlError::Unidentifiable { parameters, reason } =>
-            (Kind::NotConverged, attrs![py; parameters, reason]),
-            example ControlError::Unidentifiable {
-                parameters: "viscous, no_load_speed".into(),
-                reason: "only their sum acts",
-            };
-        "control.PlanExceedsServos": ControlError::PlanExceedsServos { excesses } =>
-            (Kind::JointLimit, attrs![py; excesses]),
-            example ControlError::PlanExceedsServos {
-                excesses: vec![bipedyn_control::controller::LimitExcess {
-                    joint: 2,
-                    quantity: bipedyn_control::controller::Quantity::Speed,
-                    peak: 4.4,
-                    time: 2.5,
-                    limit: 3.0,
-                }],
-            };
-        "control.InvalidWalk": ControlError::InvalidWalk { reason } =>
-            (Kind::ArgumentValue, attrs![py; reason]),
-            example ControlError::InvalidWalk { reason: "a walk needs at least 2 samples".into() };
-    }
-}
-
-/// Converts a bipedyn-control error into its Python exception (class per variant, fields as attributes).
-pub fn control_error(e: &ControlError) -> PyErr {
-    Python::attach(|py| {
-        let (_, (kind, attrs)) = control_row(py, e);
-        make(py, kind, &e.to_string(), &attrs)
-    })
-}
-
 impl<T> IntoPy<T> for bipedyn_control::Result<T> {
     fn py(self) -> PyResult<T> {
         self.map_err(|e| control_error(&e))
     }
 }
-// --- end bipedyn-control ---
 
 /// The walker bindings' name of [`IntoPy`] (one trait for both crates' results).
 pub use self::IntoPy as SimPy;
 
-/// The rows of both error tables (core, then simulator), in order: a hidden test hook.
+/// The rows of the error tables (core, simulator, control), in order: a hidden test hook.
 pub fn example_rows() -> Vec<&'static str> {
     CORE_ROWS
         .iter()
         .chain(SIM_ROWS)
         .chain(CONTROL_ROWS)
+        .chain(CONTACT_ROWS)
         .chain(STREAM_ROWS)
         .copied()
         .collect()
@@ -566,30 +619,17 @@ pub fn example_rows() -> Vec<&'static str> {
 /// an example that lands in another row than its own is reported as such.
 pub fn raise_example(row: &str) -> PyResult<()> {
     Python::attach(|py| {
-        let core = CORE_ROWS.iter().position(|r| *r == row);
-        let sim = SIM_ROWS.iter().position(|r| *r == row);
-        let control = CONTROL_ROWS.iter().position(|r| *r == row);
-        let stream = STREAM_ROWS.iter().position(|r| *r == row);
-        let (hit, e) = match (core, sim, stream) {
-            (Some(i), _, _) => {
-                let e = core_examples().swap_remove(i);
-                (core_row(py, &e).0, core_error(&e))
-            }
-            (None, Some(i), _) => {
-                let e = sim_examples().swap_remove(i);
-                (sim_row(py, &e).0, sim_error(&e))
-            }
-            (None, None, Some(i)) => {
-                let e = stream_examples().swap_remove(i);
-                (stream_row(py, &e).0, stream_error(&e))
-            }
-            (None, None, None) => match control {
-                Some(i) => {
-                    let e = control_examples().swap_remove(i);
-                    (control_row(py, &e).0, control_error(&e))
-                }
-                None => return Err(err(Kind::ArgumentValue, format!("no error row {row:?}"))),
-            },
+        let found = table_example(row, CORE_ROWS, core_examples, |e| core_row(py, e).0, core_error)
+            .or_else(|| table_example(row, SIM_ROWS, sim_examples, |e| sim_row(py, e).0, sim_error))
+            .or_else(|| {
+                table_example(row, CONTROL_ROWS, control_examples, |e| control_row(py, e).0, control_error)
+            })
+            .or_else(|| {
+                table_example(row, CONTACT_ROWS, contact_examples, |e| contact_row(py, e).0, contact_error)
+            })
+            .or_else(|| table_example(row, STREAM_ROWS, stream_examples, |e| stream_row(py, e).0, stream_error));
+        let Some((hit, e)) = found else {
+            return Err(err(Kind::ArgumentValue, format!("no error row {row:?}")));
         };
         if hit == row {
             Err(e)
@@ -600,6 +640,20 @@ pub fn raise_example(row: &str) -> PyResult<()> {
             ))
         }
     })
+}
+
+/// The example of `row` in one error table (`rows`, `examples`) with the row it maps to (`row_of`) and its
+/// exception (`to_err`), or `None` when the row is another table's.
+fn table_example<E>(
+    row: &str,
+    rows: &[&'static str],
+    examples: fn() -> Vec<E>,
+    row_of: impl Fn(&E) -> &'static str,
+    to_err: fn(&E) -> PyErr,
+) -> Option<(&'static str, PyErr)> {
+    let i = rows.iter().position(|r| *r == row)?;
+    let e = examples().swap_remove(i);
+    Some((row_of(&e), to_err(&e)))
 }
 
 /// The message of a panic payload.

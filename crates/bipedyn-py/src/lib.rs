@@ -5,6 +5,8 @@
 //! Built by maturin from the root `pyproject.toml` (`pip install .`) as an abi3 wheel (CPython ≥ 3.9). Not a
 //! default workspace member: a plain `cargo build` does not need Python.
 
+mod contact;
+mod contact_sim;
 mod control;
 mod convert;
 mod dynamics;
@@ -86,6 +88,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<params::PySegment>()?;
     m.add_class::<params::PyJointLimits>()?;
+    m.add_class::<params::PyJointDrive>()?;
     m.add_class::<params::PyBiped11Limits>()?;
     m.add_class::<params::PyBiped11Params>()?;
     m.add_class::<model::PyModel>()?;
@@ -110,6 +113,10 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<gait::PyWalkParams>()?;
     m.add_class::<gait::PyWalkResult>()?;
     m.add_function(wrap_pyfunction!(gait::plan_walk, m)?)?;
+    // bipedyn-control: servos (calibration, model, identification).
+    control::register_servo(m)?;
+    m.add_class::<contact_sim::PyContactSimulator>()?;
+    m.add_function(wrap_pyfunction!(contact_sim::biped11_urdf_with_soles, m)?)?;
     m.add_class::<stream::PyStreamingPlanner>()?;
     // bipedyn-control: the walking controller.
     m.add_class::<control::controller::PyWalkingController>()?;

@@ -141,13 +141,18 @@ pub struct ServoCalibration {
 }
 
 /// Pulse width per radian of the typical hobby servo: 500–2500 µs over 180°.
-pub const TYPICAL_PULSE_PER_RAD: Real = 2000.0 / core::f64::consts::PI;
+pub const TYPICAL_PULSE_PER_RAD: Real = 2000.0 / PI;
+
+/// π in [`Real`] (a cast to the alias: exact in f64, rounded once in f32).
+const PI: Real = core::f64::consts::PI as Real;
 
 impl ServoCalibration {
     /// A typical hobby servo (500–2500 µs over 180°, centre 1500 µs) on a joint of range `limits`, mounted so
     /// that the middle of the range is at the centre pulse (`φ₀ = −s·(lower + upper)/2`): a range of up to
     /// 180° fits the servo's travel. Errors if the limits are not finite or not increasing.
     pub fn for_joint(limits: &JointLimits, direction: Direction) -> Result<Self> {
+        finite("limits.lower", limits.lower)?;
+        finite("limits.upper", limits.upper)?;
         let mid = 0.5 * (limits.lower + limits.upper);
         let c = Self {
             zero_offset: -direction.sign() * mid,

@@ -25,18 +25,28 @@
 //! (1978, *The Levenberg–Marquardt algorithm: implementation and theory*, LNM 630): the step solves
 //! `(JᵀJ + λ·D²) δ = −Jᵀr` with `D` the running maximum of the column norms of the Jacobian `J` (so that the
 //! step does not depend on the parameters' units), `λ` adapted by the gain ratio with Nielsen's rule (Nielsen
-//! 1999, IMM-REP-1999-05). `J` is by central finite differences of the simulation (forward at a bound).
+//! 1999, IMM-REP-1999-05). `J` is by central finite differences of the simulation, step `ε^(1/3)·(1 + |x|)` (one-sided
+//! second-order at a bound).
 //!
 //! # Uncertainty and identifiability
 //!
-//! At the optimum, with `m` residuals and `n` parameters, `s² = S/(m − n)` and the covariance of the fitted
-//! coordinates is `s²·(JᵀJ)⁻¹` (the Gauss–Newton approximation); the standard errors follow (for a
+//! At the optimum, with `m` residuals and `n` coordinates (the parameters and the initial angles),
+//! `s² = S/(m − n)` and the covariance of the coordinates is `s²·(JᵀJ)⁻¹` (the Gauss–Newton approximation,
+//! which assumes independent noise of equal variance); the standard errors follow (for a
 //! logarithm, `σ_p = p·σ_ln p`). If the column-normalised Jacobian has a singular value below
 //! [`UNIDENTIFIABLE_RATIO`] times its largest, a combination of parameters leaves the response unchanged and
 //! the fit is [`Error::Unidentifiable`], naming them. Two such combinations are structural in this model:
 //! viscous friction and no-load speed enter only as `τ_s/ω_0 + b` (fit one of them), and without a known load
 //! torque or inertia every torque and the inertia can be scaled together (fit the stall torque only from logs
 //! with a known `load`, or fix it).
+//!
+//! **Limitation: a quantised sensor inside the servo.** With [`ServoParams::sensor_quantum`] > 0 in the fitted
+//! model the response is piecewise constant in the parameters at the scale of a sensor count, and the
+//! finite-difference Jacobian is meaningless (the fit stops at a poor point, with a residual well above the
+//! quantisation noise). Fit such a servo (a smart servo with an encoder) with `sensor_quantum = 0` in
+//! `initial`: the quantisation then acts as noise, and the estimates carry the bias of the unmodelled quantiser
+//! (for a 12-bit encoder in the tests: 2 % in kp, 9 % in the deadband, < 1 % in stall torque, no-load speed and
+//! inertia).
 
 use alloc::string::String;
 use alloc::vec::Vec;
@@ -175,7 +185,7 @@ pub struct FitOptions {
     /// Convergence: an accepted step that lowers the cost by less than this fraction, or a scaled step shorter
     /// than this.
     pub tolerance: Real,
-    /// Initial damping `λ₀` relative to the largest diagonal entry of `JᵀJ`.
+    /// Initial damping `λ₀`: the first step solves `(JᵀJ + λ₀·D²) δ = −Jᵀr`, `D²` the diagonal of `JᵀJ`.
     pub initial_damping: Real,
 }
 
@@ -310,6 +320,8 @@ struct Problem<'a> {
     m: usize,
     /// Simulation buffer, one log at a time.
     sim: Vec<Real>,
+    /// Relative finite-difference step, `ε^(1/3)`.
+    fd_step: Real,
 }
 
 impl Problem<'_> {
@@ -385,7 +397,8 @@ impl Problem<'_> {
         let mut rp = DVector::zeros(self.m);
         let mut rm = DVector::zeros(self.m);
         for j in 0..n {
-            let h = 1.0e-5 * (1.0 + bipedyn_core::math::abs(x[j]));
+            // ε^(1/3): the step that balances truncation and rounding for central differences.
+            let h = self.fd_step * (1.0 + bipedyn_core::math::abs(x[j]));
             let lower_bound = self.bounded(j);
             let mut xp = x.clone();
             xp[j] += h;
@@ -481,6 +494,7 @@ pub fn fit_servo(
         scales: which.iter().map(|w| w.scale(initial)).collect(),
         m,
         sim: alloc::vec![0.0; longest],
+        fd_step: ComplexField::powf(Real::EPSILON, 1.0 / 3.0),
     };
 
     let mut x = prob.coordinates(initial);

@@ -619,15 +619,41 @@ pub fn example_rows() -> Vec<&'static str> {
 /// an example that lands in another row than its own is reported as such.
 pub fn raise_example(row: &str) -> PyResult<()> {
     Python::attach(|py| {
-        let found = table_example(row, CORE_ROWS, core_examples, |e| core_row(py, e).0, core_error)
-            .or_else(|| table_example(row, SIM_ROWS, sim_examples, |e| sim_row(py, e).0, sim_error))
-            .or_else(|| {
-                table_example(row, CONTROL_ROWS, control_examples, |e| control_row(py, e).0, control_error)
-            })
-            .or_else(|| {
-                table_example(row, CONTACT_ROWS, contact_examples, |e| contact_row(py, e).0, contact_error)
-            })
-            .or_else(|| table_example(row, STREAM_ROWS, stream_examples, |e| stream_row(py, e).0, stream_error));
+        let found = table_example(
+            row,
+            CORE_ROWS,
+            core_examples,
+            |e| core_row(py, e).0,
+            core_error,
+        )
+        .or_else(|| table_example(row, SIM_ROWS, sim_examples, |e| sim_row(py, e).0, sim_error))
+        .or_else(|| {
+            table_example(
+                row,
+                CONTROL_ROWS,
+                control_examples,
+                |e| control_row(py, e).0,
+                control_error,
+            )
+        })
+        .or_else(|| {
+            table_example(
+                row,
+                CONTACT_ROWS,
+                contact_examples,
+                |e| contact_row(py, e).0,
+                contact_error,
+            )
+        })
+        .or_else(|| {
+            table_example(
+                row,
+                STREAM_ROWS,
+                stream_examples,
+                |e| stream_row(py, e).0,
+                stream_error,
+            )
+        });
         let Some((hit, e)) = found else {
             return Err(err(Kind::ArgumentValue, format!("no error row {row:?}")));
         };

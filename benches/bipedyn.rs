@@ -5,6 +5,7 @@ use criterion::{criterion_group, criterion_main};
 
 mod contact;
 mod contact_dynamics;
+mod controller;
 mod dynamics;
 mod gait;
 mod ik;
@@ -20,7 +21,8 @@ criterion_group!(
     gait::benches,
     sim::benches,
     contact::benches,
-    contact_dynamics::benches
+    contact_dynamics::benches,
+    controller::benches
 );
 criterion::criterion_group! {
     name = contact_cpu;

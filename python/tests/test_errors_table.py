@@ -150,6 +150,17 @@ EXPECTED: dict[str, tuple[type[bd.BipedynError], str, dict[str, Any]]] = {
         "the response unchanged",
         {"parameters": "no_load_speed, viscous", "reason": "a combination of them leaves the response unchanged"},
     ),
+    "control.PlanExceedsServos": (
+        bd.JointLimit,
+        "the planned walk exceeds the servos' limits (1 excess(es)): "
+        "left_hip_pitch speed 4.4000 rad/s at 2.500 s (limit 3.0000 rad/s)",
+        {"excesses": ["left_hip_pitch speed 4.4000 rad/s at 2.500 s (limit 3.0000 rad/s)"]},
+    ),
+    "control.InvalidWalk": (
+        bd.ArgumentValueError,
+        "invalid walk: a walk needs at least 2 samples",
+        {"reason": "a walk needs at least 2 samples"},
+    ),
     # The streaming gait planner (bipedyn.gait.StreamingPlanner).
     "stream.NonFiniteStep": (bd.NonFinite, "footstep coordinate 1 is not finite", {"index": 1}),
     "stream.QueueFull": (bd.TooLarge, "the footstep queue is full (16 steps)", {"capacity": 16}),

@@ -427,6 +427,29 @@ error_table! {
                 parameters: "no_load_speed, viscous".into(),
                 reason: "a combination of them leaves the response unchanged",
             };
+        // The walking controller's (crate::controller).
+        "control.PlanExceedsServos": ControlError::PlanExceedsServos { excesses } =>
+            (Kind::JointLimit, attrs![py; excesses]),
+            example ControlError::PlanExceedsServos {
+                excesses: vec![bipedyn_control::controller::LimitExcess {
+                    joint: 2,
+                    quantity: bipedyn_control::controller::Quantity::Speed,
+                    peak: 4.4,
+                    time: 2.5,
+                    limit: 3.0,
+                }],
+            };
+        "control.InvalidWalk": ControlError::InvalidWalk { reason } =>
+            (Kind::ArgumentValue, attrs![py; reason]),
+            example ControlError::InvalidWalk { reason: "a walk needs at least 2 samples".into() };
+    }
+}
+
+/// The walking controller's limit excesses as a list of their one-line descriptions.
+impl Attr for Vec<bipedyn_control::controller::LimitExcess> {
+    fn attr(&self, py: Python<'_>) -> Py<PyAny> {
+        let rows: Vec<String> = self.iter().map(|e| e.to_string()).collect();
+        obj(py, rows)
     }
 }
 
@@ -596,15 +619,41 @@ pub fn example_rows() -> Vec<&'static str> {
 /// an example that lands in another row than its own is reported as such.
 pub fn raise_example(row: &str) -> PyResult<()> {
     Python::attach(|py| {
-        let found = table_example(row, CORE_ROWS, core_examples, |e| core_row(py, e).0, core_error)
-            .or_else(|| table_example(row, SIM_ROWS, sim_examples, |e| sim_row(py, e).0, sim_error))
-            .or_else(|| {
-                table_example(row, CONTROL_ROWS, control_examples, |e| control_row(py, e).0, control_error)
-            })
-            .or_else(|| {
-                table_example(row, CONTACT_ROWS, contact_examples, |e| contact_row(py, e).0, contact_error)
-            })
-            .or_else(|| table_example(row, STREAM_ROWS, stream_examples, |e| stream_row(py, e).0, stream_error));
+        let found = table_example(
+            row,
+            CORE_ROWS,
+            core_examples,
+            |e| core_row(py, e).0,
+            core_error,
+        )
+        .or_else(|| table_example(row, SIM_ROWS, sim_examples, |e| sim_row(py, e).0, sim_error))
+        .or_else(|| {
+            table_example(
+                row,
+                CONTROL_ROWS,
+                control_examples,
+                |e| control_row(py, e).0,
+                control_error,
+            )
+        })
+        .or_else(|| {
+            table_example(
+                row,
+                CONTACT_ROWS,
+                contact_examples,
+                |e| contact_row(py, e).0,
+                contact_error,
+            )
+        })
+        .or_else(|| {
+            table_example(
+                row,
+                STREAM_ROWS,
+                stream_examples,
+                |e| stream_row(py, e).0,
+                stream_error,
+            )
+        });
         let Some((hit, e)) = found else {
             return Err(err(Kind::ArgumentValue, format!("no error row {row:?}")));
         };

@@ -125,6 +125,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<contact_sim::PyContactSimulator>()?;
     m.add_function(wrap_pyfunction!(contact_sim::biped11_urdf_with_soles, m)?)?;
     m.add_class::<stream::PyStreamingPlanner>()?;
+    // bipedyn-control: the walking controller.
+    m.add_class::<control::controller::PyWalkingController>()?;
+    m.add_class::<control::controller::PyControllerOutput>()?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(_raise_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(_error_kinds_for_tests, m)?)?;

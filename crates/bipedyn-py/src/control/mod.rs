@@ -2,7 +2,9 @@
 //!
 //! * [`servo`]: servo calibration (`ServoCalibration`, `ServoBank`, `Clamp`), the hobby-servo model
 //!   (`ServoParams`, `HobbyServo`) and its identification (`fit_servo` → `ServoFit`).
+//! * [`controller`]: the walking controller (`WalkingController`, `ControllerOutput`).
 
+pub mod controller;
 pub mod servo;
 
 use pyo3::prelude::*;

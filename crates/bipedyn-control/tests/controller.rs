@@ -671,8 +671,8 @@ fn random_input_never_panics_and_commands_stay_finite() {
             0 => Real::NAN,
             1 => Real::INFINITY,
             2 => Real::NEG_INFINITY,
-            3 => 1e300,
-            4 => -1e-300,
+            3 => Real::MAX,
+            4 => -Real::MIN_POSITIVE,
             5 => rng.uniform(-10.0, 10.0),
             _ => x + rng.uniform(-0.01, 0.01),
         }

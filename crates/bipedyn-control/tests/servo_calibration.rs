@@ -51,7 +51,9 @@ fn angle_to_pulse_round_trips() {
     let mid = 0.5 * (c.angle_min + c.angle_max);
     assert!((c.pulse_of(mid) - 1500.0).abs() < 1e-9);
     let span = c.pulse_of(c.angle_min) - c.pulse_of(c.angle_max); // reversed: decreasing
-    assert!((span - 2000.0 / core::f64::consts::PI * (c.angle_max - c.angle_min)).abs() < 1e-9);
+    assert!(
+        (span - 2000.0 / bipedyn_core::math::consts::PI * (c.angle_max - c.angle_min)).abs() < 1e-9
+    );
 }
 
 #[test]

@@ -52,7 +52,7 @@ impl Log {
 fn gauss(rng: &mut ChaCha8Rng) -> Real {
     let u1: Real = 1.0 - rng.random::<Real>();
     let u2: Real = rng.random::<Real>();
-    (-2.0 * u1.ln()).sqrt() * (2.0 * core::f64::consts::PI * u2).cos()
+    (-2.0 * u1.ln()).sqrt() * (2.0 * bipedyn_core::math::consts::PI * u2).cos()
 }
 
 /// 0.8 s at 1 kHz (times jittered by up to ±`jitter`·1 ms if nonzero): command 0, then `a` from 0.05 s, then

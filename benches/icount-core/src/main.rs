@@ -2,7 +2,9 @@
 //! on biped11; callgrind totals of N and 0 runs give the instructions per call (benches/icount/run.sh with
 //! `B=` this binary). Built twice, without and with the feature `f32` (`benches/icount-core/run.sh`).
 //! OPs: fk, rnea, crba, aba, sincos (the vectorised kernel on the 11 joint angles), sincos_libm (the `libm`
-//! crate's `sincos`/`sincosf` on the same angles, one at a time).
+//! crate's `sincos`/`sincosf` on the same angles, one at a time), tick (one tick of bipedyn-control's walking
+//! controller on the servo robot's default walk, the N ticks spread evenly over the walk, each measuring the
+//! previous tick's targets).
 use bipedyn_core::math::{sin_cos, sin_cos_slice, Real};
 use bipedyn_core::model::biped11;
 use bipedyn_core::{aba, crba, forward_kinematics, rnea, Data};
@@ -60,6 +62,25 @@ fn main() {
                 }
                 black_box((&s, &c));
             }
+        }
+        "tick" => {
+            use bipedyn_control::controller::{ControllerOptions, TickInput, WalkingController};
+            use bipedyn_core::gait::dynamics::plan;
+            use bipedyn_core::gait::plan::WalkParams;
+            use bipedyn_core::model::biped11::Biped11Params;
+            let biped = Biped11Params::servo_robot();
+            let params = WalkParams::for_biped(&biped);
+            let walk = plan(&biped, &params).unwrap();
+            let mut c = WalkingController::new(&biped, &walk, &ControllerOptions::default()).unwrap();
+            c.request_start().unwrap();
+            let (mut q, mut qd) = (walk.plan.q[0], walk.plan.qd[0]);
+            let span = params.duration() - 0.05;
+            for k in 0..n {
+                let t = span * k as Real / n as Real;
+                let o = c.tick(black_box(&TickInput::new(t, q, qd)));
+                (q, qd) = (o.position, o.velocity);
+            }
+            black_box((q, qd));
         }
         other => {
             eprintln!("unknown op {other:?}");

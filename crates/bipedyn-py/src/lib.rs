@@ -12,6 +12,7 @@ const _: () = assert!(
     "bipedyn-py does not support bipedyn-core's feature `f32` (single precision): the bindings are f64 only"
 );
 
+mod control;
 mod convert;
 mod dynamics;
 mod errors;
@@ -115,6 +116,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<gait::PyWalkParams>()?;
     m.add_class::<gait::PyWalkResult>()?;
     m.add_function(wrap_pyfunction!(gait::plan_walk, m)?)?;
+    // bipedyn-control: the walking controller.
+    m.add_class::<control::controller::PyWalkingController>()?;
+    m.add_class::<control::controller::PyControllerOutput>()?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(_raise_for_tests, m)?)?;
     m.add_function(wrap_pyfunction!(_error_kinds_for_tests, m)?)?;

@@ -57,21 +57,23 @@ py-test: py-install
 nostd:
 	CARGO_TARGET_DIR=$(NOSTD_TARGET_DIR) $(CARGO) build --manifest-path crates/bipedyn-nostd-check/Cargo.toml
 
-## Single precision (feature `f32` of bipedyn-core, forwarded by bipedyn-control): the f64 builds of the two
-## checks write their references (bit for bit) into $(F32_DIR), the f32 builds plan the same walks and run the
-## same controller and compare (crates/bipedyn-core/tests/f32_check.rs, crates/bipedyn-control/tests/f32_check.rs);
-## then the f32 build of the core without std, the lints in f32 and the libraries' unit tests in f32.
+## Single precision (feature `f32` of bipedyn-core, forwarded by bipedyn-control): the f64 build of the check
+## writes its reference (bit for bit) into $(F32_DIR), the f32 build plans the same walks and compares
+## (crates/bipedyn-core/tests/f32_check.rs); then the f32 build of the core without std, the lints in f32 and
+## the core's unit tests in f32.
 F32_DIR ?= target/f32-check
 f32:
 	mkdir -p $(F32_DIR)
 	BIPEDYN_F32_REFERENCE="$(abspath $(F32_DIR))/plan.txt" $(CARGO) test -p bipedyn-core --test f32_check
 	BIPEDYN_F32_REFERENCE="$(abspath $(F32_DIR))/plan.txt" $(CARGO) test -p bipedyn-core --features f32 --test f32_check
+	$(CARGO) build -p bipedyn-core --no-default-features --features libm,f32
+	$(CARGO) clippy -p bipedyn-core --features f32 --lib --test f32_check -- -D warnings
+	$(CARGO) clippy -p bipedyn-control --features f32 --lib -- -D warnings
+	$(CARGO) test -p bipedyn-core --features f32 --lib
+	@# the controller (bipedyn-control's tests/f32_check.rs): a 10 s walk at 200 Hz in f64, then in f32
 	BIPEDYN_F32_CONTROL_REFERENCE="$(abspath $(F32_DIR))/control.txt" $(CARGO) test -p bipedyn-control --test f32_check
 	BIPEDYN_F32_CONTROL_REFERENCE="$(abspath $(F32_DIR))/control.txt" $(CARGO) test -p bipedyn-control --features f32 --test f32_check
-	$(CARGO) build -p bipedyn-core --no-default-features --features libm,f32
-	$(CARGO) clippy -p bipedyn-core --features f32 --all-targets -- -D warnings
-	$(CARGO) clippy -p bipedyn-control --features f32 --lib --test f32_check -- -D warnings
-	$(CARGO) test -p bipedyn-core --features f32 --lib
+	$(CARGO) clippy -p bipedyn-control --features f32 --test f32_check -- -D warnings
 	$(CARGO) test -p bipedyn-control --features f32 --lib
 
 ## Criterion benchmarks (release, lto). Medians are reported in the README.

@@ -648,10 +648,6 @@ mod tests {
     use crate::math::Real;
 
     #[test]
-    #[cfg_attr(
-        feature = "f32",
-        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
-    )]
     fn not_a_knot_spline_is_exact_for_cubics() {
         let t: alloc::vec::Vec<Real> = [0.0, 0.1, 0.25, 0.3, 0.5, 0.55, 0.8, 1.0].to_vec();
         let f = |x: Real| 1.0 - 2.0 * x + 3.0 * x * x - 4.0 * x * x * x;
@@ -666,8 +662,14 @@ mod tests {
         );
         spline_derivatives(&t, &y, &mut dy, &mut ddy, &mut w);
         for i in 0..n {
-            assert!((dy[i] - df(t[i])).abs() < 1e-10, "dy[{i}]");
-            assert!((ddy[i] - ddf(t[i])).abs() < 1e-9, "ddy[{i}]");
+            assert!(
+                (dy[i] - df(t[i])).abs() < crate::math::by_precision(1e-10, 1e-3),
+                "dy[{i}]"
+            );
+            assert!(
+                (ddy[i] - ddf(t[i])).abs() < crate::math::by_precision(1e-9, 2e-2),
+                "ddy[{i}]"
+            );
         }
         // Four points: the single cubic through them.
         let t4 = [0.0, 0.3, 0.7, 1.0];
@@ -679,8 +681,8 @@ mod tests {
         );
         spline_derivatives(&t4, &y4, &mut dy, &mut ddy, &mut w);
         for i in 0..4 {
-            assert!((dy[i] - df(t4[i])).abs() < 1e-10);
-            assert!((ddy[i] - ddf(t4[i])).abs() < 1e-9);
+            assert!((dy[i] - df(t4[i])).abs() < crate::math::by_precision(1e-10, 1e-3));
+            assert!((ddy[i] - ddf(t4[i])).abs() < crate::math::by_precision(1e-9, 2e-2));
         }
     }
 }

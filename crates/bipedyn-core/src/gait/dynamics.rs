@@ -599,10 +599,6 @@ mod tests {
     use crate::math::{cos, sin};
 
     #[test]
-    #[cfg_attr(
-        feature = "f32",
-        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
-    )]
     fn contact_torques_from_rnea_placements_equal_the_frame_jacobian_transpose() {
         let fixed = Biped11Params::default().build().unwrap();
         let model = add_free_flyer(&fixed, "ff").unwrap();
@@ -640,7 +636,7 @@ mod tests {
             let scale = slow.iter().fold(1.0 as Real, |m, x| m.max(x.abs()));
             for k in 0..nv {
                 assert!(
-                    (fast[k] - slow[k]).abs() < 1e-12 * scale,
+                    (fast[k] - slow[k]).abs() < crate::math::by_precision(1e-12, 1e-4) * scale,
                     "{name} dof {k}: {} vs {}",
                     fast[k],
                     slow[k]
@@ -699,10 +695,6 @@ mod tests {
         assert_eq!(model.gravity(), g, "gravity restored after an error");
     }
     #[test]
-    #[cfg_attr(
-        feature = "f32",
-        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
-    )]
     fn walk_dynamics_equal_the_free_flyer_rnea_and_the_jacobian_transpose() {
         // The reference: biped11 with a free flyer, the torso's twist and its derivative in the base frame,
         // and τ = RNEA − Σ Jᵀ w with the frame Jacobians of the soles.
@@ -745,9 +737,16 @@ mod tests {
                 let n_w = r * Vector3::new(tau[3], tau[4], tau[5]) + t.translation.cross(&f_w);
                 let zmp = [-n_w.y / f_w.z, n_w.x / f_w.z];
                 for k in 0..2 {
-                    assert!((zmp[k] - dynamics.zmp[i][k]).abs() < 1e-12, "sample {i}");
+                    assert!(
+                        (zmp[k] - dynamics.zmp[i][k]).abs()
+                            < crate::math::by_precision(1e-12, 1e-4),
+                        "sample {i}"
+                    );
                 }
-                assert!((f_w.z - dynamics.vertical_force[i]).abs() < 1e-10 * f_w.z);
+                assert!(
+                    (f_w.z - dynamics.vertical_force[i]).abs()
+                        < crate::math::by_precision(1e-10, 1e-4) * f_w.z
+                );
                 // The reported sole wrenches (world axes, about the planned sole origins), moved to the sole
                 // frames of the model, through the Jacobian transposes.
                 let mut gen = alloc::vec![0.0; nv];
@@ -772,14 +771,15 @@ mod tests {
                 let scale = tau.iter().fold(1.0 as Real, |m, x| m.max(x.abs()));
                 for j in 0..6 {
                     assert!(
-                        (tau[j] - gen[j]).abs() < 1e-9 * scale,
+                        (tau[j] - gen[j]).abs() < crate::math::by_precision(1e-9, 1e-4) * scale,
                         "sample {i}: free-flyer row {j}"
                     );
                 }
                 for j in 0..NQ {
                     let reference = tau[6 + j] - gen[6 + j];
                     assert!(
-                        (reference - dynamics.torque[i][j]).abs() < 1e-10 * scale,
+                        (reference - dynamics.torque[i][j]).abs()
+                            < crate::math::by_precision(1e-10, 1e-4) * scale,
                         "sample {i} joint {j}: {reference} vs {}",
                         dynamics.torque[i][j]
                     );

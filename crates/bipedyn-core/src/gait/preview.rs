@@ -388,10 +388,6 @@ mod tests {
     use super::*;
 
     #[test]
-    #[cfg_attr(
-        feature = "f32",
-        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
-    )]
     fn riccati_solution_satisfies_the_equation() {
         let ctl = PreviewController::new(0.005, 0.8, 9.81, &PreviewOptions::default()).unwrap();
         // Rebuild the augmented system to check the residual independently of the doubling iteration.
@@ -409,7 +405,10 @@ mod tests {
         let mut qt = Matrix4::zeros();
         qt[(0, 0)] = 1.0;
         let res = dare_residual(&at, &bt, &qt, 1e-6, &ctl.riccati);
-        assert!(res < 1e-9 * ctl.riccati.abs().max(), "residual {res:e}");
+        assert!(
+            res < crate::math::by_precision(1e-9, 1e-5) * ctl.riccati.abs().max(),
+            "residual {res:e}"
+        );
         // The closed loop is stable.
         let k = Matrix1x4::new(
             ctl.gain_integral,
@@ -446,10 +445,6 @@ mod tests {
     }
 
     #[test]
-    #[cfg_attr(
-        feature = "f32",
-        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
-    )]
     fn recursive_preview_terms_equal_the_direct_sums() {
         // A walk-like reference (steps, ramps, a sine), shorter and longer than the horizon, two rates, and a
         // horizon of one and of two samples.
@@ -474,7 +469,7 @@ mod tests {
                     * zref.iter().fold(0.0 as Real, |m, z| m.max(z.abs()));
                 for k in 0..n {
                     assert!(
-                        (fast[k] - slow[k]).abs() <= 1e-13 * scale,
+                        (fast[k] - slow[k]).abs() <= crate::math::by_precision(1e-13, 1e-5) * scale,
                         "dt {dt} horizon {horizon} n {n} k {k}: {} vs {} (scale {scale:e})",
                         fast[k],
                         slow[k]

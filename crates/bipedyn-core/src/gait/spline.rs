@@ -115,10 +115,6 @@ mod tests {
     use super::*;
 
     #[test]
-    #[cfg_attr(
-        feature = "f32",
-        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
-    )]
     fn derivatives_of_a_smooth_signal() {
         let h = 0.005;
         let y: Vec<Real> = (0..400)
@@ -129,18 +125,25 @@ mod tests {
         for k in 40..360 {
             let t = k as Real * h;
             assert!(
-                (dy[k] - 3.0 * crate::math::cos(3.0 * t)).abs() < 1e-5,
+                (dy[k] - 3.0 * crate::math::cos(3.0 * t)).abs()
+                    < crate::math::by_precision(1e-5, 1e-4),
                 "{k}"
             );
             assert!(
-                (ddy[k] + 9.0 * crate::math::sin(3.0 * t)).abs() < 1e-3,
+                (ddy[k] + 9.0 * crate::math::sin(3.0 * t)).abs()
+                    < crate::math::by_precision(1e-3, 5e-2),
                 "{k}"
             );
         }
         // A cubic polynomial with zero end curvature is reproduced exactly only in its interior; a line exactly.
         let line: Vec<Real> = (0..10).map(|k| 2.0 + 0.5 * k as Real).collect();
         let (d, m) = cubic_spline_derivatives(&line, 0.1).unwrap();
-        assert!(d.iter().all(|x| (x - 5.0).abs() < 1e-12) && m.iter().all(|x| x.abs() < 1e-9));
+        assert!(
+            d.iter()
+                .all(|x| (x - 5.0).abs() < crate::math::by_precision(1e-12, 1e-4))
+                && m.iter()
+                    .all(|x| x.abs() < crate::math::by_precision(1e-9, 1e-2))
+        );
         assert!(cubic_spline_derivatives(&[1.0, 2.0], 0.1).is_err());
         // Several signals at once: each exactly as alone.
         let rows: Vec<[Real; 3]> = y.iter().zip(&line).map(|(a, b)| [*a, *b, a * b]).collect();

@@ -175,10 +175,6 @@ mod tests {
     use super::*;
 
     #[test]
-    #[cfg_attr(
-        feature = "f32",
-        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
-    )]
     fn cached_margin_equals_the_margin() {
         let mut cache = MarginCache::new();
         let polys = [
@@ -203,16 +199,15 @@ mod tests {
                 0.2 * crate::math::cos(0.9 * x),
             ];
             let (fast, slow) = (cache.margin(poly, &p), signed_margin(poly, &p));
-            assert!((fast - slow).abs() <= 1e-15, "{k}: {fast} vs {slow}");
+            assert!(
+                (fast - slow).abs() <= crate::math::by_precision(1e-15, 1e-7),
+                "{k}: {fast} vs {slow}"
+            );
         }
         assert_eq!(cache.margin(&[], &[0.0, 0.0]), Real::NEG_INFINITY);
     }
 
     #[test]
-    #[cfg_attr(
-        feature = "f32",
-        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
-    )]
     fn hull_and_margin_of_two_feet() {
         let foot = |x: Real, y: Real| {
             [
@@ -228,8 +223,16 @@ mod tests {
         assert_eq!(hull.len(), 6);
         assert!(signed_margin(&hull, &[0.15, 0.0]) > 0.0);
         let sq = convex_hull(&foot(0.0, 0.0));
-        assert!((signed_margin(&sq, &[0.0, 0.0]) - 0.05).abs() < 1e-15);
-        assert!((signed_margin(&sq, &[0.0, 0.08]) + 0.03).abs() < 1e-15);
-        assert!((signed_margin(&sq, &[0.13, 0.09]) + 0.05).abs() < 1e-15);
+        assert!(
+            (signed_margin(&sq, &[0.0, 0.0]) - 0.05).abs() < crate::math::by_precision(1e-15, 1e-7)
+        );
+        assert!(
+            (signed_margin(&sq, &[0.0, 0.08]) + 0.03).abs()
+                < crate::math::by_precision(1e-15, 1e-7)
+        );
+        assert!(
+            (signed_margin(&sq, &[0.13, 0.09]) + 0.05).abs()
+                < crate::math::by_precision(1e-15, 1e-7)
+        );
     }
 }

@@ -377,10 +377,6 @@ mod tests {
     use crate::math::axis_angle;
 
     #[test]
-    #[cfg_attr(
-        feature = "f32",
-        ignore = "f64 tolerances (f32: see tests/f32_check.rs)"
-    )]
     fn joint_transforms_equal_placement_times_motion() {
         let placement = SE3::from_rpy_xyz([0.3, -0.2, 1.1], [0.1, 0.2, -0.3]);
         let axes = [
@@ -410,9 +406,15 @@ mod tests {
                 );
                 for q in [-2.0, 0.0, 0.4, 3.0] {
                     let expect = placement * SE3::from_rotation(axis_angle(&axis, q + offset));
-                    assert!(j.local_transform(&[q]).max_abs_diff(&expect) < 1e-14);
+                    assert!(
+                        j.local_transform(&[q]).max_abs_diff(&expect)
+                            < crate::math::by_precision(1e-14, 1e-6)
+                    );
                     let expect = placement * SE3::from_translation(axis * (q + offset));
-                    assert!(p.local_transform(&[q]).max_abs_diff(&expect) < 1e-14);
+                    assert!(
+                        p.local_transform(&[q]).max_abs_diff(&expect)
+                            < crate::math::by_precision(1e-14, 1e-6)
+                    );
                 }
             }
         }
@@ -438,8 +440,14 @@ mod tests {
                         j.local_transform_sc(&[q], s, c),
                         j.world_placement(&parent, &[q], s, c),
                     );
-                    assert!(local.max_abs_diff(&j.local_transform(&[q])) < 1e-15);
-                    assert!(world.max_abs_diff(&(parent * local)) < 1e-15);
+                    assert!(
+                        local.max_abs_diff(&j.local_transform(&[q]))
+                            < crate::math::by_precision(1e-15, 1e-6)
+                    );
+                    assert!(
+                        world.max_abs_diff(&(parent * local))
+                            < crate::math::by_precision(1e-15, 1e-6)
+                    );
                 }
             }
         }
@@ -456,6 +464,6 @@ mod tests {
         let (s, c) = crate::math::sin_cos(0.25);
         let m = f.local_transform(&[1.0, 2.0, 3.0, 0.0, 0.0, 2.0 * s, 2.0 * c]);
         let expect = SE3::new(axis_angle(&Vector3::z(), 0.5), Vector3::new(1.0, 2.0, 3.0));
-        assert!(m.max_abs_diff(&expect) < 1e-14);
+        assert!(m.max_abs_diff(&expect) < crate::math::by_precision(1e-14, 1e-6));
     }
 }

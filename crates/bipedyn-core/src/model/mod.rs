@@ -709,7 +709,8 @@ impl ModelBuilder {
                 return Err(invalid_model(String::from("a frame has an empty name")));
             }
             check_name("frame", &f.name)?;
-            if !f.placement.is_rigid(1e-9) || f.placement.translation.iter().any(|x| !x.is_finite())
+            if !f.placement.is_rigid(crate::spatial::RIGID_TOLERANCE)
+                || f.placement.translation.iter().any(|x| !x.is_finite())
             {
                 return Err(invalid_model(format!(
                     "placement of frame '{}' is not a finite rigid transform",
@@ -925,7 +926,7 @@ fn check_joint_placement(s: &JointSpec) -> Result<()> {
         .iter()
         .chain(s.placement.translation.iter())
         .all(|x| x.is_finite())
-        || !s.placement.is_rigid(1e-9)
+        || !s.placement.is_rigid(crate::spatial::RIGID_TOLERANCE)
     {
         return Err(invalid_model(format!(
             "placement of joint '{}' is not a finite rigid transform",

@@ -68,13 +68,15 @@ impl Inertia {
         }
         let scale = self.inertia.abs().max().max(1e-300);
         let asym = (self.inertia - self.inertia.transpose()).abs().max();
-        if asym > 1e-9 * scale {
+        // 1e-9 relative; 1e-5 with the feature `f32` (a rotated tensor carries a few f32::EPSILON).
+        let rel = crate::math::by_precision(1e-9, 1e-5);
+        if asym > rel * scale {
             return Err(bad(format!(
                 "inertia tensor not symmetric (asymmetry {asym:e})"
             )));
         }
         let ev = self.inertia.symmetric_eigenvalues();
-        let tol = 1e-9 * scale;
+        let tol = rel * scale;
         for k in 0..3 {
             if ev[k] < -tol {
                 return Err(bad(format!(

@@ -9,4 +9,4 @@ mod se3;
 
 pub use inertia::Inertia;
 pub use motion::{Force, Motion};
-pub use se3::SE3;
+pub use se3::{RIGID_TOLERANCE, SE3};

@@ -1,7 +1,12 @@
 use core::ops::Mul;
 
 use crate::error::{Error, Result};
-use crate::math::{axis_angle, sin_cos, Matrix3, Matrix4, Real, Vector3};
+use crate::math::{axis_angle, by_precision, sin_cos, Matrix3, Matrix4, Real, Vector3};
+
+/// How far from orthonormal (entries of `RᵀR − 1`, and `det R − 1`) a placement's rotation may be for the
+/// model's checks: 1e-9; 1e-5 with the feature `f32` (a rotation built from angles in `f32` is orthonormal to a
+/// few `f32::EPSILON` ≈ 1.2e-7).
+pub const RIGID_TOLERANCE: Real = by_precision(1e-9, 1e-5);
 use crate::spatial::{Force, Motion};
 
 /// A rigid transform `aMb` (rotation matrix and translation): `p_a = rotation · p_b + translation`.
@@ -178,7 +183,7 @@ impl SE3 {
         let deviation = bottom
             .max(e.abs().max())
             .max((m.rotation.determinant() - 1.0).abs());
-        if bottom < 1e-9 && m.is_rigid(1e-9) {
+        if bottom < RIGID_TOLERANCE && m.is_rigid(RIGID_TOLERANCE) {
             Ok(m)
         } else {
             Err(Error::InvalidParameter {
@@ -205,7 +210,8 @@ impl SE3 {
             dt
         }
     }
-    /// True if the rotation is orthonormal with determinant +1 (to `tol`).
+    /// True if the rotation is orthonormal with determinant +1 (to `tol`; the model's checks use
+    /// [`RIGID_TOLERANCE`]).
     pub fn is_rigid(&self, tol: Real) -> bool {
         let e = self.rotation.tr_mul(&self.rotation) - Matrix3::identity();
         e.abs().max() <= tol && (self.rotation.determinant() - 1.0).abs() <= tol

@@ -89,7 +89,8 @@ impl From<Vector3> for IkTarget {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct IkOptions {
-    /// Convergence threshold on the weighted residual `√(w_p |e_p|² + w_o |e_o|²)` (m, rad). Default 1e-10.
+    /// Convergence threshold on the weighted residual `√(w_p |e_p|² + w_o |e_o|²)` (m, rad). Default 1e-10 (1e-5 with
+    /// the feature `f32`).
     pub tolerance: Real,
     /// Largest number of iterations (Jacobian evaluations and solves), over all restarts. Default 200.
     pub max_iterations: usize,
@@ -119,7 +120,7 @@ pub struct IkOptions {
 impl Default for IkOptions {
     fn default() -> Self {
         Self {
-            tolerance: 1e-10,
+            tolerance: crate::math::by_precision(1e-10, 1e-5),
             max_iterations: 200,
             damping: 1e-6,
             position_weight: 1.0,

@@ -34,6 +34,7 @@ struct Tick {
 }
 
 /// The series of [`Tick::commands`]: name, relative to the largest |value| (true) or absolute, tolerance.
+#[cfg_attr(not(feature = "f32"), allow(dead_code))]
 const SERIES: [(&str, bool, f64); 3] = [
     ("position", false, 1e-4),
     ("velocity", true, 1e-3),

@@ -74,7 +74,7 @@ f32:
 	BIPEDYN_F32_CONTROL_REFERENCE="$(abspath $(F32_DIR))/control.txt" $(CARGO) test -p bipedyn-control --test f32_check
 	BIPEDYN_F32_CONTROL_REFERENCE="$(abspath $(F32_DIR))/control.txt" $(CARGO) test -p bipedyn-control --features f32 --test f32_check
 	$(CARGO) clippy -p bipedyn-control --features f32 --test f32_check -- -D warnings
-	$(CARGO) test -p bipedyn-control --features f32 --lib
+	$(CARGO) test -p bipedyn-control --features f32 --lib --test controller
 
 ## Criterion benchmarks (release, lto). Medians are reported in the README.
 bench:

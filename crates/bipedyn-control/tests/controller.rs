@@ -259,7 +259,8 @@ fn hold_freezes_at_the_measured_pose_with_the_gravity_holding_torque() {
         .clone();
     for j in 6..NQ {
         assert!(
-            (out.torque[j] - g[j]).abs() < 1e-12 * (1.0 + g[j].abs()),
+            (out.torque[j] - g[j]).abs()
+                < bipedyn_core::math::by_precision(1e-12, 1e-5) * (1.0 + g[j].abs()),
             "joint {j}: {} vs {}",
             out.torque[j],
             g[j]
@@ -407,7 +408,7 @@ fn every_bad_measurement_is_a_fault_that_holds() {
             ..good
         },
         i,
-        |f| matches!(f, Fault::LateTick { interval, .. } if (interval - 0.065).abs() < 1e-9),
+        |f| matches!(f, Fault::LateTick { interval, .. } if (interval - 0.065).abs() < bipedyn_core::math::by_precision(1e-9, 1e-6)),
     );
     let mut out_of_range = good;
     out_of_range.q.as_mut().unwrap()[3] = -0.2; // knee range [0, 140°], tolerance 0.05 rad
@@ -422,7 +423,7 @@ fn every_bad_measurement_is_a_fault_that_holds() {
     faults_holding_at(
         off_track,
         i,
-        |f| matches!(f, Fault::TrackingError { joint: 8, error, .. } if (error - 0.4).abs() < 1e-12),
+        |f| matches!(f, Fault::TrackingError { joint: 8, error, .. } if (error - 0.4).abs() < bipedyn_core::math::by_precision(1e-12, 1e-6)),
         off_track.q.unwrap(),
     );
     // A small tilt within the bound and a unit quaternion are fine.

@@ -57,7 +57,7 @@
 
 mod reference;
 
-pub use reference::{PlannedWalk, ReferenceSource};
+pub use reference::{PlannedWalk, ReferenceSource, LOOP_TOLERANCE};
 
 use alloc::format;
 use alloc::vec::Vec;

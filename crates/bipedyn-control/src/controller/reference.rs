@@ -13,6 +13,10 @@ use bipedyn_core::spatial::SE3;
 use super::Fault;
 use crate::error::{Error, Result};
 
+/// How closely (rad, rad/s) a walk's last sample must match its first posture, at rest, to be walked again:
+/// 1e-6; 1e-4 with bipedyn-core's feature `f32` (the f32 plan closes its loop to about 1e-5 rad).
+pub const LOOP_TOLERANCE: Real = bipedyn_core::math::by_precision(1e-6, 1e-4);
+
 /// A source of the walk the controller tracks, in the walk's own time `s` (s, from 0 at the start of the
 /// walk). Every method must do bounded work and allocate nothing: the controller calls them every tick.
 pub trait ReferenceSource {
@@ -52,7 +56,7 @@ pub struct PlannedWalk {
     dt: Real,
     /// For each sample, when its support phase ends (s).
     phase_ends: Vec<Real>,
-    /// Whether the last sample's joint posture equals the first one's (to 1e-6 rad), so that the walk can
+    /// Whether the last sample's joint posture equals the first one's (to [`LOOP_TOLERANCE`]), so that the walk can
     /// be walked again from its start.
     loops: bool,
 }
@@ -159,8 +163,8 @@ impl PlannedWalk {
         let loops = plan.q[0]
             .iter()
             .zip(&plan.q[n - 1])
-            .all(|(a, b)| (a - b).abs() <= 1e-6)
-            && plan.qd[n - 1].iter().all(|x| x.abs() <= 1e-6);
+            .all(|(a, b)| (a - b).abs() <= LOOP_TOLERANCE)
+            && plan.qd[n - 1].iter().all(|x| x.abs() <= LOOP_TOLERANCE);
         Ok(Self {
             walk: walk.clone(),
             t0,
@@ -175,7 +179,7 @@ impl PlannedWalk {
         &self.walk
     }
 
-    /// Whether the walk ends in the joint posture it starts from (to 1e-6 rad, at rest), so that it can be
+    /// Whether the walk ends in the joint posture it starts from (to [`LOOP_TOLERANCE`], at rest), so that it can be
     /// walked again ([`ReferenceSource::rewind`]).
     pub fn loops(&self) -> bool {
         self.loops

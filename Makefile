@@ -70,6 +70,11 @@ f32:
 	$(CARGO) clippy -p bipedyn-core --features f32,urdf,serde --lib --test f32_check -- -D warnings
 	$(CARGO) clippy -p bipedyn-control --features f32 --lib -- -D warnings
 	$(CARGO) test -p bipedyn-core --features f32 --lib
+	@# the controller (bipedyn-control's tests/f32_check.rs): a 10 s walk at 200 Hz in f64, then in f32
+	BIPEDYN_F32_CONTROL_REFERENCE="$(abspath $(F32_DIR))/control.txt" $(CARGO) test -p bipedyn-control --test f32_check
+	BIPEDYN_F32_CONTROL_REFERENCE="$(abspath $(F32_DIR))/control.txt" $(CARGO) test -p bipedyn-control --features f32 --test f32_check
+	$(CARGO) clippy -p bipedyn-control --features f32 --test f32_check -- -D warnings
+	$(CARGO) test -p bipedyn-control --features f32 --lib --test controller
 
 ## Criterion benchmarks (release, lto). Medians are reported in the README.
 bench:

@@ -65,7 +65,7 @@
 mod reference;
 mod streamed;
 
-pub use reference::{PlannedWalk, ReferenceSource};
+pub use reference::{PlannedWalk, ReferenceSource, LOOP_TOLERANCE};
 pub use streamed::{StreamedWalk, MAX_PULLS_PER_TICK};
 
 use alloc::format;

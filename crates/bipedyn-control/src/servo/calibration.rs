@@ -16,6 +16,7 @@
 use alloc::string::String;
 use alloc::vec::Vec;
 
+use bipedyn_core::math::consts::PI;
 use bipedyn_core::math::Real;
 use bipedyn_core::model::biped11::{Biped11Params, JOINT_NAMES};
 use bipedyn_core::JointLimits;
@@ -142,9 +143,6 @@ pub struct ServoCalibration {
 
 /// Pulse width per radian of the typical hobby servo: 500–2500 µs over 180°.
 pub const TYPICAL_PULSE_PER_RAD: Real = 2000.0 / PI;
-
-/// π in [`Real`] (a cast to the alias: exact in f64, rounded once in f32).
-const PI: Real = core::f64::consts::PI as Real;
 
 impl ServoCalibration {
     /// A typical hobby servo (500–2500 µs over 180°, centre 1500 µs) on a joint of range `limits`, mounted so

@@ -16,16 +16,18 @@ use bipedyn_core::gait::walk::NQ;
 use bipedyn_core::math::Real;
 use bipedyn_core::model::biped11::Biped11Params;
 
-use crate::heap::{HeapStats, ALLOCATOR};
+use crate::heap::{HeapCounters, ALLOCATOR};
 use crate::robot::{try_box, Biped, GaitSampleC, PlannedWalk, WalkParamsC};
 use crate::status::Status;
 
 /// Number of joints of biped11 (the length of every joint array).
-pub const BIPEDYN_NQ: usize = NQ;
-/// `side` of [`bipedyn_biped_sole_pose`]: the left sole.
-pub const BIPEDYN_LEFT: i32 = crate::robot::LEFT;
-/// `side` of [`bipedyn_biped_sole_pose`]: the right sole.
-pub const BIPEDYN_RIGHT: i32 = crate::robot::RIGHT;
+pub const BIPEDYN_NQ: usize = 11;
+const _: () = assert!(BIPEDYN_NQ == NQ);
+/// `side` of `bipedyn_biped_sole_pose`: the left sole.
+pub const BIPEDYN_LEFT: i32 = 0;
+/// `side` of `bipedyn_biped_sole_pose`: the right sole.
+pub const BIPEDYN_RIGHT: i32 = 1;
+const _: () = assert!(BIPEDYN_LEFT == crate::robot::LEFT && BIPEDYN_RIGHT == crate::robot::RIGHT);
 /// `support` of a sample: both soles on the ground.
 pub const BIPEDYN_SUPPORT_DOUBLE: i32 = 0;
 /// `support` of a sample: the left sole only.
@@ -231,7 +233,7 @@ pub extern "C" fn bipedyn_status_message(status: i32) -> *const c_char {
 /// # Safety
 /// `out` is NULL or points to a writable `bipedyn_heap_stats`.
 #[no_mangle]
-pub unsafe extern "C" fn bipedyn_heap_stats(out: *mut HeapStats) -> Status {
+pub unsafe extern "C" fn bipedyn_heap_stats(out: *mut HeapCounters) -> Status {
     // SAFETY: forwarded contract.
     status(unsafe { write_out(out, ALLOCATOR.stats()) })
 }

@@ -51,7 +51,7 @@ pub const HEAP_BYTES: usize = match option_env!("BIPEDYN_EMBED_HEAP_BYTES") {
 /// Counters of the heap, all since start-up.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[repr(C)]
-pub struct HeapStats {
+pub struct HeapCounters {
     /// Successful allocations (a successful reallocation counts as one).
     pub allocations: u64,
     /// Deallocations.
@@ -90,9 +90,9 @@ impl CountingHeap {
     }
 
     /// The counters now.
-    pub fn stats(&self) -> HeapStats {
+    pub fn stats(&self) -> HeapCounters {
         let get = |a: &AtomicUsize| a.load(Ordering::Relaxed) as u64;
-        HeapStats {
+        HeapCounters {
             allocations: get(&self.allocations),
             deallocations: get(&self.deallocations),
             failures: get(&self.failures),

@@ -86,3 +86,6 @@ fn stop() -> ! {
         };
     }
 }
+
+#[cfg(test)]
+mod tests;

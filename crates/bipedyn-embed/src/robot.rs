@@ -47,9 +47,9 @@ pub struct Biped {
 }
 
 /// Which sole (`BIPEDYN_LEFT` = 0, `BIPEDYN_RIGHT` = 1 in the header).
-pub const LEFT: i32 = 0;
+pub(crate) const LEFT: i32 = 0;
 /// See [`LEFT`].
-pub const RIGHT: i32 = 1;
+pub(crate) const RIGHT: i32 = 1;
 
 impl Biped {
     /// Builds the model of `params` and its workspace.
@@ -96,7 +96,7 @@ impl Biped {
     }
 }
 
-/// Walking parameters as C sees them: the fields of [`WalkParams`] a firmware sets (the preview-control
+/// Walking parameters as C sees them: the fields of `WalkParams` a firmware sets (the preview-control
 /// weights keep their defaults). Lengths in metres, times in seconds, angles in radians.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -2,7 +2,7 @@
 
 use bipedyn_core::Error;
 
-/// What an entry point of the C ABI reports. `BIPEDYN_OK` is 0; every other value is an error, and the
+/// What an entry point of the C ABI reports. `BIPEDYN_STATUS_OK` is 0; every other value is an error, and the
 /// out-parameters are then left unwritten (or, for handles, set to NULL). `bipedyn_status_message` gives a
 /// sentence for each.
 #[repr(i32)]

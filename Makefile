@@ -1,9 +1,9 @@
 # bipedyn: the README's two commands are `make demo` and `make test`.
 SHELL := /bin/bash
 CARGO ?= cargo
-NOSTD_TARGET_DIR ?= target/nostd
+EMBED_TARGET_DIR ?= target/embed
 
-.PHONY: demo test rust-test py-test py-install lint nostd bench py-bench fuzz clean
+.PHONY: demo test rust-test py-test py-install lint nostd embed embed-f32 embed-header bench py-bench fuzz clean
 
 ## Python: a virtual environment with the wheel built from this tree and its dependencies (from PyPI).
 VENV ?= .venv
@@ -22,8 +22,8 @@ py-install: $(PY)
 demo: py-install
 	$(PY) -m bipedyn demo --out $(OUT)
 
-## Every test: formatting, lints (clippy, rustdoc), Rust tests, the no_std build, pytest.
-test: lint rust-test nostd py-test
+## Every test: formatting, lints (clippy, rustdoc), Rust tests, the no_std build and its C program, pytest.
+test: lint rust-test embed py-test
 
 ## Python: ruff (rules and line length in pyproject.toml) and mypy --strict on python/bipedyn, both installed into
 ## .venv with the packages the code imports (no wheel build needed: mypy reads the stubs of bipedyn._native).
@@ -53,9 +53,37 @@ py-test: py-install
 	$(PY) -m pip install -r requirements-test.txt
 	$(PY) -m pytest
 
-## bipedyn-core without std: a no_std staticlib with its own panic handler (its own workspace).
+## The embedding proof (crates/bipedyn-embed, its own workspace, so that nothing turns on the core's std).
+EMBED := crates/bipedyn-embed
+EMBED_CARGO := CARGO_TARGET_DIR=$(abspath $(EMBED_TARGET_DIR)) $(CARGO)
+EMBED_CFLAGS := -Wall -Wextra -Werror -std=c11 -O2
+EMBED_REFERENCE := $(abspath $(EMBED_TARGET_DIR))/walk-f64.bin
+
+## The no_std static library (libm, a fixed static heap, panic = abort): release, LTO.
 nostd:
-	CARGO_TARGET_DIR=$(NOSTD_TARGET_DIR) $(CARGO) build --manifest-path crates/bipedyn-nostd-check/Cargo.toml
+	$(EMBED_CARGO) build --release --manifest-path $(EMBED)/Cargo.toml
+	$(EMBED_CARGO) clippy --manifest-path $(EMBED)/Cargo.toml --all-targets -- -D warnings
+	$(EMBED_CARGO) fmt --manifest-path $(EMBED)/Cargo.toml -- --check
+
+## The C program against the static library: the crate's tests (the header is cbindgen's output, the C ABI's
+## bad-input statuses, the Rust run of the 10 s walk, written as the reference), then walk.c compiled by gcc,
+## linked with the static library alone, run: bit for bit against the reference, 0 allocations over
+## 1,000,000 ticks, bad input from C. Then the single-precision build (embed-f32).
+embed: nostd
+	BIPEDYN_EMBED_REFERENCE=$(EMBED_REFERENCE) $(EMBED_CARGO) test --manifest-path $(EMBED)/Cargo.toml
+	gcc $(EMBED_CFLAGS) -I $(EMBED)/include $(EMBED)/c/walk.c $(EMBED_TARGET_DIR)/release/libbipedyn_embed.a \
+		-lm -o $(EMBED_TARGET_DIR)/walk
+	$(EMBED_TARGET_DIR)/walk $(EMBED_REFERENCE)
+	$(MAKE) embed-f32
+
+## Single precision: the static library with `--features f32` (Real = f32, the C ABI still in double), the same
+## C program against the f64 reference within the tolerances stated in walk.c.
+embed-f32:
+	@echo "embed-f32: the single-precision build is not wired yet (feature f32 of bipedyn-core pending)"
+
+## Regenerates include/bipedyn.h with cbindgen (the crate's test `header_is_up_to_date` checks it).
+embed-header:
+	BIPEDYN_BLESS=1 $(EMBED_CARGO) test --manifest-path $(EMBED)/Cargo.toml --lib header_is_up_to_date
 
 ## Criterion benchmarks (release, lto). Medians are reported in the README.
 bench:

@@ -17,7 +17,7 @@ use bipedyn_core::math::Real;
 use bipedyn_core::model::biped11::Biped11Params;
 
 use crate::heap::{HeapCounters, ALLOCATOR};
-use crate::robot::{try_box, Biped, GaitSampleC, PlannedWalk, WalkParamsC};
+use crate::robot::{try_box, Biped, GaitSampleC, PlannedWalk, Servos, WalkParamsC};
 use crate::status::Status;
 
 /// Number of joints of biped11 (the length of every joint array).
@@ -47,6 +47,12 @@ pub struct bipedyn_walk {
     _private: [u8; 0],
 }
 
+/// The servo calibrations of every joint (opaque).
+#[allow(non_camel_case_types)]
+pub struct bipedyn_servos {
+    _private: [u8; 0],
+}
+
 /// What a handle of C type `Self` holds, and the tag that marks it.
 trait Handle {
     /// The Rust value behind the handle.
@@ -63,6 +69,11 @@ impl Handle for bipedyn_biped {
 impl Handle for bipedyn_walk {
     type Inner = PlannedWalk;
     const TAG: u64 = u64::from_be_bytes(*b"bpd:walk");
+}
+
+impl Handle for bipedyn_servos {
+    type Inner = Servos;
+    const TAG: u64 = u64::from_be_bytes(*b"bpd:srvo");
 }
 
 /// The memory behind every handle: the tag first, then the value. `repr(C)`: the tag is at offset 0 in every
@@ -473,5 +484,103 @@ pub unsafe extern "C" fn bipedyn_walk_sample(
         check_out(out)?;
         let s = w.sample(index)?;
         unsafe { write_out(out, s) }
+    })())
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Servo calibration.
+
+/// Typical hobby servos on every joint of `biped` (500–2500 µs, centre 1500 µs, the model's joint ranges; a real
+/// robot's offsets and directions come from its own calibration) into a new handle `*out` (NULL on error).
+///
+/// # Safety
+/// `biped` is NULL or a live handle; `out` is NULL or points to a writable `bipedyn_servos *`.
+#[no_mangle]
+pub unsafe extern "C" fn bipedyn_servos_for_biped(
+    biped: *mut bipedyn_biped,
+    out: *mut *mut bipedyn_servos,
+) -> Status {
+    clear_out(out);
+    status((|| {
+        // SAFETY: forwarded contract.
+        let b = unsafe { handle(biped) }?;
+        check_out(out)?;
+        let h = new_handle::<bipedyn_servos>(Servos::for_biped(b)?)?;
+        // SAFETY: `out` checked non-NULL and aligned; writable by the contract.
+        unsafe { out.write(h) };
+        Ok(())
+    })())
+}
+
+/// Frees servo calibrations (NULL: nothing).
+///
+/// # Safety
+/// `servos` is NULL or a handle made by this library and not freed.
+#[no_mangle]
+pub unsafe extern "C" fn bipedyn_servos_free(servos: *mut bipedyn_servos) {
+    // SAFETY: forwarded contract.
+    unsafe { free_handle(servos) }
+}
+
+/// Pulse widths `pulses` (µs) for the joint angles `angles` (rad), each clamped to its joint range and pulse
+/// limits; which joints were clamped, never silently: bit `k` of `*range_clamped` (angle clamped to the joint
+/// range) and of `*pulse_clamped` (pulse clamped to the limits) for joint `k`. Both arrays have `BIPEDYN_NQ`
+/// entries. No allocation.
+///
+/// # Safety
+/// `servos` is NULL or a live handle; `angles` (readable) and `pulses` (writable) are NULL or point to their
+/// lengths of doubles; `range_clamped` and `pulse_clamped` are NULL or point to a writable `uint32_t`.
+#[no_mangle]
+pub unsafe extern "C" fn bipedyn_servos_to_pulses(
+    servos: *mut bipedyn_servos,
+    angles: *const f64,
+    angles_len: usize,
+    pulses: *mut f64,
+    pulses_len: usize,
+    range_clamped: *mut u32,
+    pulse_clamped: *mut u32,
+) -> Status {
+    status((|| {
+        // SAFETY (the calls below): forwarded contracts.
+        let s = unsafe { handle(servos) }?;
+        let a = unsafe { joints(angles, angles_len) }?;
+        let out = unsafe { output(pulses, pulses_len, NQ) }?;
+        check_out(range_clamped)?;
+        check_out(pulse_clamped)?;
+        let mut p = [0.0; NQ];
+        let masks = s.to_pulses(&a, &mut p)?;
+        for (o, x) in out.iter_mut().zip(p) {
+            *o = f64::from(x);
+        }
+        unsafe { write_out(range_clamped, masks.range) }?;
+        unsafe { write_out(pulse_clamped, masks.pulse) }
+    })())
+}
+
+/// Joint angles `angles` (rad) for the pulse widths `pulses` (µs), the exact inverse of the calibration (no
+/// clamping). Both arrays have `BIPEDYN_NQ` entries.
+///
+/// # Safety
+/// `servos` is NULL or a live handle; `pulses` (readable) and `angles` (writable) are NULL or point to their
+/// lengths of doubles.
+#[no_mangle]
+pub unsafe extern "C" fn bipedyn_servos_to_angles(
+    servos: *mut bipedyn_servos,
+    pulses: *const f64,
+    pulses_len: usize,
+    angles: *mut f64,
+    angles_len: usize,
+) -> Status {
+    status((|| {
+        // SAFETY (the three calls): forwarded contracts.
+        let s = unsafe { handle(servos) }?;
+        let p = unsafe { joints(pulses, pulses_len) }?;
+        let out = unsafe { output(angles, angles_len, NQ) }?;
+        let mut a = [0.0; NQ];
+        s.to_angles(&p, &mut a)?;
+        for (o, x) in out.iter_mut().zip(a) {
+            *o = f64::from(x);
+        }
+        Ok(())
     })())
 }

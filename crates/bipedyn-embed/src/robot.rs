@@ -12,6 +12,7 @@ use bipedyn_core::model::biped11::{Biped11Params, LEFT_SOLE, RIGHT_SOLE};
 use bipedyn_core::{Data, FrameIndex, Model, SE3};
 
 use crate::status::Status;
+use bipedyn_control::servo::{ClampReport, ServoBank};
 
 /// Puts `value` on the heap, or [`Status::OutOfMemory`] if the heap cannot hold it (never an abort: `Box::new`
 /// would call the allocation-error handler, and the fallible `Box::try_new` is not stable).
@@ -240,5 +241,52 @@ impl PlannedWalk {
             qdd: to_f64(&s.qdd),
             torque: to_f64(torque),
         })
+    }
+}
+
+/// The servo calibrations of every joint (angle ⇄ pulse width) with the clamp report of the last conversion.
+pub struct Servos {
+    /// The calibrations.
+    pub bank: ServoBank,
+    /// The clamps of the last conversion (allocated once here).
+    pub report: ClampReport,
+}
+
+/// What a conversion to pulses clamped: bit `k` for joint `k`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ClampMasks {
+    /// Joints whose angle was clamped to the joint range.
+    pub range: u32,
+    /// Joints whose pulse was clamped to the pulse limits.
+    pub pulse: u32,
+}
+
+impl Servos {
+    /// Typical hobby servos on every joint of `biped` (`ServoBank::for_biped`: 500–2500 µs, centre 1500 µs, the
+    /// joint ranges of the model).
+    pub fn for_biped(biped: &Biped) -> Result<Self, Status> {
+        let bank = ServoBank::for_biped(&biped.params)?;
+        let report = bank.new_report();
+        Ok(Self { bank, report })
+    }
+
+    /// Pulse widths (µs) of the joint angles (rad), clamped per joint, and which joints were clamped.
+    pub fn to_pulses(
+        &mut self,
+        angles: &[Real; NQ],
+        pulses: &mut [Real; NQ],
+    ) -> Result<ClampMasks, Status> {
+        self.bank.to_pulses(angles, pulses, &mut self.report)?;
+        let mut masks = ClampMasks::default();
+        for (k, c) in self.report.joints().iter().enumerate() {
+            masks.range |= u32::from(c.range.is_some()) << k;
+            masks.pulse |= u32::from(c.pulse.is_some()) << k;
+        }
+        Ok(masks)
+    }
+
+    /// Joint angles (rad) of the pulse widths (µs), the exact inverse (no clamping).
+    pub fn to_angles(&self, pulses: &[Real; NQ], angles: &mut [Real; NQ]) -> Result<(), Status> {
+        Ok(self.bank.to_angles(pulses, angles)?)
     }
 }

@@ -40,11 +40,22 @@ pub enum Status {
     Other = 14,
     /// A pointer argument is not aligned for its type.
     Misaligned = 15,
+    /// The controller is in a fault state (bad measurements, tracking lost, …): the tick's output holds the
+    /// hold commands, to be applied; `reset` leaves the state.
+    ControllerFault = 16,
+    /// Request refused: the controller holds (Hold or Fault); reset it first.
+    RefusedHolding = 17,
+    /// Request refused: the walk has ended and does not end in the posture it starts from.
+    RefusedCannotRestart = 18,
+    /// Request refused: not walking, nothing to stop.
+    RefusedNotWalking = 19,
+    /// The planned walk needs more joint speed or torque than the model's limits (with the reject policy).
+    PlanExceedsServos = 20,
 }
 
 impl Status {
     /// Every status, in code order (the header test and the C program check each message).
-    pub const ALL: [Status; 16] = [
+    pub const ALL: [Status; 21] = [
         Status::Ok,
         Status::NullPointer,
         Status::WrongLength,
@@ -61,6 +72,11 @@ impl Status {
         Status::IndexOutOfRange,
         Status::Other,
         Status::Misaligned,
+        Status::ControllerFault,
+        Status::RefusedHolding,
+        Status::RefusedCannotRestart,
+        Status::RefusedNotWalking,
+        Status::PlanExceedsServos,
     ];
 
     /// The status of a code, or `None` for a code that is none of them.
@@ -87,6 +103,23 @@ impl Status {
             Status::IndexOutOfRange => c"an index is out of range",
             Status::Other => c"an error of the library",
             Status::Misaligned => c"a pointer argument is not aligned for its type",
+            Status::ControllerFault => c"the controller is in a fault state: apply the hold commands, then reset",
+            Status::RefusedHolding => c"request refused: the controller holds; reset it first",
+            Status::RefusedCannotRestart => c"request refused: the walk has ended and cannot be walked again",
+            Status::RefusedNotWalking => c"request refused: not walking, nothing to stop",
+            Status::PlanExceedsServos => c"the planned walk needs more joint speed or torque than the servos have",
+        }
+    }
+}
+
+impl From<bipedyn_control::Error> for Status {
+    fn from(e: bipedyn_control::Error) -> Self {
+        use bipedyn_control::Error as E;
+        match &e {
+            E::Core(c) => c.into(),
+            E::InvalidParameter { .. } => Status::InvalidParameter,
+            // Servo identification runs offline, never through this library.
+            E::InvalidLog { .. } | E::Unidentifiable { .. } => Status::Other,
         }
     }
 }

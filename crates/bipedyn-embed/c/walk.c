@@ -323,7 +323,8 @@ static void bad_input(bipedyn_biped *biped, bipedyn_walk *walk, bipedyn_controll
            "servos as a controller");
 
     /* The controller: NaN measurements and time going backwards are faults (a status, and hold commands);
-     * reset leaves the fault. */
+     * reset leaves the fault (and restarts the tick clock: the allocation count left it at 5010 s). */
+    expect(bipedyn_controller_reset(ctrl), BIPEDYN_STATUS_OK, "reset");
     expect(bipedyn_controller_output(ctrl, &out), BIPEDYN_STATUS_OK, "output");
     memcpy(q, out.position, sizeof q);
     expect(bipedyn_controller_tick(ctrl, 1.0, nan_q, BIPEDYN_NQ, NULL, 0, NULL, 0, &out),

@@ -18,7 +18,13 @@
 #include <stddef.h>
 
 // Number of joints of biped11 (the length of every joint array).
-#define BIPEDYN_NQ NQ
+#define BIPEDYN_NQ 11
+
+// `side` of `bipedyn_biped_sole_pose`: the left sole.
+#define BIPEDYN_LEFT 0
+
+// `side` of `bipedyn_biped_sole_pose`: the right sole.
+#define BIPEDYN_RIGHT 1
 
 // `support` of a sample: both soles on the ground.
 #define BIPEDYN_SUPPORT_DOUBLE 0
@@ -29,13 +35,73 @@
 // `support` of a sample: the right sole only.
 #define BIPEDYN_SUPPORT_RIGHT 2
 
-// Which sole (`BIPEDYN_LEFT` = 0, `BIPEDYN_RIGHT` = 1 in the header).
-#define LEFT 0
+// `state` of a tick's output: standing at a posture of the walk.
+#define BIPEDYN_STATE_STANDING 0
 
-// See [`LEFT`].
-#define RIGHT 1
+// `state`: walking.
+#define BIPEDYN_STATE_WALKING 1
 
-// What an entry point of the C ABI reports. `BIPEDYN_OK` is 0; every other value is an error, and the
+// `state`: finishing the current step, then coming to rest on both feet.
+#define BIPEDYN_STATE_STOPPING 2
+
+// `state`: emergency hold (requested) at the measured pose.
+#define BIPEDYN_STATE_HOLD 3
+
+// `state`: holding because of a fault (`fault` says which).
+#define BIPEDYN_STATE_FAULT 4
+
+// `fault`: none.
+#define BIPEDYN_FAULT_NONE 0
+
+// `fault`: a NaN or infinite measurement (`fault_measurement`, `fault_index`).
+#define BIPEDYN_FAULT_NON_FINITE 1
+
+// `fault`: positions missing for more ticks in a row than allowed.
+#define BIPEDYN_FAULT_MISSING_MEASUREMENT 2
+
+// `fault`: the tick's time is earlier than the previous tick's.
+#define BIPEDYN_FAULT_TIME_BACKWARDS 3
+
+// `fault`: the tick came too late after the previous one.
+#define BIPEDYN_FAULT_LATE_TICK 4
+
+// `fault`: a measured position outside its joint range (`fault_index`: the joint).
+#define BIPEDYN_FAULT_OUT_OF_RANGE 5
+
+// `fault`: a measured position too far from the reference (`fault_index`: the joint).
+#define BIPEDYN_FAULT_TRACKING_ERROR 6
+
+// `fault`: the IMU quaternion is not of unit norm.
+#define BIPEDYN_FAULT_BAD_ORIENTATION 7
+
+// `fault`: the torso tilted from the reference beyond the bound.
+#define BIPEDYN_FAULT_TILT 8
+
+// `fault`: the reference source could not give the reference.
+#define BIPEDYN_FAULT_REFERENCE 9
+
+// `fault`: the reference's motion needs the feet to pull on the ground.
+#define BIPEDYN_FAULT_DYNAMICS 10
+
+// `fault_measurement`: the tick's time.
+#define BIPEDYN_MEASUREMENT_TIME 0
+
+// `fault_measurement`: a joint position.
+#define BIPEDYN_MEASUREMENT_POSITION 1
+
+// `fault_measurement`: a joint velocity.
+#define BIPEDYN_MEASUREMENT_VELOCITY 2
+
+// `fault_measurement`: the IMU orientation.
+#define BIPEDYN_MEASUREMENT_ORIENTATION 3
+
+// `limit_policy`: refuse a plan beyond the servos' speed or torque.
+#define BIPEDYN_LIMITS_REJECT 0
+
+// `limit_policy`: accept it and clamp the commands (reported per tick).
+#define BIPEDYN_LIMITS_CLAMP 1
+
+// What an entry point of the C ABI reports. `BIPEDYN_STATUS_OK` is 0; every other value is an error, and the
 // out-parameters are then left unwritten (or, for handles, set to NULL). `bipedyn_status_message` gives a
 // sentence for each.
 enum bipedyn_status
@@ -75,6 +141,17 @@ enum bipedyn_status
   BIPEDYN_STATUS_OTHER = 14,
   // A pointer argument is not aligned for its type.
   BIPEDYN_STATUS_MISALIGNED = 15,
+  // The controller is in a fault state (bad measurements, tracking lost, …): the tick's output holds the
+  // hold commands, to be applied; `reset` leaves the state.
+  BIPEDYN_STATUS_CONTROLLER_FAULT = 16,
+  // Request refused: the controller holds (Hold or Fault); reset it first.
+  BIPEDYN_STATUS_REFUSED_HOLDING = 17,
+  // Request refused: the walk has ended and does not end in the posture it starts from.
+  BIPEDYN_STATUS_REFUSED_CANNOT_RESTART = 18,
+  // Request refused: not walking, nothing to stop.
+  BIPEDYN_STATUS_REFUSED_NOT_WALKING = 19,
+  // The planned walk needs more joint speed or torque than the model's limits (with the reject policy).
+  BIPEDYN_STATUS_PLAN_EXCEEDS_SERVOS = 20,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -86,6 +163,12 @@ typedef int32_t bipedyn_status;
 
 // A biped: its parameters, model and workspace (opaque).
 typedef struct bipedyn_biped bipedyn_biped;
+
+// The walking controller (opaque).
+typedef struct bipedyn_controller bipedyn_controller;
+
+// The servo calibrations of every joint (opaque).
+typedef struct bipedyn_servos bipedyn_servos;
 
 // A planned walk (opaque).
 typedef struct bipedyn_walk bipedyn_walk;
@@ -106,7 +189,7 @@ typedef struct {
   uint64_t capacity;
 } bipedyn_heap_counters;
 
-// Walking parameters as C sees them: the fields of [`WalkParams`] a firmware sets (the preview-control
+// Walking parameters as C sees them: the fields of `WalkParams` a firmware sets (the preview-control
 // weights keep their defaults). Lengths in metres, times in seconds, angles in radians.
 typedef struct {
   // Distance between consecutive footprints along x (m).
@@ -140,17 +223,71 @@ typedef struct {
   // Soles on the ground: `BIPEDYN_SUPPORT_DOUBLE` (0), `_LEFT` (1), `_RIGHT` (2).
   int32_t support;
   // Joint angles (rad), biped11 order.
-  double q[NQ];
+  double q[BIPEDYN_NQ];
   // Joint velocities (rad/s).
-  double qd[NQ];
+  double qd[BIPEDYN_NQ];
   // Joint accelerations (rad/s²).
-  double qdd[NQ];
+  double qdd[BIPEDYN_NQ];
   // Joint torques of the supported floating-base model (N·m): the planner's inverse dynamics.
-  double torque[NQ];
+  double torque[BIPEDYN_NQ];
 } bipedyn_gait_sample;
 
+// The controller's options as C sees them (angles in rad, times in s); see `ControllerOptions`.
+typedef struct {
+  // How far a measured position may lie outside its joint range before a fault (rad, ≥ 0).
+  double range_tolerance;
+  // Largest |measured − reference| position before a fault (rad, > 0; infinity: no check).
+  double tracking_bound;
+  // Longest time between two ticks before a fault (s, > 0).
+  double max_tick_interval;
+  // Consecutive ticks without positions tolerated before a fault.
+  uint32_t max_missing_ticks;
+  // Largest tilt of the measured torso from the reference before a fault (rad, > 0; infinity: no check).
+  double tilt_bound;
+  // Duration of the slow-down of a stop and the speed-up of a resume (s, > 0).
+  double stop_ramp;
+  // A plan beyond the model's speed or torque limits: `BIPEDYN_LIMITS_REJECT` (0) refuses it at
+  // construction, `BIPEDYN_LIMITS_CLAMP` (1) accepts it and clamps the commands (reported per tick).
+  int32_t limit_policy;
+} bipedyn_controller_options;
+
+// One tick's commands as C sees them; see `TickOutput`.
+typedef struct {
+  // The tick's time (s).
+  double time;
+  // The walk time of the reference (s).
+  double walk_time;
+  // `BIPEDYN_STATE_STANDING` (0), `_WALKING` (1), `_STOPPING` (2), `_HOLD` (3), `_FAULT` (4).
+  int32_t state;
+  // In state FAULT, why: a `BIPEDYN_FAULT_*` code (`BIPEDYN_FAULT_NONE` = 0 otherwise).
+  int32_t fault;
+  // The joint of an out-of-range or tracking fault, the entry of a non-finite measurement; −1 otherwise.
+  int32_t fault_index;
+  // Which measurement was non-finite: `BIPEDYN_MEASUREMENT_TIME` (0), `_POSITION` (1), `_VELOCITY` (2),
+  // `_ORIENTATION` (3); −1 otherwise.
+  int32_t fault_measurement;
+  // Soles on the ground: `BIPEDYN_SUPPORT_DOUBLE` (0), `_LEFT` (1), `_RIGHT` (2).
+  int32_t support;
+  // Position targets (rad).
+  double position[BIPEDYN_NQ];
+  // Velocity targets (rad/s).
+  double velocity[BIPEDYN_NQ];
+  // Feedforward torques from the inverse dynamics of the current support (N·m).
+  double torque[BIPEDYN_NQ];
+  // Measured minus reference position (rad; 0 without a measurement).
+  double tracking_error[BIPEDYN_NQ];
+  // Joints whose position target was clamped into the joint range (bit `k` for joint `k`).
+  uint32_t clamped_position;
+  // Joints whose velocity target was clamped to the velocity limit.
+  uint32_t clamped_velocity;
+  // Joints whose feedforward torque was clamped to the effort limit.
+  uint32_t clamped_torque;
+  // Consecutive ticks without positions so far.
+  uint32_t missing_ticks;
+} bipedyn_tick_output;
+
 // Every status, in code order (the header test and the C program check each message).
-#define bipedyn_status_ALL { bipedyn_status_Ok, bipedyn_status_NullPointer, bipedyn_status_WrongLength, bipedyn_status_NotFinite, bipedyn_status_InvalidParameter, bipedyn_status_OutOfMemory, bipedyn_status_InvalidHandle, bipedyn_status_JointLimit, bipedyn_status_NotConverged, bipedyn_status_Unreachable, bipedyn_status_Unstable, bipedyn_status_NonFiniteResult, bipedyn_status_InvalidModel, bipedyn_status_IndexOutOfRange, bipedyn_status_Other, bipedyn_status_Misaligned, }
+#define bipedyn_status_ALL { bipedyn_status_Ok, bipedyn_status_NullPointer, bipedyn_status_WrongLength, bipedyn_status_NotFinite, bipedyn_status_InvalidParameter, bipedyn_status_OutOfMemory, bipedyn_status_InvalidHandle, bipedyn_status_JointLimit, bipedyn_status_NotConverged, bipedyn_status_Unreachable, bipedyn_status_Unstable, bipedyn_status_NonFiniteResult, bipedyn_status_InvalidModel, bipedyn_status_IndexOutOfRange, bipedyn_status_Other, bipedyn_status_Misaligned, bipedyn_status_ControllerFault, bipedyn_status_RefusedHolding, bipedyn_status_RefusedCannotRestart, bipedyn_status_RefusedNotWalking, bipedyn_status_PlanExceedsServos, }
 
 #ifdef __cplusplus
 extern "C" {
@@ -270,6 +407,129 @@ bipedyn_status bipedyn_walk_len(bipedyn_walk *walk, size_t *out);
 bipedyn_status bipedyn_walk_sample(bipedyn_walk *walk,
                                    size_t index,
                                    bipedyn_gait_sample *out);
+
+// Typical hobby servos on every joint of `biped` (500–2500 µs, centre 1500 µs, the model's joint ranges; a real
+// robot's offsets and directions come from its own calibration) into a new handle `*out` (NULL on error).
+//
+// # Safety
+// `biped` is NULL or a live handle; `out` is NULL or points to a writable `bipedyn_servos *`.
+bipedyn_status bipedyn_servos_for_biped(bipedyn_biped *biped,
+                                        bipedyn_servos **out);
+
+// Frees servo calibrations (NULL: nothing).
+//
+// # Safety
+// `servos` is NULL or a handle made by this library and not freed.
+void bipedyn_servos_free(bipedyn_servos *servos);
+
+// Pulse widths `pulses` (µs) for the joint angles `angles` (rad), each clamped to its joint range and pulse
+// limits; which joints were clamped, never silently: bit `k` of `*range_clamped` (angle clamped to the joint
+// range) and of `*pulse_clamped` (pulse clamped to the limits) for joint `k`. Both arrays have `BIPEDYN_NQ`
+// entries. No allocation.
+//
+// # Safety
+// `servos` is NULL or a live handle; `angles` (readable) and `pulses` (writable) are NULL or point to their
+// lengths of doubles; `range_clamped` and `pulse_clamped` are NULL or point to a writable `uint32_t`.
+bipedyn_status bipedyn_servos_to_pulses(bipedyn_servos *servos,
+                                        const double *angles,
+                                        size_t angles_len,
+                                        double *pulses,
+                                        size_t pulses_len,
+                                        uint32_t *range_clamped,
+                                        uint32_t *pulse_clamped);
+
+// Joint angles `angles` (rad) for the pulse widths `pulses` (µs), the exact inverse of the calibration (no
+// clamping). Both arrays have `BIPEDYN_NQ` entries.
+//
+// # Safety
+// `servos` is NULL or a live handle; `pulses` (readable) and `angles` (writable) are NULL or point to their
+// lengths of doubles.
+bipedyn_status bipedyn_servos_to_angles(bipedyn_servos *servos,
+                                        const double *pulses,
+                                        size_t pulses_len,
+                                        double *angles,
+                                        size_t angles_len);
+
+// The default controller options into `*out`.
+//
+// # Safety
+// `out` is NULL or points to a writable `bipedyn_controller_options`.
+bipedyn_status bipedyn_controller_options_default(bipedyn_controller_options *out);
+
+// The walking controller of `biped` for the planned `walk` (copied: the walk handle may be freed afterwards),
+// standing at the walk's first posture, into a new handle `*out` (NULL on error). Checks the options and the
+// walk's joint speeds and torques against the model's limits (`BIPEDYN_STATUS_PLAN_EXCEEDS_SERVOS` with
+// `BIPEDYN_LIMITS_REJECT`). All the controller's memory is allocated here.
+//
+// # Safety
+// `biped` and `walk` are NULL or live handles; `options` is NULL or points to a readable
+// `bipedyn_controller_options`; `out` is NULL or points to a writable `bipedyn_controller *`.
+bipedyn_status bipedyn_controller_new(bipedyn_biped *biped,
+                                      bipedyn_walk *walk,
+                                      const bipedyn_controller_options *options,
+                                      bipedyn_controller **out);
+
+// Frees a controller (NULL: nothing).
+//
+// # Safety
+// `controller` is NULL or a handle made by this library and not freed.
+void bipedyn_controller_free(bipedyn_controller *controller);
+
+// One control tick at `time` (s, the controller's clock, non-decreasing) with the measured joint positions
+// `q` (rad), velocities `qd` (rad/s) and the torso orientation `imu` (unit quaternion x, y, z, w: world from
+// torso). Each measurement may be absent: NULL with length 0 (positions: tolerated for a few ticks; velocities
+// and IMU: not needed). The commands into `*out`. Returns `BIPEDYN_STATUS_OK`, or
+// `BIPEDYN_STATUS_CONTROLLER_FAULT` when the controller is in a fault state (NaN or infinite measurements,
+// time going backwards, a late tick, tracking lost, …): `*out` is then written too, with the hold commands
+// (to be applied) and the fault's code. No allocation, bounded work.
+//
+// # Safety
+// `controller` is NULL or a live handle; each array is NULL or points to its length of readable doubles; `out`
+// is NULL or points to a writable `bipedyn_tick_output`.
+bipedyn_status bipedyn_controller_tick(bipedyn_controller *controller,
+                                       double time,
+                                       const double *q,
+                                       size_t q_len,
+                                       const double *qd,
+                                       size_t qd_len,
+                                       const double *imu,
+                                       size_t imu_len,
+                                       bipedyn_tick_output *out);
+
+// The last tick's commands (before the first tick: the standing commands of the start) into `*out`.
+//
+// # Safety
+// `controller` is NULL or a live handle; `out` is NULL or points to a writable `bipedyn_tick_output`.
+bipedyn_status bipedyn_controller_output(bipedyn_controller *controller,
+                                         bipedyn_tick_output *out);
+
+// Start (or resume) walking at the next tick. Refused while holding (`BIPEDYN_STATUS_REFUSED_HOLDING`) and at
+// the end of a walk that cannot be walked again (`BIPEDYN_STATUS_REFUSED_CANNOT_RESTART`).
+//
+// # Safety
+// `controller` is NULL or a live handle.
+bipedyn_status bipedyn_controller_request_start(bipedyn_controller *controller);
+
+// Stop at the next tick: finish the current step and come to rest on both feet. Refused unless walking
+// (`BIPEDYN_STATUS_REFUSED_NOT_WALKING`, `BIPEDYN_STATUS_REFUSED_HOLDING`).
+//
+// # Safety
+// `controller` is NULL or a live handle.
+bipedyn_status bipedyn_controller_request_stop(bipedyn_controller *controller);
+
+// Emergency hold at the next tick: frozen at the pose measured then, zero velocity, gravity-holding torques.
+// Latched until `bipedyn_controller_reset`. Always accepted.
+//
+// # Safety
+// `controller` is NULL or a live handle.
+bipedyn_status bipedyn_controller_request_hold(bipedyn_controller *controller);
+
+// Leave Hold or Fault for Standing at the walk's first posture (the robot must be brought there; the tick
+// clock starts afresh).
+//
+// # Safety
+// `controller` is NULL or a live handle.
+bipedyn_status bipedyn_controller_reset(bipedyn_controller *controller);
 
 #ifdef __cplusplus
 }  // extern "C"

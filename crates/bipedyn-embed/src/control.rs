@@ -8,6 +8,7 @@ use bipedyn_control::controller::{
 use bipedyn_core::gait::walk::NQ;
 use bipedyn_core::math::Real;
 
+use crate::ffi::BIPEDYN_NQ;
 use crate::robot::{support_code, Biped, PlannedWalk};
 use crate::status::Status;
 
@@ -88,13 +89,13 @@ pub struct TickOutputC {
     /// Soles on the ground: `BIPEDYN_SUPPORT_DOUBLE` (0), `_LEFT` (1), `_RIGHT` (2).
     pub support: i32,
     /// Position targets (rad).
-    pub position: [f64; NQ],
+    pub position: [f64; BIPEDYN_NQ],
     /// Velocity targets (rad/s).
-    pub velocity: [f64; NQ],
+    pub velocity: [f64; BIPEDYN_NQ],
     /// Feedforward torques from the inverse dynamics of the current support (N·m).
-    pub torque: [f64; NQ],
+    pub torque: [f64; BIPEDYN_NQ],
     /// Measured minus reference position (rad; 0 without a measurement).
-    pub tracking_error: [f64; NQ],
+    pub tracking_error: [f64; BIPEDYN_NQ],
     /// Joints whose position target was clamped into the joint range (bit `k` for joint `k`).
     pub clamped_position: u32,
     /// Joints whose velocity target was clamped to the velocity limit.

@@ -16,6 +16,9 @@ use bipedyn_core::gait::walk::NQ;
 use bipedyn_core::math::Real;
 use bipedyn_core::model::biped11::Biped11Params;
 
+use bipedyn_control::controller::ControllerOptions;
+
+use crate::control::{refusal, Controller, ControllerOptionsC, TickOutputC};
 use crate::heap::{HeapCounters, ALLOCATOR};
 use crate::robot::{try_box, Biped, GaitSampleC, PlannedWalk, Servos, WalkParamsC};
 use crate::status::Status;
@@ -89,10 +92,7 @@ const FREED: u64 = u64::from_be_bytes(*b"bpd:free");
 
 /// Boxes `value` as a new handle.
 fn new_handle<H: Handle>(value: H::Inner) -> Result<*mut H, Status> {
-    let b = try_box(Tagged {
-        tag: H::TAG,
-        value,
-    })?;
+    let b = try_box(Tagged { tag: H::TAG, value })?;
     Ok(Box::into_raw(b).cast::<H>())
 }
 
@@ -581,6 +581,265 @@ pub unsafe extern "C" fn bipedyn_servos_to_angles(
         for (o, x) in out.iter_mut().zip(a) {
             *o = f64::from(x);
         }
+        Ok(())
+    })())
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The walking controller.
+
+/// `state` of a tick's output: standing at a posture of the walk.
+pub const BIPEDYN_STATE_STANDING: i32 = 0;
+/// `state`: walking.
+pub const BIPEDYN_STATE_WALKING: i32 = 1;
+/// `state`: finishing the current step, then coming to rest on both feet.
+pub const BIPEDYN_STATE_STOPPING: i32 = 2;
+/// `state`: emergency hold (requested) at the measured pose.
+pub const BIPEDYN_STATE_HOLD: i32 = 3;
+/// `state`: holding because of a fault (`fault` says which).
+pub const BIPEDYN_STATE_FAULT: i32 = 4;
+/// `fault`: none.
+pub const BIPEDYN_FAULT_NONE: i32 = 0;
+/// `fault`: a NaN or infinite measurement (`fault_measurement`, `fault_index`).
+pub const BIPEDYN_FAULT_NON_FINITE: i32 = 1;
+/// `fault`: positions missing for more ticks in a row than allowed.
+pub const BIPEDYN_FAULT_MISSING_MEASUREMENT: i32 = 2;
+/// `fault`: the tick's time is earlier than the previous tick's.
+pub const BIPEDYN_FAULT_TIME_BACKWARDS: i32 = 3;
+/// `fault`: the tick came too late after the previous one.
+pub const BIPEDYN_FAULT_LATE_TICK: i32 = 4;
+/// `fault`: a measured position outside its joint range (`fault_index`: the joint).
+pub const BIPEDYN_FAULT_OUT_OF_RANGE: i32 = 5;
+/// `fault`: a measured position too far from the reference (`fault_index`: the joint).
+pub const BIPEDYN_FAULT_TRACKING_ERROR: i32 = 6;
+/// `fault`: the IMU quaternion is not of unit norm.
+pub const BIPEDYN_FAULT_BAD_ORIENTATION: i32 = 7;
+/// `fault`: the torso tilted from the reference beyond the bound.
+pub const BIPEDYN_FAULT_TILT: i32 = 8;
+/// `fault`: the reference source could not give the reference.
+pub const BIPEDYN_FAULT_REFERENCE: i32 = 9;
+/// `fault`: the reference's motion needs the feet to pull on the ground.
+pub const BIPEDYN_FAULT_DYNAMICS: i32 = 10;
+/// `fault_measurement`: the tick's time.
+pub const BIPEDYN_MEASUREMENT_TIME: i32 = 0;
+/// `fault_measurement`: a joint position.
+pub const BIPEDYN_MEASUREMENT_POSITION: i32 = 1;
+/// `fault_measurement`: a joint velocity.
+pub const BIPEDYN_MEASUREMENT_VELOCITY: i32 = 2;
+/// `fault_measurement`: the IMU orientation.
+pub const BIPEDYN_MEASUREMENT_ORIENTATION: i32 = 3;
+/// `limit_policy`: refuse a plan beyond the servos' speed or torque.
+pub const BIPEDYN_LIMITS_REJECT: i32 = 0;
+/// `limit_policy`: accept it and clamp the commands (reported per tick).
+pub const BIPEDYN_LIMITS_CLAMP: i32 = 1;
+
+/// The walking controller (opaque).
+#[allow(non_camel_case_types)]
+pub struct bipedyn_controller {
+    _private: [u8; 0],
+}
+
+impl Handle for bipedyn_controller {
+    type Inner = Controller;
+    const TAG: u64 = u64::from_be_bytes(*b"bpd:ctrl");
+}
+
+/// The default controller options into `*out`.
+///
+/// # Safety
+/// `out` is NULL or points to a writable `bipedyn_controller_options`.
+#[no_mangle]
+pub unsafe extern "C" fn bipedyn_controller_options_default(
+    out: *mut ControllerOptionsC,
+) -> Status {
+    let o = ControllerOptionsC::from_options(&ControllerOptions::default());
+    // SAFETY: forwarded contract.
+    status(unsafe { write_out(out, o) })
+}
+
+/// The walking controller of `biped` for the planned `walk` (copied: the walk handle may be freed afterwards),
+/// standing at the walk's first posture, into a new handle `*out` (NULL on error). Checks the options and the
+/// walk's joint speeds and torques against the model's limits (`BIPEDYN_STATUS_PLAN_EXCEEDS_SERVOS` with
+/// `BIPEDYN_LIMITS_REJECT`). All the controller's memory is allocated here.
+///
+/// # Safety
+/// `biped` and `walk` are NULL or live handles; `options` is NULL or points to a readable
+/// `bipedyn_controller_options`; `out` is NULL or points to a writable `bipedyn_controller *`.
+#[no_mangle]
+pub unsafe extern "C" fn bipedyn_controller_new(
+    biped: *mut bipedyn_biped,
+    walk: *mut bipedyn_walk,
+    options: *const ControllerOptionsC,
+    out: *mut *mut bipedyn_controller,
+) -> Status {
+    clear_out(out);
+    status((|| {
+        // SAFETY (both calls): forwarded contracts.
+        let b = unsafe { handle(biped) }?;
+        let w = unsafe { handle(walk) }?;
+        if options.is_null() {
+            return Err(Status::NullPointer);
+        }
+        if !options.is_aligned() {
+            return Err(Status::Misaligned);
+        }
+        check_out(out)?;
+        // SAFETY: non-NULL, aligned, readable by the contract; plain data, copied out.
+        let o = unsafe { options.read() };
+        let h = new_handle::<bipedyn_controller>(Controller::new(b, w, &o)?)?;
+        // SAFETY: `out` checked non-NULL and aligned; writable by the contract.
+        unsafe { out.write(h) };
+        Ok(())
+    })())
+}
+
+/// Frees a controller (NULL: nothing).
+///
+/// # Safety
+/// `controller` is NULL or a handle made by this library and not freed.
+#[no_mangle]
+pub unsafe extern "C" fn bipedyn_controller_free(controller: *mut bipedyn_controller) {
+    // SAFETY: forwarded contract.
+    unsafe { free_handle(controller) }
+}
+
+/// A measurement that may be absent: NULL with length 0 is "not measured"; NULL with another length is
+/// `BIPEDYN_STATUS_NULL_POINTER`; otherwise the length must be `N`.
+///
+/// # Safety
+/// As for [`input`].
+unsafe fn optional<const N: usize>(
+    ptr: *const f64,
+    len: usize,
+) -> Result<Option<[Real; N]>, Status> {
+    if ptr.is_null() && len == 0 {
+        return Ok(None);
+    }
+    // SAFETY: forwarded contract.
+    let x = unsafe { input(ptr, len, N) }?;
+    let mut out = [0.0; N];
+    for (o, v) in out.iter_mut().zip(x) {
+        *o = *v as Real;
+    }
+    Ok(Some(out))
+}
+
+/// One control tick at `time` (s, the controller's clock, non-decreasing) with the measured joint positions
+/// `q` (rad), velocities `qd` (rad/s) and the torso orientation `imu` (unit quaternion x, y, z, w: world from
+/// torso). Each measurement may be absent: NULL with length 0 (positions: tolerated for a few ticks; velocities
+/// and IMU: not needed). The commands into `*out`. Returns `BIPEDYN_STATUS_OK`, or
+/// `BIPEDYN_STATUS_CONTROLLER_FAULT` when the controller is in a fault state (NaN or infinite measurements,
+/// time going backwards, a late tick, tracking lost, …): `*out` is then written too, with the hold commands
+/// (to be applied) and the fault's code. No allocation, bounded work.
+///
+/// # Safety
+/// `controller` is NULL or a live handle; each array is NULL or points to its length of readable doubles; `out`
+/// is NULL or points to a writable `bipedyn_tick_output`.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn bipedyn_controller_tick(
+    controller: *mut bipedyn_controller,
+    time: f64,
+    q: *const f64,
+    q_len: usize,
+    qd: *const f64,
+    qd_len: usize,
+    imu: *const f64,
+    imu_len: usize,
+    out: *mut TickOutputC,
+) -> Status {
+    let r = (|| {
+        // SAFETY (the calls below): forwarded contracts.
+        let c = unsafe { handle(controller) }?;
+        check_out(out)?;
+        let q = unsafe { optional::<NQ>(q, q_len) }?;
+        let qd = unsafe { optional::<NQ>(qd, qd_len) }?;
+        let imu = unsafe { optional::<4>(imu, imu_len) }?;
+        let (o, s) = c.tick(time as Real, q, qd, imu);
+        unsafe { write_out(out, o) }?;
+        Ok(s)
+    })();
+    match r {
+        Ok(s) | Err(s) => s,
+    }
+}
+
+/// The last tick's commands (before the first tick: the standing commands of the start) into `*out`.
+///
+/// # Safety
+/// `controller` is NULL or a live handle; `out` is NULL or points to a writable `bipedyn_tick_output`.
+#[no_mangle]
+pub unsafe extern "C" fn bipedyn_controller_output(
+    controller: *mut bipedyn_controller,
+    out: *mut TickOutputC,
+) -> Status {
+    status((|| {
+        // SAFETY (both calls): forwarded contracts.
+        let c = unsafe { handle(controller) }?;
+        unsafe { write_out(out, TickOutputC::from_output(c.inner.output())) }
+    })())
+}
+
+/// Start (or resume) walking at the next tick. Refused while holding (`BIPEDYN_STATUS_REFUSED_HOLDING`) and at
+/// the end of a walk that cannot be walked again (`BIPEDYN_STATUS_REFUSED_CANNOT_RESTART`).
+///
+/// # Safety
+/// `controller` is NULL or a live handle.
+#[no_mangle]
+pub unsafe extern "C" fn bipedyn_controller_request_start(
+    controller: *mut bipedyn_controller,
+) -> Status {
+    status((|| {
+        // SAFETY: forwarded contract.
+        let c = unsafe { handle(controller) }?;
+        c.inner.request_start().map_err(refusal)
+    })())
+}
+
+/// Stop at the next tick: finish the current step and come to rest on both feet. Refused unless walking
+/// (`BIPEDYN_STATUS_REFUSED_NOT_WALKING`, `BIPEDYN_STATUS_REFUSED_HOLDING`).
+///
+/// # Safety
+/// `controller` is NULL or a live handle.
+#[no_mangle]
+pub unsafe extern "C" fn bipedyn_controller_request_stop(
+    controller: *mut bipedyn_controller,
+) -> Status {
+    status((|| {
+        // SAFETY: forwarded contract.
+        let c = unsafe { handle(controller) }?;
+        c.inner.request_stop().map_err(refusal)
+    })())
+}
+
+/// Emergency hold at the next tick: frozen at the pose measured then, zero velocity, gravity-holding torques.
+/// Latched until `bipedyn_controller_reset`. Always accepted.
+///
+/// # Safety
+/// `controller` is NULL or a live handle.
+#[no_mangle]
+pub unsafe extern "C" fn bipedyn_controller_request_hold(
+    controller: *mut bipedyn_controller,
+) -> Status {
+    status((|| {
+        // SAFETY: forwarded contract.
+        let c = unsafe { handle(controller) }?;
+        c.inner.request_hold();
+        Ok(())
+    })())
+}
+
+/// Leave Hold or Fault for Standing at the walk's first posture (the robot must be brought there; the tick
+/// clock starts afresh).
+///
+/// # Safety
+/// `controller` is NULL or a live handle.
+#[no_mangle]
+pub unsafe extern "C" fn bipedyn_controller_reset(controller: *mut bipedyn_controller) -> Status {
+    status((|| {
+        // SAFETY: forwarded contract.
+        let c = unsafe { handle(controller) }?;
+        c.inner.reset();
         Ok(())
     })())
 }

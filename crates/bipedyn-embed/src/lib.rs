@@ -21,14 +21,16 @@
 // The C ABI is this crate's purpose: raw pointers from C are checked and dereferenced here, each `unsafe` block
 // with its SAFETY argument. The rest of the workspace denies `unsafe_code`.
 #![allow(unsafe_code)]
-// `Real` is `f64` or `f32` depending on the build: a conversion `x as Real` is needed in one of them.
-#![allow(clippy::unnecessary_cast)]
+// `Real` is `f64` or `f32` depending on the build: the conversions `x as Real` and `f64::from(x)` are needed in
+// the single-precision one and are identities in the double one.
+#![allow(clippy::unnecessary_cast, clippy::useless_conversion)]
 
 extern crate alloc;
 
 // The simulator is not part of the C ABI; linking it checks that it builds and links without std.
 use bipedyn_sim as _;
 
+pub mod control;
 pub mod ffi;
 pub mod heap;
 pub mod robot;

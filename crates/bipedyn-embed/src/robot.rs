@@ -11,6 +11,7 @@ use bipedyn_core::math::Real;
 use bipedyn_core::model::biped11::{Biped11Params, LEFT_SOLE, RIGHT_SOLE};
 use bipedyn_core::{Data, FrameIndex, Model, SE3};
 
+use crate::ffi::BIPEDYN_NQ;
 use crate::status::Status;
 use bipedyn_control::servo::{ClampReport, ServoBank};
 
@@ -182,13 +183,13 @@ pub struct GaitSampleC {
     /// Soles on the ground: `BIPEDYN_SUPPORT_DOUBLE` (0), `_LEFT` (1), `_RIGHT` (2).
     pub support: i32,
     /// Joint angles (rad), biped11 order.
-    pub q: [f64; NQ],
+    pub q: [f64; BIPEDYN_NQ],
     /// Joint velocities (rad/s).
-    pub qd: [f64; NQ],
+    pub qd: [f64; BIPEDYN_NQ],
     /// Joint accelerations (rad/s²).
-    pub qdd: [f64; NQ],
+    pub qdd: [f64; BIPEDYN_NQ],
     /// Joint torques of the supported floating-base model (N·m): the planner's inverse dynamics.
-    pub torque: [f64; NQ],
+    pub torque: [f64; BIPEDYN_NQ],
 }
 
 /// A planned walk (the gait planner's output with its dynamics).

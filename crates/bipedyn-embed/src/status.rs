@@ -103,11 +103,17 @@ impl Status {
             Status::IndexOutOfRange => c"an index is out of range",
             Status::Other => c"an error of the library",
             Status::Misaligned => c"a pointer argument is not aligned for its type",
-            Status::ControllerFault => c"the controller is in a fault state: apply the hold commands, then reset",
+            Status::ControllerFault => {
+                c"the controller is in a fault state: apply the hold commands, then reset"
+            }
             Status::RefusedHolding => c"request refused: the controller holds; reset it first",
-            Status::RefusedCannotRestart => c"request refused: the walk has ended and cannot be walked again",
+            Status::RefusedCannotRestart => {
+                c"request refused: the walk has ended and cannot be walked again"
+            }
             Status::RefusedNotWalking => c"request refused: not walking, nothing to stop",
-            Status::PlanExceedsServos => c"the planned walk needs more joint speed or torque than the servos have",
+            Status::PlanExceedsServos => {
+                c"the planned walk needs more joint speed or torque than the servos have"
+            }
         }
     }
 }
@@ -117,7 +123,8 @@ impl From<bipedyn_control::Error> for Status {
         use bipedyn_control::Error as E;
         match &e {
             E::Core(c) => c.into(),
-            E::InvalidParameter { .. } => Status::InvalidParameter,
+            E::InvalidParameter { .. } | E::InvalidWalk { .. } => Status::InvalidParameter,
+            E::PlanExceedsServos { .. } => Status::PlanExceedsServos,
             // Servo identification runs offline, never through this library.
             E::InvalidLog { .. } | E::Unidentifiable { .. } => Status::Other,
         }

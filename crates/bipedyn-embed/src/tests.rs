@@ -67,12 +67,18 @@ fn the_static_heap_frees_counts_and_refuses() {
         // SAFETY: non-zero size; the block is freed with its layout.
         unsafe {
             let p = heap.alloc(layout);
-            assert!(!p.is_null(), "a freed block is reused: 100 × 20 kB fit in 64 kB");
+            assert!(
+                !p.is_null(),
+                "a freed block is reused: 100 × 20 kB fit in 64 kB"
+            );
             heap.dealloc(p, layout);
         }
     }
     let s = heap.stats();
-    assert_eq!((s.allocations, s.deallocations, s.failures, s.bytes_in_use), (100, 100, 0, 0));
+    assert_eq!(
+        (s.allocations, s.deallocations, s.failures, s.bytes_in_use),
+        (100, 100, 0, 0)
+    );
     assert_eq!(s.peak_bytes, 20_000);
     let huge = Layout::from_size_align(1 << 17, 8).unwrap();
     // SAFETY: non-zero size.
@@ -103,9 +109,22 @@ fn biped_entry_points_equal_the_core() {
     let mut tau = [0.0; 11];
     // SAFETY: every pointer points to its length of doubles.
     unsafe {
-        assert_eq!(bipedyn_biped_sole_pose(b, BIPEDYN_LEFT, q.as_ptr(), 11, pose.as_mut_ptr(), 16), Status::Ok);
         assert_eq!(
-            bipedyn_biped_rnea(b, q.as_ptr(), 11, v.as_ptr(), 11, a.as_ptr(), 11, tau.as_mut_ptr(), 11),
+            bipedyn_biped_sole_pose(b, BIPEDYN_LEFT, q.as_ptr(), 11, pose.as_mut_ptr(), 16),
+            Status::Ok
+        );
+        assert_eq!(
+            bipedyn_biped_rnea(
+                b,
+                q.as_ptr(),
+                11,
+                v.as_ptr(),
+                11,
+                a.as_ptr(),
+                11,
+                tau.as_mut_ptr(),
+                11
+            ),
             Status::Ok
         );
     }
@@ -114,7 +133,9 @@ fn biped_entry_points_equal_the_core() {
     let qr: Vec<_> = q.iter().map(|x| *x as bipedyn_core::Real).collect();
     let vr: Vec<_> = v.iter().map(|x| *x as bipedyn_core::Real).collect();
     let ar: Vec<_> = a.iter().map(|x| *x as bipedyn_core::Real).collect();
-    let m = bipedyn_core::frame_placement(&model, &mut data, &qr, model.frame_id(LEFT_SOLE).unwrap()).unwrap();
+    let m =
+        bipedyn_core::frame_placement(&model, &mut data, &qr, model.frame_id(LEFT_SOLE).unwrap())
+            .unwrap();
     assert_eq!(pose[3], f64::from(m.translation.x));
     assert_eq!(pose[7], f64::from(m.translation.y));
     assert_eq!(pose[11], f64::from(m.translation.z));
@@ -143,24 +164,60 @@ fn bad_input_gives_statuses() {
     // rejected before any read (misaligned).
     unsafe {
         let p = pose.as_mut_ptr();
-        assert_eq!(bipedyn_biped_sole_pose(null_mut(), 0, q.as_ptr(), 11, p, 16), Status::NullPointer);
-        assert_eq!(bipedyn_biped_sole_pose(b, 0, core::ptr::null(), 11, p, 16), Status::NullPointer);
-        assert_eq!(bipedyn_biped_sole_pose(b, 0, q.as_ptr(), 11, null_mut(), 16), Status::NullPointer);
-        assert_eq!(bipedyn_biped_sole_pose(b, 0, q.as_ptr(), 12, p, 16), Status::WrongLength);
-        assert_eq!(bipedyn_biped_sole_pose(b, 0, q.as_ptr(), 10, p, 16), Status::WrongLength);
-        assert_eq!(bipedyn_biped_sole_pose(b, 0, q.as_ptr(), 11, p, 17), Status::WrongLength);
-        assert_eq!(bipedyn_biped_sole_pose(b, 0, misaligned, 11, p, 16), Status::Misaligned);
-        assert_eq!(bipedyn_biped_sole_pose(b, 2, q.as_ptr(), 11, p, 16), Status::InvalidParameter);
-        assert_eq!(bipedyn_biped_sole_pose(b, 0, nan_q.as_ptr(), 11, p, 16), Status::NotFinite);
+        assert_eq!(
+            bipedyn_biped_sole_pose(null_mut(), 0, q.as_ptr(), 11, p, 16),
+            Status::NullPointer
+        );
+        assert_eq!(
+            bipedyn_biped_sole_pose(b, 0, core::ptr::null(), 11, p, 16),
+            Status::NullPointer
+        );
+        assert_eq!(
+            bipedyn_biped_sole_pose(b, 0, q.as_ptr(), 11, null_mut(), 16),
+            Status::NullPointer
+        );
+        assert_eq!(
+            bipedyn_biped_sole_pose(b, 0, q.as_ptr(), 12, p, 16),
+            Status::WrongLength
+        );
+        assert_eq!(
+            bipedyn_biped_sole_pose(b, 0, q.as_ptr(), 10, p, 16),
+            Status::WrongLength
+        );
+        assert_eq!(
+            bipedyn_biped_sole_pose(b, 0, q.as_ptr(), 11, p, 17),
+            Status::WrongLength
+        );
+        assert_eq!(
+            bipedyn_biped_sole_pose(b, 0, misaligned, 11, p, 16),
+            Status::Misaligned
+        );
+        assert_eq!(
+            bipedyn_biped_sole_pose(b, 2, q.as_ptr(), 11, p, 16),
+            Status::InvalidParameter
+        );
+        assert_eq!(
+            bipedyn_biped_sole_pose(b, 0, nan_q.as_ptr(), 11, p, 16),
+            Status::NotFinite
+        );
         assert!(pose.iter().all(|x| *x == 7.0), "outputs untouched on error");
         let mut tau = [0.0; 11];
         let z = [0.0f64; 11];
         let t = tau.as_mut_ptr();
-        assert_eq!(bipedyn_biped_rnea(b, z.as_ptr(), 11, nan_q.as_ptr(), 11, z.as_ptr(), 11, t, 11), Status::NotFinite);
+        assert_eq!(
+            bipedyn_biped_rnea(b, z.as_ptr(), 11, nan_q.as_ptr(), 11, z.as_ptr(), 11, t, 11),
+            Status::NotFinite
+        );
         let mut inf = z;
         inf[0] = f64::INFINITY;
-        assert_eq!(bipedyn_biped_rnea(b, z.as_ptr(), 11, z.as_ptr(), 11, inf.as_ptr(), 11, t, 11), Status::NotFinite);
-        assert_eq!(bipedyn_biped_rnea(b, z.as_ptr(), 11, z.as_ptr(), 11, z.as_ptr(), 11, t, 0), Status::WrongLength);
+        assert_eq!(
+            bipedyn_biped_rnea(b, z.as_ptr(), 11, z.as_ptr(), 11, inf.as_ptr(), 11, t, 11),
+            Status::NotFinite
+        );
+        assert_eq!(
+            bipedyn_biped_rnea(b, z.as_ptr(), 11, z.as_ptr(), 11, z.as_ptr(), 11, t, 0),
+            Status::WrongLength
+        );
         // A handle of another kind.
         let mut s = null_mut();
         assert_eq!(bipedyn_servos_for_biped(b, &mut s), Status::Ok);
@@ -169,23 +226,51 @@ fn bad_input_gives_statuses() {
             Status::InvalidHandle
         );
         let mut n = 0usize;
-        assert_eq!(bipedyn_walk_len(b.cast::<bipedyn_walk>(), &mut n), Status::InvalidHandle);
+        assert_eq!(
+            bipedyn_walk_len(b.cast::<bipedyn_walk>(), &mut n),
+            Status::InvalidHandle
+        );
         // Constructors: NULL out, bad numbers (and the handle set to NULL).
         assert_eq!(bipedyn_biped_servo_robot(null_mut()), Status::NullPointer);
         let mut h = b;
-        assert_eq!(bipedyn_biped_human(f64::NAN, 70.0, &mut h), Status::InvalidParameter);
+        assert_eq!(
+            bipedyn_biped_human(f64::NAN, 70.0, &mut h),
+            Status::InvalidParameter
+        );
         assert!(h.is_null());
-        assert_eq!(bipedyn_biped_human(1.75, -1.0, &mut h), Status::InvalidParameter);
-        assert_eq!(bipedyn_biped_human(1.75, f64::INFINITY, &mut h), Status::InvalidParameter);
+        assert_eq!(
+            bipedyn_biped_human(1.75, -1.0, &mut h),
+            Status::InvalidParameter
+        );
+        assert_eq!(
+            bipedyn_biped_human(1.75, f64::INFINITY, &mut h),
+            Status::InvalidParameter
+        );
         // Servo conversions.
         let mut pulses = [0.0; 11];
         let (mut rc, mut pc) = (0u32, 0u32);
         assert_eq!(
-            bipedyn_servos_to_pulses(s, nan_q.as_ptr(), 11, pulses.as_mut_ptr(), 11, &mut rc, &mut pc),
+            bipedyn_servos_to_pulses(
+                s,
+                nan_q.as_ptr(),
+                11,
+                pulses.as_mut_ptr(),
+                11,
+                &mut rc,
+                &mut pc
+            ),
             Status::NotFinite
         );
         assert_eq!(
-            bipedyn_servos_to_pulses(s, z.as_ptr(), 11, pulses.as_mut_ptr(), 11, null_mut(), &mut pc),
+            bipedyn_servos_to_pulses(
+                s,
+                z.as_ptr(),
+                11,
+                pulses.as_mut_ptr(),
+                11,
+                null_mut(),
+                &mut pc
+            ),
             Status::NullPointer
         );
         bipedyn_servos_free(s);
@@ -205,14 +290,44 @@ fn servo_conversions_round_trip_and_report_clamps() {
     // SAFETY: pointers to their lengths of doubles; live handles freed once.
     unsafe {
         assert_eq!(bipedyn_servos_for_biped(b, &mut s), Status::Ok);
-        assert_eq!(bipedyn_servos_to_pulses(s, angles.as_ptr(), 11, pulses.as_mut_ptr(), 11, &mut rc, &mut pc), Status::Ok);
+        assert_eq!(
+            bipedyn_servos_to_pulses(
+                s,
+                angles.as_ptr(),
+                11,
+                pulses.as_mut_ptr(),
+                11,
+                &mut rc,
+                &mut pc
+            ),
+            Status::Ok
+        );
         assert_eq!((rc, pc), (0, 0));
-        assert_eq!(bipedyn_servos_to_angles(s, pulses.as_ptr(), 11, back.as_mut_ptr(), 11), Status::Ok);
+        assert_eq!(
+            bipedyn_servos_to_angles(s, pulses.as_ptr(), 11, back.as_mut_ptr(), 11),
+            Status::Ok
+        );
         for k in 0..11 {
-            assert!((back[k] - angles[k]).abs() < 1e-12, "{k}: {} vs {}", back[k], angles[k]);
+            assert!(
+                (back[k] - angles[k]).abs() < 1e-12,
+                "{k}: {} vs {}",
+                back[k],
+                angles[k]
+            );
         }
         angles[3] = 100.0;
-        assert_eq!(bipedyn_servos_to_pulses(s, angles.as_ptr(), 11, pulses.as_mut_ptr(), 11, &mut rc, &mut pc), Status::Ok);
+        assert_eq!(
+            bipedyn_servos_to_pulses(
+                s,
+                angles.as_ptr(),
+                11,
+                pulses.as_mut_ptr(),
+                11,
+                &mut rc,
+                &mut pc
+            ),
+            Status::Ok
+        );
         assert_eq!(rc, 1 << 3, "joint 3 clamped to its range");
         bipedyn_servos_free(s);
         bipedyn_biped_free(b);
@@ -237,7 +352,13 @@ const STOP_AT_TICK: usize = 1800;
 const ROW: usize = 5 + 4 * 11;
 
 fn record(rows: &mut Vec<f64>, o: &TickOutputC, pulses: &[f64; 11], clamped: u32) {
-    rows.extend_from_slice(&[o.time, o.walk_time, f64::from(o.state), f64::from(o.support), f64::from(clamped)]);
+    rows.extend_from_slice(&[
+        o.time,
+        o.walk_time,
+        f64::from(o.state),
+        f64::from(o.support),
+        f64::from(clamped),
+    ]);
     rows.extend_from_slice(&o.position);
     rows.extend_from_slice(&o.velocity);
     rows.extend_from_slice(&o.torque);
@@ -270,7 +391,12 @@ fn rust_run() -> Vec<f64> {
         assert_eq!(s, Status::Ok, "tick {k}: {o:?}");
         let mut p = [0.0 as Real; 11];
         let masks = servos.to_pulses(&reals(&o.position), &mut p).unwrap();
-        record(&mut rows, &o, &p.map(f64::from), masks.range | (masks.pulse << 16));
+        record(
+            &mut rows,
+            &o,
+            &p.map(f64::from),
+            masks.range | (masks.pulse << 16),
+        );
         q = o.position;
     }
     rows
@@ -300,10 +426,34 @@ fn abi_run() -> Vec<f64> {
                 assert_eq!(bipedyn_controller_request_stop(c), Status::Ok);
             }
             let t = k as f64 / 200.0;
-            assert_eq!(bipedyn_controller_tick(c, t, q.as_ptr(), 11, core::ptr::null(), 0, core::ptr::null(), 0, &mut o), Status::Ok);
+            assert_eq!(
+                bipedyn_controller_tick(
+                    c,
+                    t,
+                    q.as_ptr(),
+                    11,
+                    core::ptr::null(),
+                    0,
+                    core::ptr::null(),
+                    0,
+                    &mut o
+                ),
+                Status::Ok
+            );
             let mut p = [0.0; 11];
             let (mut rc, mut pc) = (0, 0);
-            assert_eq!(bipedyn_servos_to_pulses(s, o.position.as_ptr(), 11, p.as_mut_ptr(), 11, &mut rc, &mut pc), Status::Ok);
+            assert_eq!(
+                bipedyn_servos_to_pulses(
+                    s,
+                    o.position.as_ptr(),
+                    11,
+                    p.as_mut_ptr(),
+                    11,
+                    &mut rc,
+                    &mut pc
+                ),
+                Status::Ok
+            );
             record(&mut rows, &o, &p, rc | (pc << 16));
             q = o.position;
         }
@@ -323,20 +473,38 @@ fn reference_walk() {
     assert_eq!(rows.len(), WALK_TICKS * ROW);
     let abi = abi_run();
     assert!(
-        rows.iter().zip(&abi).all(|(a, b)| a.to_bits() == b.to_bits()),
+        rows.iter()
+            .zip(&abi)
+            .all(|(a, b)| a.to_bits() == b.to_bits()),
         "the C ABI changes the numbers"
     );
     let state = |k: usize| rows[k * ROW + 2] as i32;
     let support = |k: usize| rows[k * ROW + 3] as i32;
-    let walking = (0..WALK_TICKS).filter(|&k| state(k) == BIPEDYN_STATE_WALKING).count();
-    let single = (0..WALK_TICKS).filter(|&k| support(k) != BIPEDYN_SUPPORT_DOUBLE).count();
-    assert!(walking >= STOP_AT_TICK - 10, "walking until the stop: {walking} ticks");
+    let walking = (0..WALK_TICKS)
+        .filter(|&k| state(k) == BIPEDYN_STATE_WALKING)
+        .count();
+    let single = (0..WALK_TICKS)
+        .filter(|&k| support(k) != BIPEDYN_SUPPORT_DOUBLE)
+        .count();
+    assert!(
+        walking >= STOP_AT_TICK - 10,
+        "walking until the stop: {walking} ticks"
+    );
     assert!(single > WALK_TICKS / 3, "single support: {single} ticks");
     let last = state(WALK_TICKS - 1);
-    assert!(last == BIPEDYN_STATE_STOPPING || last == BIPEDYN_STATE_STANDING, "after the stop: {last}");
+    assert!(
+        last == BIPEDYN_STATE_STOPPING || last == BIPEDYN_STATE_STANDING,
+        "after the stop: {last}"
+    );
     // The commands move: the walk is not a standing still.
     let q0 = &rows[5..16];
-    let moved = (0..WALK_TICKS).map(|k| (0..11).map(|j| (rows[k * ROW + 5 + j] - q0[j]).abs()).fold(0.0, f64::max)).fold(0.0, f64::max);
+    let moved = (0..WALK_TICKS)
+        .map(|k| {
+            (0..11)
+                .map(|j| (rows[k * ROW + 5 + j] - q0[j]).abs())
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max);
     assert!(moved > 0.1, "largest joint excursion {moved} rad");
     if let Some(path) = std::env::var_os("BIPEDYN_EMBED_REFERENCE") {
         let bytes: Vec<u8> = rows.iter().flat_map(|x| x.to_ne_bytes()).collect();

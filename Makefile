@@ -70,7 +70,7 @@ nostd:
 ## linked with the static library alone, run: bit for bit against the reference, 0 allocations over
 ## 1,000,000 ticks, bad input from C. Then the single-precision build (embed-f32).
 embed: nostd
-	BIPEDYN_EMBED_REFERENCE=$(EMBED_REFERENCE) $(EMBED_CARGO) test --manifest-path $(EMBED)/Cargo.toml
+	BIPEDYN_EMBED_REFERENCE=$(EMBED_REFERENCE) $(EMBED_CARGO) test --manifest-path $(EMBED)/Cargo.toml --lib
 	gcc $(EMBED_CFLAGS) -I $(EMBED)/include $(EMBED)/c/walk.c $(EMBED_TARGET_DIR)/release/libbipedyn_embed.a \
 		-lm -o $(EMBED_TARGET_DIR)/walk
 	$(EMBED_TARGET_DIR)/walk $(EMBED_REFERENCE)

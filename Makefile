@@ -3,7 +3,7 @@ SHELL := /bin/bash
 CARGO ?= cargo
 EMBED_TARGET_DIR ?= target/embed
 
-.PHONY: demo test rust-test py-test py-install lint nostd embed embed-f32 embed-header bench py-bench fuzz clean
+.PHONY: demo test rust-test py-test py-install lint nostd embed embed-f32 embed-header f32 bench py-bench fuzz clean
 
 ## Python: a virtual environment with the wheel built from this tree and its dependencies (from PyPI).
 VENV ?= .venv
@@ -22,8 +22,9 @@ py-install: $(PY)
 demo: py-install
 	$(PY) -m bipedyn demo --out $(OUT)
 
-## Every test: formatting, lints (clippy, rustdoc), Rust tests, the no_std build and its C program, pytest.
-test: lint rust-test embed py-test
+## Every test: formatting, lints (clippy, rustdoc), Rust tests, the no_std build and its C program (f64 and f32),
+## the single-precision check of the core, pytest.
+test: lint rust-test embed f32 py-test
 
 ## Python: ruff (rules and line length in pyproject.toml) and mypy --strict on python/bipedyn, both installed into
 ## .venv with the packages the code imports (no wheel build needed: mypy reads the stubs of bipedyn._native).
@@ -84,6 +85,19 @@ embed-f32:
 ## Regenerates include/bipedyn.h with cbindgen (the crate's test `header_is_up_to_date` checks it).
 embed-header:
 	BIPEDYN_BLESS=1 $(EMBED_CARGO) test --manifest-path $(EMBED)/Cargo.toml --lib header_is_up_to_date
+
+## Single precision (feature `f32` of bipedyn-core, forwarded by bipedyn-control): the f64 build of the check
+## writes the reference walks (bit for bit) to $(F32_REFERENCE), the f32 build plans the same walks and compares
+## (crates/bipedyn-core/tests/f32_check.rs); then the f32 builds of the core without std and of the control
+## crate, their lints and the control crate's tests in f32.
+F32_REFERENCE ?= target/f32-reference.txt
+f32:
+	BIPEDYN_F32_REFERENCE="$(abspath $(F32_REFERENCE))" $(CARGO) test -p bipedyn-core --test f32_check
+	BIPEDYN_F32_REFERENCE="$(abspath $(F32_REFERENCE))" $(CARGO) test -p bipedyn-core --features f32 --test f32_check
+	$(CARGO) build -p bipedyn-core --no-default-features --features libm,f32
+	$(CARGO) clippy -p bipedyn-core -p bipedyn-control --features f32 --all-targets -- -D warnings
+	$(CARGO) test -p bipedyn-core --features f32 --lib
+	$(CARGO) test -p bipedyn-control --features f32
 
 ## Criterion benchmarks (release, lto). Medians are reported in the README.
 bench:

@@ -16,8 +16,9 @@
 use alloc::string::String;
 
 use crate::error::{Error, Result};
+use crate::math::Real;
 
-fn invalid(name: &str, value: f64, reason: &'static str) -> Error {
+fn invalid(name: &str, value: Real, reason: &'static str) -> Error {
     Error::InvalidParameter {
         name: String::from(name),
         value,
@@ -26,7 +27,7 @@ fn invalid(name: &str, value: f64, reason: &'static str) -> Error {
 }
 
 /// `Ok` if `value` is finite and strictly positive, else [`Error::InvalidParameter`] naming `name`.
-pub fn positive(name: &str, value: f64) -> Result<()> {
+pub fn positive(name: &str, value: Real) -> Result<()> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
@@ -35,7 +36,7 @@ pub fn positive(name: &str, value: f64) -> Result<()> {
 }
 
 /// `Ok` if `value` is finite and ≥ 0, else [`Error::InvalidParameter`] naming `name`.
-pub fn non_negative(name: &str, value: f64) -> Result<()> {
+pub fn non_negative(name: &str, value: Real) -> Result<()> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
@@ -44,7 +45,7 @@ pub fn non_negative(name: &str, value: f64) -> Result<()> {
 }
 
 /// `Ok` if `value` is finite, else [`Error::InvalidParameter`] naming `name`.
-pub fn finite(name: &str, value: f64) -> Result<()> {
+pub fn finite(name: &str, value: Real) -> Result<()> {
     if value.is_finite() {
         Ok(())
     } else {
@@ -54,7 +55,7 @@ pub fn finite(name: &str, value: f64) -> Result<()> {
 
 /// `Ok` if every entry of `x` is finite, else [`Error::NonFinite`] with the index and value of the first
 /// entry that is not.
-pub fn finite_slice(what: &'static str, x: &[f64]) -> Result<()> {
+pub fn finite_slice(what: &'static str, x: &[Real]) -> Result<()> {
     // One branch-free pass (vectorised); the position is looked up only on failure.
     if all_finite(x) {
         return Ok(());
@@ -68,7 +69,7 @@ pub fn finite_slice(what: &'static str, x: &[f64]) -> Result<()> {
 /// True if every entry is finite: one pass without branches (`0 · x` is ±0 for a finite `x`, NaN otherwise,
 /// summed in four lanes), which the compiler vectorises.
 #[inline]
-fn all_finite(x: &[f64]) -> bool {
+fn all_finite(x: &[Real]) -> bool {
     let mut acc = [0.0; 4];
     let mut chunks = x.chunks_exact(4);
     for c in &mut chunks {
@@ -83,13 +84,13 @@ fn all_finite(x: &[f64]) -> bool {
 }
 
 /// [`finite_slice`] of a state vector (an integrator's or a walker's state).
-pub fn check_state(what: &'static str, x: &[f64]) -> Result<()> {
+pub fn check_state(what: &'static str, x: &[Real]) -> Result<()> {
     finite_slice(what, x)
 }
 
 /// `Ok` if `x` has length `expected` ([`Error::SizeMismatch`] otherwise) and only finite entries
 /// ([`finite_slice`]).
-pub fn check_vector(what: &'static str, x: &[f64], expected: usize) -> Result<()> {
+pub fn check_vector(what: &'static str, x: &[Real], expected: usize) -> Result<()> {
     if x.len() != expected {
         return Err(Error::SizeMismatch {
             what,
@@ -102,7 +103,7 @@ pub fn check_vector(what: &'static str, x: &[f64], expected: usize) -> Result<()
 
 /// `Ok` if every entry of a result is finite, else [`Error::NonFiniteResult`] with the index of the first
 /// entry that is not.
-pub fn check_result(what: &'static str, x: &[f64]) -> Result<()> {
+pub fn check_result(what: &'static str, x: &[Real]) -> Result<()> {
     // One branch-free pass (the compiler vectorises it); the position is looked up only on failure.
     if all_finite(x) {
         return Ok(());
@@ -111,7 +112,7 @@ pub fn check_result(what: &'static str, x: &[f64]) -> Result<()> {
         .iter()
         .enumerate()
         .find(|(_, v)| !v.is_finite())
-        .unwrap_or((0, &f64::NAN));
+        .unwrap_or((0, &Real::NAN));
     Err(Error::NonFiniteResult { what, index, value })
 }
 
@@ -149,7 +150,7 @@ mod tests {
     use super::*;
     use crate::spatial::SE3;
 
-    fn param(e: Error) -> (String, f64, &'static str) {
+    fn param(e: Error) -> (String, Real, &'static str) {
         match e {
             Error::InvalidParameter {
                 name,
@@ -162,8 +163,8 @@ mod tests {
 
     #[test]
     fn positive_refuses_zero_negative_and_non_finite() {
-        positive("P.x", 1e-300).unwrap();
-        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        positive("P.x", Real::MIN_POSITIVE).unwrap();
+        for bad in [0.0, -1.0, Real::NAN, Real::INFINITY] {
             let (name, value, reason) = param(positive("P.x", bad).unwrap_err());
             assert_eq!(name, "P.x");
             assert!(value.to_bits() == bad.to_bits());
@@ -174,7 +175,7 @@ mod tests {
     #[test]
     fn non_negative_accepts_zero() {
         non_negative("P.x", 0.0).unwrap();
-        for bad in [-1e-300, f64::NAN, f64::NEG_INFINITY] {
+        for bad in [-Real::MIN_POSITIVE, Real::NAN, Real::NEG_INFINITY] {
             let (name, _, reason) = param(non_negative("P.x", bad).unwrap_err());
             assert_eq!((name.as_str(), reason), ("P.x", "must be finite and ≥ 0"));
         }
@@ -182,8 +183,8 @@ mod tests {
 
     #[test]
     fn finite_accepts_any_finite_value() {
-        finite("P.x", -1e300).unwrap();
-        let (name, _, reason) = param(finite("P.x", f64::NAN).unwrap_err());
+        finite("P.x", -Real::MAX).unwrap();
+        let (name, _, reason) = param(finite("P.x", Real::NAN).unwrap_err());
         assert_eq!((name.as_str(), reason), ("P.x", "must be finite"));
     }
 
@@ -191,19 +192,19 @@ mod tests {
     fn finite_slice_and_check_state_name_the_first_bad_index() {
         finite_slice("x", &[0.0, 1.0]).unwrap();
         finite_slice("x", &[]).unwrap();
-        let e = finite_slice("x", &[0.1, f64::NAN, 0.2, f64::INFINITY]).unwrap_err();
+        let e = finite_slice("x", &[0.1, Real::NAN, 0.2, Real::INFINITY]).unwrap_err();
         assert!(
             matches!(e, Error::NonFinite { what: "x", index: 1, value } if value.is_nan()),
             "{e}"
         );
         assert_eq!(e.to_string(), "x[1] = NaN is not finite");
-        let e = check_state("state", &[0.0, 0.0, f64::NEG_INFINITY]).unwrap_err();
+        let e = check_state("state", &[0.0, 0.0, Real::NEG_INFINITY]).unwrap_err();
         assert_eq!(
             e,
             Error::NonFinite {
                 what: "state",
                 index: 2,
-                value: f64::NEG_INFINITY
+                value: Real::NEG_INFINITY
             }
         );
     }
@@ -212,14 +213,14 @@ mod tests {
     fn check_vector_checks_the_size_first() {
         check_vector("q", &[0.0; 3], 3).unwrap();
         assert_eq!(
-            check_vector("q", &[f64::NAN; 2], 3).unwrap_err(),
+            check_vector("q", &[Real::NAN; 2], 3).unwrap_err(),
             Error::SizeMismatch {
                 what: "q",
                 expected: 3,
                 got: 2
             }
         );
-        let e = check_vector("q", &[0.0, 0.0, f64::INFINITY], 3).unwrap_err();
+        let e = check_vector("q", &[0.0, 0.0, Real::INFINITY], 3).unwrap_err();
         assert!(
             matches!(
                 e,
@@ -235,14 +236,14 @@ mod tests {
 
     #[test]
     fn check_result_names_the_first_bad_index() {
-        check_result("tau", &[1e308, -1e308]).unwrap();
-        let e = check_result("tau", &[1.0, 2.0, f64::INFINITY, f64::NAN]).unwrap_err();
+        check_result("tau", &[Real::MAX, -Real::MAX]).unwrap();
+        let e = check_result("tau", &[1.0, 2.0, Real::INFINITY, Real::NAN]).unwrap_err();
         assert_eq!(
             e,
             Error::NonFiniteResult {
                 what: "tau",
                 index: 2,
-                value: f64::INFINITY
+                value: Real::INFINITY
             }
         );
     }
@@ -251,7 +252,7 @@ mod tests {
     fn check_placements_names_placement_and_coordinate() {
         let mut m = [SE3::identity(); 3];
         check_placements("oMf", &m).unwrap();
-        m[2].translation.y = f64::NAN;
+        m[2].translation.y = Real::NAN;
         let e = check_placements("oMf", &m).unwrap_err();
         assert!(
             matches!(
@@ -269,9 +270,9 @@ mod tests {
     #[test]
     fn finite_slice_finds_every_non_finite_value_in_every_lane() {
         for n in [0, 1, 3, 4, 5, 17] {
-            let x: alloc::vec::Vec<f64> = (0..n).map(|k| k as f64 * 0.5 - 3.0).collect();
+            let x: alloc::vec::Vec<Real> = (0..n).map(|k| k as Real * 0.5 - 3.0).collect();
             assert!(super::finite_slice("x", &x).is_ok());
-            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for bad in [Real::NAN, Real::INFINITY, Real::NEG_INFINITY] {
                 for i in 0..n {
                     let mut y = x.clone();
                     y[i] = bad;

@@ -78,9 +78,16 @@ embed: nostd
 	$(MAKE) embed-f32
 
 ## Single precision: the static library with `--features f32` (Real = f32, the C ABI still in double), the same
-## C program against the f64 reference within the tolerances stated in walk.c.
+## C program against the f64 reference (made by `embed`) within the tolerances stated in walk.c.
+EMBED_F32_TARGET_DIR ?= target/embed-f32
 embed-f32:
-	@echo "embed-f32: the single-precision build is not wired yet (feature f32 of bipedyn-core pending)"
+	CARGO_TARGET_DIR=$(abspath $(EMBED_F32_TARGET_DIR)) $(CARGO) build --release --manifest-path $(EMBED)/Cargo.toml \
+		--no-default-features --features f32
+	CARGO_TARGET_DIR=$(abspath $(EMBED_F32_TARGET_DIR)) $(CARGO) clippy --manifest-path $(EMBED)/Cargo.toml \
+		--no-default-features --features f32 --lib -- -D warnings
+	gcc $(EMBED_CFLAGS) -I $(EMBED)/include $(EMBED)/c/walk.c $(EMBED_F32_TARGET_DIR)/release/libbipedyn_embed.a \
+		-lm -o $(EMBED_F32_TARGET_DIR)/walk
+	$(EMBED_F32_TARGET_DIR)/walk $(EMBED_REFERENCE)
 
 ## Regenerates include/bipedyn.h with cbindgen (the crate's test `header_is_up_to_date` checks it).
 embed-header:

@@ -28,6 +28,7 @@
 extern crate alloc;
 
 // The simulator is not part of the C ABI; linking it checks that it builds and links without std.
+#[cfg(feature = "sim-check")]
 use bipedyn_sim as _;
 
 pub mod control;

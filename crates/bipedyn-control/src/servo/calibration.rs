@@ -141,7 +141,7 @@ pub struct ServoCalibration {
 }
 
 /// Pulse width per radian of the typical hobby servo: 500–2500 µs over 180°.
-pub const TYPICAL_PULSE_PER_RAD: Real = 2000.0 / core::f64::consts::PI;
+pub const TYPICAL_PULSE_PER_RAD: Real = 2000.0 / core::f64::consts::PI as Real;
 
 impl ServoCalibration {
     /// A typical hobby servo (500–2500 µs over 180°, centre 1500 µs) on a joint of range `limits`, mounted so

@@ -89,7 +89,7 @@ pub struct ServoParams {
 }
 
 /// Pulse width per radian of the preset's servos (µs/rad): 500–2500 µs over 180°.
-const PRESET_PULSE_PER_RAD: Real = 2000.0 / core::f64::consts::PI;
+const PRESET_PULSE_PER_RAD: Real = 2000.0 / core::f64::consts::PI as Real;
 
 impl ServoParams {
     /// The servos of [`Biped11Params::servo_robot`](bipedyn_core::model::biped11::Biped11Params::servo_robot):
@@ -124,7 +124,7 @@ impl ServoParams {
     /// Hz (e.g. 333 or 1000): a 12-bit magnetic encoder (2π/4096 rad) for both its sensor and its command
     /// resolution (estimates).
     pub fn smart_bus(rate: Real) -> Self {
-        let q = 2.0 * core::f64::consts::PI / 4096.0;
+        let q = 2.0 * core::f64::consts::PI as Real / 4096.0;
         Self {
             command_rate: rate,
             command_quantum: q,

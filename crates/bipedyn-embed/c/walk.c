@@ -48,16 +48,32 @@ static void expect(bipedyn_status got, bipedyn_status want, const char *what) {
 }
 
 /* Builds the robot, the walk (14 steps: longer than 10 s), the controller and the servo calibrations. */
+static unsigned long long heap_in_use(void) {
+    bipedyn_heap_counters h;
+    expect(bipedyn_heap_stats(&h), BIPEDYN_STATUS_OK, "heap counters");
+    return (unsigned long long)h.bytes_in_use;
+}
+
 static void build(bipedyn_biped **biped, bipedyn_walk **walk, bipedyn_controller **ctrl, bipedyn_servos **servos) {
     bipedyn_walk_params wp;
     bipedyn_controller_options co;
+    bipedyn_heap_counters h;
+    unsigned long long h0 = heap_in_use(), h1, h2, h3;
+    size_t n = 0;
     expect(bipedyn_biped_servo_robot(biped), BIPEDYN_STATUS_OK, "servo robot");
+    h1 = heap_in_use();
     expect(bipedyn_walk_params_default(*biped, &wp), BIPEDYN_STATUS_OK, "default walk parameters");
     wp.steps = 14;
     expect(bipedyn_walk_plan(*biped, &wp, walk), BIPEDYN_STATUS_OK, "plan the walk");
+    h2 = heap_in_use();
     expect(bipedyn_controller_options_default(&co), BIPEDYN_STATUS_OK, "default controller options");
     expect(bipedyn_controller_new(*biped, *walk, &co, ctrl), BIPEDYN_STATUS_OK, "controller");
+    h3 = heap_in_use();
     expect(bipedyn_servos_for_biped(*biped, servos), BIPEDYN_STATUS_OK, "servo calibrations");
+    expect(bipedyn_walk_len(*walk, &n), BIPEDYN_STATUS_OK, "walk length");
+    expect(bipedyn_heap_stats(&h), BIPEDYN_STATUS_OK, "heap counters");
+    printf("heap (bytes): biped %llu, walk of %zu samples %llu, controller %llu, servos %llu; peak %llu\n", h1 - h0,
+           n, h2 - h1, h3 - h2, (unsigned long long)h.bytes_in_use - h3, (unsigned long long)h.peak_bytes);
     if (!*biped || !*walk || !*ctrl || !*servos) {
         fprintf(stderr, "cannot go on without the handles\n");
         exit(1);
@@ -338,6 +354,10 @@ static void bad_input(bipedyn_biped *biped, bipedyn_walk *walk, bipedyn_controll
     expect(bipedyn_walk_params_default(biped, &wp), BIPEDYN_STATUS_OK, "default walk parameters");
     wp.steps = 0;
     expect(bipedyn_walk_plan(biped, &wp, &w), BIPEDYN_STATUS_INVALID_PARAMETER, "plan of 0 steps");
+    /* A walk too large for the static heap (2000 steps: 220,000 samples, 300 MB) is a status, not an abort. */
+    expect(bipedyn_walk_params_default(biped, &wp), BIPEDYN_STATUS_OK, "default walk parameters");
+    wp.steps = 2000;
+    expect(bipedyn_walk_plan(biped, &wp, &w), BIPEDYN_STATUS_OUT_OF_MEMORY, "a walk larger than the heap");
     expect(bipedyn_controller_options_default(&co), BIPEDYN_STATUS_OK, "default options");
     co.stop_ramp = NAN;
     expect(bipedyn_controller_new(biped, walk, &co, &c), BIPEDYN_STATUS_INVALID_PARAMETER, "a NaN stop ramp");

@@ -197,6 +197,10 @@ impl Controller {
         options: &ControllerOptionsC,
     ) -> Result<Self, Status> {
         let options = options.to_options()?;
+        // The controller keeps a copy of the walk (and builds its own model and workspace).
+        crate::robot::require_free(
+            crate::robot::walk_bytes(walk.len()).saturating_add(crate::robot::BIPED_BYTES),
+        )?;
         Ok(Self {
             inner: WalkingController::new(&biped.params, &walk.walk, &options)?,
         })

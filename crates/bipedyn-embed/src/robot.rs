@@ -36,6 +36,34 @@ pub fn try_box<T>(value: T) -> Result<Box<T>, Status> {
     }
 }
 
+/// Heap bytes a planned walk of `samples` samples takes, with its planning scratch, as a pre-flight bound:
+/// 180 scalars per sample plus 64 KiB. Measured on the servo robot (c/walk.c prints it): 2401 samples take
+/// 2,775,473 bytes in double precision (144.5 doubles per sample), about half in single precision; the bound
+/// leaves 25 % for the allocator's overhead and fragmentation.
+pub fn walk_bytes(samples: usize) -> usize {
+    samples
+        .saturating_mul(180 * core::mem::size_of::<Real>())
+        .saturating_add(64 << 10)
+}
+
+/// [`Status::OutOfMemory`] unless the static heap has `bytes` free. The model builder, the gait planner and the
+/// controller's constructor allocate with the infallible `Vec` calls of the core (a failure there would end in
+/// the allocation-error handler, which aborts): the constructors check this first, so that a walk too large for
+/// the heap is a status. A pre-flight check, not a guarantee against fragmentation: size the heap with the
+/// margin of [`walk_bytes`].
+pub fn require_free(bytes: usize) -> Result<(), Status> {
+    let s = crate::heap::ALLOCATOR.stats();
+    let free = s.capacity.saturating_sub(s.bytes_in_use);
+    if (free as u128) < bytes as u128 {
+        Err(Status::OutOfMemory)
+    } else {
+        Ok(())
+    }
+}
+
+/// Bytes checked free before building a biped (its model and Data take 47 kB in double precision).
+pub(crate) const BIPED_BYTES: usize = 128 << 10;
+
 /// The paper's 11-joint biped: its parameters, its model (fixed base at the torso) and the model's workspace.
 pub struct Biped {
     /// The parameters the model was built from.
@@ -56,6 +84,7 @@ pub(crate) const RIGHT: i32 = 1;
 impl Biped {
     /// Builds the model of `params` and its workspace.
     pub fn new(params: Biped11Params) -> Result<Self, Status> {
+        require_free(BIPED_BYTES)?;
         let model = params.build()?;
         let data = Data::try_new(&model)?;
         let soles = [model.frame_id(LEFT_SOLE)?, model.frame_id(RIGHT_SOLE)?];
@@ -210,6 +239,13 @@ impl PlannedWalk {
     /// Plans a walk of `biped` (the gait planner of section VI.A, checked for stability).
     pub fn plan(biped: &Biped, params: &WalkParamsC) -> Result<Self, Status> {
         let params = params.to_params(&biped.params);
+        params.validate(&biped.params)?;
+        // The planner's own bound on the sample count (`MAX_WALK_SAMPLES`) is checked by `plan`; this one is
+        // the heap's.
+        let samples = params.duration() * params.sample_rate;
+        if samples < 1e9 {
+            require_free(walk_bytes(samples as usize + 2))?;
+        }
         Ok(Self {
             walk: bipedyn_core::gait::dynamics::plan(&biped.params, &params)?,
         })

@@ -59,6 +59,7 @@ pub enum Error {
         /// What is wrong.
         reason: String,
     },
+    // --- end controller ---
 }
 
 /// Shows a list of limit excesses separated by `; `.

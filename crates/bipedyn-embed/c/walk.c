@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "bipedyn.h"
 
@@ -239,9 +240,11 @@ static void count_allocations(bipedyn_controller *ctrl, bipedyn_servos *servos) 
     uint32_t rc, pc;
     long k, walking = 0;
     bipedyn_status s;
+    clock_t cpu;
     expect(bipedyn_controller_output(ctrl, &out), BIPEDYN_STATUS_OK, "output");
     memcpy(q, out.position, sizeof q);
     expect(bipedyn_heap_stats(&before), BIPEDYN_STATUS_OK, "heap counters");
+    cpu = clock();
     for (k = 0; k < COUNT_TICKS; k++) {
         if (out.state == BIPEDYN_STATE_STANDING) {
             s = bipedyn_controller_request_start(ctrl);
@@ -260,7 +263,9 @@ static void count_allocations(bipedyn_controller *ctrl, bipedyn_servos *servos) 
         }
         memcpy(q, out.position, sizeof q);
     }
+    cpu = clock() - cpu;
     expect(bipedyn_heap_stats(&after), BIPEDYN_STATUS_OK, "heap counters");
+    printf("%.2f µs of CPU per tick and pulse conversion (this machine)\n", 1e6 * (double)cpu / CLOCKS_PER_SEC / COUNT_TICKS);
     printf("%ld ticks (%ld walking): %llu allocations, %llu frees; heap: %llu bytes in use, peak %llu of %llu\n",
            k, walking, (unsigned long long)(after.allocations - before.allocations),
            (unsigned long long)(after.deallocations - before.deallocations), (unsigned long long)after.bytes_in_use,
@@ -400,6 +405,14 @@ static void bad_input(bipedyn_biped *biped, bipedyn_walk *walk, bipedyn_controll
     imu[3] = INFINITY;
     expect(bipedyn_controller_tick(ctrl, 3.0, q, BIPEDYN_NQ, NULL, 0, imu, 4, &out),
            BIPEDYN_STATUS_CONTROLLER_FAULT, "an infinite quaternion");
+    expect(bipedyn_controller_reset(ctrl), BIPEDYN_STATUS_OK, "reset");
+    /* Positions missing (NULL, 0): tolerated for max_missing_ticks (2) ticks, then a fault. */
+    expect(bipedyn_controller_tick(ctrl, 3.0, NULL, 0, NULL, 0, NULL, 0, &out), BIPEDYN_STATUS_OK, "missing 1");
+    expect(bipedyn_controller_tick(ctrl, 3.005, NULL, 0, NULL, 0, NULL, 0, &out), BIPEDYN_STATUS_OK, "missing 2");
+    if (out.missing_ticks != 2) fail("two ticks without positions counted");
+    expect(bipedyn_controller_tick(ctrl, 3.01, NULL, 0, NULL, 0, NULL, 0, &out), BIPEDYN_STATUS_CONTROLLER_FAULT,
+           "missing 3");
+    if (out.fault != BIPEDYN_FAULT_MISSING_MEASUREMENT) fail("three ticks without positions: its fault");
     expect(bipedyn_controller_reset(ctrl), BIPEDYN_STATUS_OK, "reset");
     expect(bipedyn_controller_request_stop(ctrl), BIPEDYN_STATUS_REFUSED_NOT_WALKING, "stop while standing");
     expect(bipedyn_controller_request_hold(ctrl), BIPEDYN_STATUS_OK, "hold");

@@ -7,8 +7,11 @@
 //!
 //! The buffer is [`HEAP_BYTES`] long: 16 MiB unless the build sets the environment variable
 //! `BIPEDYN_EMBED_HEAP_BYTES` (decimal bytes) — a microcontroller build sets what its RAM allows. An allocation
-//! that does not fit returns null to the caller inside Rust: the library's constructors reserve with fallible
-//! calls (`try_reserve`, `Data::try_new`) and report [`Status::OutOfMemory`](crate::status::Status::OutOfMemory).
+//! that does not fit returns null to its caller inside Rust. The library's own boxes (the handles) and the
+//! core's `Data::try_new` are fallible and report [`Status::OutOfMemory`](crate::status::Status::OutOfMemory);
+//! the core's model builder, gait planner and the controller's constructor allocate infallibly (a null there
+//! ends in the allocation-error handler, which panics, hence aborts), so the constructors first check the free
+//! heap against a measured bound ([`require_free`](crate::robot::require_free)).
 //!
 //! The spin lock is never contended in the intended use (allocation at start-up from one context). An interrupt
 //! handler that allocates while the main loop holds the lock would spin forever: call the library's

@@ -24,7 +24,7 @@
 #define WALK_TICKS 2000           /* 10 s at 200 Hz */
 #define COUNT_TICKS 1000000       /* the allocation count */
 #define STOP_AT_TICK 1800         /* a stop request at 9 s: the run ends stopping/standing */
-#define ROW (5 + 4 * BIPEDYN_NQ)  /* doubles recorded per tick, see record() */
+#define ROW (5 + 5 * BIPEDYN_NQ)  /* doubles recorded per tick, see record() */
 
 /* Tolerances of a single-precision library against the double reference (see README "Single precision"). */
 #define F32_ANGLE_TOL 1e-4        /* rad: position targets (measured 1.1e-5) */
@@ -32,6 +32,7 @@
 #define F32_TORQUE_TOL 1e-2       /* N·m at |τ| ≪ 1 N·m, growing by F32_TORQUE_REL·|τ| (measured 3e-3) */
 #define F32_TORQUE_REL 1e-2
 #define F32_PULSE_TOL 0.1         /* µs (the pulse of 1e-4 rad is 0.064 µs) */
+#define F32_TRACKING_TOL 1e-4     /* rad: measured − reference (servo models simulated in float; measured 1.2e-5) */
 
 static int failures = 0;
 
@@ -82,7 +83,7 @@ static void build(bipedyn_biped **biped, bipedyn_walk **walk, bipedyn_controller
 }
 
 /* One tick's record: time, walk time, state, support, clamp mask of the pulses, position, velocity, torque,
- * pulses (all as doubles; the codes are small integers, exact in a double). */
+ * pulses, tracking error (all as doubles; the codes are small integers, exact in a double). */
 static void record(double *row, const bipedyn_tick_output *o, const double *pulses, uint32_t clamped) {
     row[0] = o->time;
     row[1] = o->walk_time;
@@ -93,17 +94,22 @@ static void record(double *row, const bipedyn_tick_output *o, const double *puls
     memcpy(row + 5 + BIPEDYN_NQ, o->velocity, sizeof o->velocity);
     memcpy(row + 5 + 2 * BIPEDYN_NQ, o->torque, sizeof o->torque);
     memcpy(row + 5 + 3 * BIPEDYN_NQ, pulses, BIPEDYN_NQ * sizeof(double));
+    memcpy(row + 5 + 4 * BIPEDYN_NQ, o->tracking_error, sizeof o->tracking_error);
 }
 
-/* The 10 s walk; the rows into `rows` (WALK_TICKS × ROW). The same loop as the Rust reference. */
-static void run_walk(bipedyn_controller *ctrl, bipedyn_servos *servos, double *rows) {
+/* The 10 s walk; the rows into `rows` (WALK_TICKS × ROW). The same loop as the Rust reference. The measured
+ * positions are the previous tick's commands (ideal servos), or with `with_models` what the hobby-servo models
+ * read after being driven 5 ms by them. */
+static void run_walk(bipedyn_controller *ctrl, bipedyn_servos *servos, double *rows, int with_models) {
     bipedyn_tick_output out;
+    bipedyn_servo_models *models = NULL;
     double q[BIPEDYN_NQ], pulses[BIPEDYN_NQ];
     uint32_t range_clamped = 0, pulse_clamped = 0;
     int k;
     /* Before the first tick the robot stands at the walk's first posture: the controller's initial output. */
     expect(bipedyn_controller_output(ctrl, &out), BIPEDYN_STATUS_OK, "initial output");
     memcpy(q, out.position, sizeof q);
+    expect(bipedyn_servo_models_new(q, BIPEDYN_NQ, &models), BIPEDYN_STATUS_OK, "servo models");
     expect(bipedyn_controller_request_start(ctrl), BIPEDYN_STATUS_OK, "start");
     for (k = 0; k < WALK_TICKS; k++) {
         double t = k / RATE_HZ;
@@ -115,8 +121,14 @@ static void run_walk(bipedyn_controller *ctrl, bipedyn_servos *servos, double *r
                                         &pulse_clamped),
                BIPEDYN_STATUS_OK, "pulses");
         record(rows + (size_t)k * ROW, &out, pulses, range_clamped | (pulse_clamped << 16));
-        memcpy(q, out.position, sizeof q); /* ideal servos: the measurement is the previous command */
+        if (with_models) {
+            expect(bipedyn_servo_models_step(models, out.position, BIPEDYN_NQ, 1.0 / RATE_HZ, NULL, 0, q, BIPEDYN_NQ),
+                   BIPEDYN_STATUS_OK, "servo models step");
+        } else {
+            memcpy(q, out.position, sizeof q); /* ideal servos: the measurement is the previous command */
+        }
     }
+    bipedyn_servo_models_free(models);
 }
 
 static double *read_reference(const char *path, size_t *n) {
@@ -179,6 +191,8 @@ static void compare_f32(const double *rows, const double *ref) {
     double wt = worst(rows, ref, STOP_AT_TICK, 5 + 2 * BIPEDYN_NQ, BIPEDYN_NQ, F32_TORQUE_REL / F32_TORQUE_TOL,
                       &at_t);
     double wp = worst(rows, ref, STOP_AT_TICK, 5 + 3 * BIPEDYN_NQ, BIPEDYN_NQ, 0.0, &at_p);
+    int at_e = 0;
+    double we = worst(rows, ref, STOP_AT_TICK, 5 + 4 * BIPEDYN_NQ, BIPEDYN_NQ, 0.0, &at_e);
     double rest_gap = fabs(AT(rows, WALK_TICKS - 1, 1) - AT(ref, WALK_TICKS - 1, 1));
     for (k = 0; k < STOP_AT_TICK; k++) {
         if (AT(rows, k, 2) != AT(ref, k, 2) || AT(rows, k, 4) != AT(ref, k, 4)) {
@@ -197,8 +211,10 @@ static void compare_f32(const double *rows, const double *ref) {
     }
     printf("single precision against double while walking (9 s): positions %.2g rad (tick %d), velocities %.2g "
            "rad/s (tick %d), torques %.2g N·m (relative to 1 + |τ|/N·m, tick %d), pulses %.2g µs (tick %d); %d "
-           "support changes a tick apart; at rest after the stop: walk times %.3g s apart\n",
-           wq, at_q, wv, at_v, wt, at_t, wp, at_p, shifted, rest_gap);
+           "support changes a tick apart; tracking errors %.2g rad (tick %d); at rest after the stop: walk times %.3g s "
+           "apart\n",
+           wq, at_q, wv, at_v, wt, at_t, wp, at_p, shifted, we, at_e, rest_gap);
+    if (!(we <= F32_TRACKING_TOL)) fail("f32: tracking errors beyond the tolerance");
     if (!(wq <= F32_ANGLE_TOL)) fail("f32: positions beyond the tolerance");
     if (!(wv <= F32_VELOCITY_TOL)) fail("f32: velocities beyond the tolerance");
     if (!(wt <= F32_TORQUE_TOL)) fail("f32: torques beyond the tolerance");
@@ -209,13 +225,14 @@ static void compare_f32(const double *rows, const double *ref) {
     if (!(rest_gap <= 1.0 / RATE_HZ + 1e-5)) fail("f32: the stops come to rest more than one sample apart");
 }
 
-static void compare(const double *rows, const double *ref) {
+static void compare(const double *rows, const double *ref, const char *label) {
+    int k, j;
+    printf("%s: ", label);
     if (bipedyn_real_bytes() != 8) {
         compare_f32(rows, ref);
         return;
     }
     if (memcmp(rows, ref, (size_t)WALK_TICKS * ROW * sizeof(double)) != 0) {
-        int k, j;
         for (k = 0; k < WALK_TICKS; k++) {
             for (j = 0; j < ROW; j++) {
                 const double a = AT(rows, k, j), b = AT(ref, k, j);
@@ -228,7 +245,12 @@ static void compare(const double *rows, const double *ref) {
         }
         fail("the C run is not bit for bit the Rust run");
     } else {
-        printf("C run = Rust run, bit for bit: %d ticks × %d doubles\n", WALK_TICKS, ROW);
+        double e = 0.0;
+        for (k = 0; k < WALK_TICKS; k++)
+            for (j = 5 + 4 * BIPEDYN_NQ; j < ROW; j++)
+                if (fabs(AT(rows, k, j)) > e) e = fabs(AT(rows, k, j));
+        printf("C run = Rust run, bit for bit: %d ticks × %d doubles (largest tracking error %.3g rad)\n",
+               WALK_TICKS, ROW, e);
     }
 }
 
@@ -425,33 +447,39 @@ static void bad_input(bipedyn_biped *biped, bipedyn_walk *walk, bipedyn_controll
 int main(int argc, char **argv) {
     bipedyn_biped *biped = NULL;
     bipedyn_walk *walk = NULL;
-    bipedyn_controller *ctrl = NULL;
+    bipedyn_controller *ctrl = NULL, *ctrl2 = NULL;
+    bipedyn_controller_options co;
     bipedyn_servos *servos = NULL;
     double *rows, *ref;
     size_t n = 0;
+    const size_t block = (size_t)WALK_TICKS * ROW;
     if (argc != 2 && argc != 3) {
         fprintf(stderr, "usage: %s REFERENCE_FILE [OUTPUT_FILE]\n", argv[0]);
         return 2;
     }
     printf("bipedyn static library: %u-byte reals\n", bipedyn_real_bytes());
     build(&biped, &walk, &ctrl, &servos);
-    rows = malloc((size_t)WALK_TICKS * ROW * sizeof(double));
-    if (!rows) return 1;
-    run_walk(ctrl, servos, rows);
+    expect(bipedyn_controller_options_default(&co), BIPEDYN_STATUS_OK, "default controller options");
+    expect(bipedyn_controller_new(biped, walk, &co, &ctrl2), BIPEDYN_STATUS_OK, "second controller");
+    rows = malloc(2 * block * sizeof(double));
+    if (!rows || !ctrl2) return 1;
+    run_walk(ctrl, servos, rows, 0);
+    run_walk(ctrl2, servos, rows + block, 1);
+    bipedyn_controller_free(ctrl2);
     if (argc == 3) {
         FILE *f = fopen(argv[2], "wb");
-        if (!f || fwrite(rows, sizeof(double), (size_t)WALK_TICKS * ROW, f) != (size_t)WALK_TICKS * ROW)
-            fail("cannot write the output file");
+        if (!f || fwrite(rows, sizeof(double), 2 * block, f) != 2 * block) fail("cannot write the output file");
         if (f) fclose(f);
     }
     ref = read_reference(argv[1], &n);
     if (!ref) {
         fail("no reference");
-    } else if (n != (size_t)WALK_TICKS * ROW) {
-        fprintf(stderr, "reference: %zu doubles, expected %d\n", n, WALK_TICKS * ROW);
+    } else if (n != 2 * block) {
+        fprintf(stderr, "reference: %zu doubles, expected %zu\n", n, 2 * block);
         fail("reference of another size");
     } else {
-        compare(rows, ref);
+        compare(rows, ref, "measurements = previous commands");
+        compare(rows + block, ref + block, "measurements = hobby-servo models");
     }
     count_allocations(ctrl, servos);
     bad_input(biped, walk, ctrl, servos);

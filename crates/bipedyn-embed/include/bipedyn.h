@@ -167,6 +167,9 @@ typedef struct bipedyn_biped bipedyn_biped;
 // The walking controller (opaque).
 typedef struct bipedyn_controller bipedyn_controller;
 
+// The hobby-servo model of every joint (opaque).
+typedef struct bipedyn_servo_models bipedyn_servo_models;
+
 // The servo calibrations of every joint (opaque).
 typedef struct bipedyn_servos bipedyn_servos;
 
@@ -530,6 +533,39 @@ bipedyn_status bipedyn_controller_request_hold(bipedyn_controller *controller);
 // # Safety
 // `controller` is NULL or a live handle.
 bipedyn_status bipedyn_controller_reset(bipedyn_controller *controller);
+
+// The hobby-servo model on every joint (the servo robot's servos: 1.5 N·m stall, 5.2 rad/s no-load, a
+// proportional loop, deadband, 50 Hz PWM, 1 µs command resolution), at rest at `angles` (rad,
+// `BIPEDYN_NQ`), into a new handle `*out` (NULL on error).
+//
+// # Safety
+// `angles` is NULL or points to `angles_len` readable doubles; `out` is NULL or points to a writable
+// `bipedyn_servo_models *`.
+bipedyn_status bipedyn_servo_models_new(const double *angles,
+                                        size_t angles_len,
+                                        bipedyn_servo_models **out);
+
+// Frees servo models (NULL: nothing).
+//
+// # Safety
+// `models` is NULL or a handle made by this library and not freed.
+void bipedyn_servo_models_free(bipedyn_servo_models *models);
+
+// Puts `commands` (rad) on the servos' lines, advances them by `dt` seconds (in (0, 10]) under the external
+// torques `load` (N·m; NULL with length 0: unloaded) and writes what their sensors read into `measured` (rad).
+// Every array has `BIPEDYN_NQ` entries. Nothing moves unless every input is valid. No allocation.
+//
+// # Safety
+// `models` is NULL or a live handle; each array is NULL or points to its length of doubles (readable, or
+// writable for `measured`).
+bipedyn_status bipedyn_servo_models_step(bipedyn_servo_models *models,
+                                         const double *commands,
+                                         size_t commands_len,
+                                         double dt,
+                                         const double *load,
+                                         size_t load_len,
+                                         double *measured,
+                                         size_t measured_len);
 
 #ifdef __cplusplus
 }  // extern "C"

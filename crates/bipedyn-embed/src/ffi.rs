@@ -20,7 +20,7 @@ use bipedyn_control::controller::ControllerOptions;
 
 use crate::control::{refusal, Controller, ControllerOptionsC, TickOutputC};
 use crate::heap::{HeapCounters, ALLOCATOR};
-use crate::robot::{try_box, Biped, GaitSampleC, PlannedWalk, Servos, WalkParamsC};
+use crate::robot::{try_box, Biped, GaitSampleC, PlannedWalk, ServoModels, Servos, WalkParamsC};
 use crate::status::Status;
 
 /// Number of joints of biped11 (the length of every joint array).
@@ -72,6 +72,17 @@ impl Handle for bipedyn_biped {
 impl Handle for bipedyn_walk {
     type Inner = PlannedWalk;
     const TAG: u64 = u64::from_be_bytes(*b"bpd:walk");
+}
+
+/// The hobby-servo model of every joint (opaque).
+#[allow(non_camel_case_types)]
+pub struct bipedyn_servo_models {
+    _private: [u8; 0],
+}
+
+impl Handle for bipedyn_servo_models {
+    type Inner = ServoModels;
+    const TAG: u64 = u64::from_be_bytes(*b"bpd:smod");
 }
 
 impl Handle for bipedyn_servos {
@@ -840,6 +851,77 @@ pub unsafe extern "C" fn bipedyn_controller_reset(controller: *mut bipedyn_contr
         // SAFETY: forwarded contract.
         let c = unsafe { handle(controller) }?;
         c.inner.reset();
+        Ok(())
+    })())
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The hobby-servo model.
+
+/// The hobby-servo model on every joint (the servo robot's servos: 1.5 N·m stall, 5.2 rad/s no-load, a
+/// proportional loop, deadband, 50 Hz PWM, 1 µs command resolution), at rest at `angles` (rad,
+/// `BIPEDYN_NQ`), into a new handle `*out` (NULL on error).
+///
+/// # Safety
+/// `angles` is NULL or points to `angles_len` readable doubles; `out` is NULL or points to a writable
+/// `bipedyn_servo_models *`.
+#[no_mangle]
+pub unsafe extern "C" fn bipedyn_servo_models_new(
+    angles: *const f64,
+    angles_len: usize,
+    out: *mut *mut bipedyn_servo_models,
+) -> Status {
+    clear_out(out);
+    status((|| {
+        // SAFETY: forwarded contract.
+        let a = unsafe { joints(angles, angles_len) }?;
+        check_out(out)?;
+        let h = new_handle::<bipedyn_servo_models>(ServoModels::new(&a)?)?;
+        // SAFETY: `out` checked non-NULL and aligned; writable by the contract.
+        unsafe { out.write(h) };
+        Ok(())
+    })())
+}
+
+/// Frees servo models (NULL: nothing).
+///
+/// # Safety
+/// `models` is NULL or a handle made by this library and not freed.
+#[no_mangle]
+pub unsafe extern "C" fn bipedyn_servo_models_free(models: *mut bipedyn_servo_models) {
+    // SAFETY: forwarded contract.
+    unsafe { free_handle(models) }
+}
+
+/// Puts `commands` (rad) on the servos' lines, advances them by `dt` seconds (in (0, 10]) under the external
+/// torques `load` (N·m; NULL with length 0: unloaded) and writes what their sensors read into `measured` (rad).
+/// Every array has `BIPEDYN_NQ` entries. Nothing moves unless every input is valid. No allocation.
+///
+/// # Safety
+/// `models` is NULL or a live handle; each array is NULL or points to its length of doubles (readable, or
+/// writable for `measured`).
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn bipedyn_servo_models_step(
+    models: *mut bipedyn_servo_models,
+    commands: *const f64,
+    commands_len: usize,
+    dt: f64,
+    load: *const f64,
+    load_len: usize,
+    measured: *mut f64,
+    measured_len: usize,
+) -> Status {
+    status((|| {
+        // SAFETY (the calls below): forwarded contracts.
+        let m = unsafe { handle(models) }?;
+        let c = unsafe { joints(commands, commands_len) }?;
+        let l = unsafe { optional::<NQ>(load, load_len) }?;
+        let out = unsafe { output(measured, measured_len, NQ) }?;
+        let y = m.step(&c, dt as Real, l.as_ref())?;
+        for (o, x) in out.iter_mut().zip(y) {
+            *o = f64::from(x);
+        }
         Ok(())
     })())
 }

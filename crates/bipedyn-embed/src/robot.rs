@@ -13,7 +13,7 @@ use bipedyn_core::{Data, FrameIndex, Model, SE3};
 
 use crate::ffi::BIPEDYN_NQ;
 use crate::status::Status;
-use bipedyn_control::servo::{ClampReport, ServoBank};
+use bipedyn_control::servo::{ClampReport, HobbyServo, ServoBank};
 
 /// Puts `value` on the heap, or [`Status::OutOfMemory`] if the heap cannot hold it (never an abort: `Box::new`
 /// would call the allocation-error handler, and the fallible `Box::try_new` is not stable).
@@ -325,5 +325,48 @@ impl Servos {
     /// Joint angles (rad) of the pulse widths (µs), the exact inverse (no clamping).
     pub fn to_angles(&self, pulses: &[Real; NQ], angles: &mut [Real; NQ]) -> Result<(), Status> {
         Ok(self.bank.to_angles(pulses, angles)?)
+    }
+}
+
+/// The hobby-servo model on every joint (`HobbyServo::servo_robot`: the servo robot's servos, 50 Hz PWM, 1 µs
+/// command resolution): what a program can run its controller against instead of a robot.
+pub struct ServoModels {
+    /// One servo per joint, biped11 order.
+    pub servos: [HobbyServo; NQ],
+}
+
+impl ServoModels {
+    /// The servos at rest at `angles` (rad).
+    pub fn new(angles: &[Real; NQ]) -> Result<Self, Status> {
+        let mut servos: [HobbyServo; NQ] = core::array::from_fn(|_| HobbyServo::servo_robot());
+        for (s, a) in servos.iter_mut().zip(angles) {
+            s.reset(*a)?;
+        }
+        Ok(Self { servos })
+    }
+
+    /// Puts `commands` (rad) on the lines, advances every servo by `dt` (s, in (0, 10]) under `load` (N·m, or
+    /// none) and returns what their sensors read (rad). Every input is checked before any servo moves.
+    pub fn step(
+        &mut self,
+        commands: &[Real; NQ],
+        dt: Real,
+        load: Option<&[Real; NQ]>,
+    ) -> Result<[Real; NQ], Status> {
+        bipedyn_core::check::finite_slice("commands", commands)?;
+        if let Some(l) = load {
+            bipedyn_core::check::finite_slice("load", l)?;
+        }
+        bipedyn_core::check::positive("dt", dt)?;
+        if dt > bipedyn_control::servo::model::MAX_STEP {
+            return Err(Status::InvalidParameter);
+        }
+        let mut measured = [0.0; NQ];
+        for (k, s) in self.servos.iter_mut().enumerate() {
+            s.set_command(commands[k])?;
+            s.step(dt, load.map_or(0.0, |l| l[k]))?;
+            measured[k] = s.measured();
+        }
+        Ok(measured)
     }
 }

@@ -338,7 +338,7 @@ fn servo_conversions_round_trip_and_report_clamps() {
 // The reference walk for the C program (c/walk.c runs the same loop through the C ABI and compares bit for bit).
 
 use crate::control::{Controller, ControllerOptionsC, TickOutputC};
-use crate::robot::{Biped, PlannedWalk, Servos, WalkParamsC};
+use crate::robot::{Biped, PlannedWalk, ServoModels, Servos, WalkParamsC};
 use bipedyn_control::controller::ControllerOptions;
 use bipedyn_core::gait::plan::WalkParams;
 use bipedyn_core::model::biped11::Biped11Params;
@@ -348,8 +348,9 @@ use bipedyn_core::Real;
 const WALK_TICKS: usize = 2000;
 /// A stop is requested at this tick (9 s).
 const STOP_AT_TICK: usize = 1800;
-/// Doubles per tick: time, walk time, state, support, clamp masks, position, velocity, torque, pulses.
-const ROW: usize = 5 + 4 * 11;
+/// Doubles per tick: time, walk time, state, support, clamp masks, position, velocity, torque, pulses, tracking
+/// error.
+const ROW: usize = 5 + 5 * 11;
 
 fn record(rows: &mut Vec<f64>, o: &TickOutputC, pulses: &[f64; 11], clamped: u32) {
     rows.extend_from_slice(&[
@@ -363,6 +364,7 @@ fn record(rows: &mut Vec<f64>, o: &TickOutputC, pulses: &[f64; 11], clamped: u32
     rows.extend_from_slice(&o.velocity);
     rows.extend_from_slice(&o.torque);
     rows.extend_from_slice(pulses);
+    rows.extend_from_slice(&o.tracking_error);
 }
 
 fn reals(x: &[f64; 11]) -> [Real; 11] {
@@ -370,8 +372,9 @@ fn reals(x: &[f64; 11]) -> [Real; 11] {
 }
 
 /// The walk through the Rust API (no C ABI): the servo robot, 14 steps, the default controller options, the
-/// measured positions equal to the previous tick's commands, a stop at 9 s; positions → pulses.
-fn rust_run() -> Vec<f64> {
+/// measured positions equal to the previous tick's commands (`servo_model`: what the hobby-servo models read
+/// after 5 ms of the commands), a stop at 9 s; positions → pulses.
+fn rust_run(servo_model: bool) -> Vec<f64> {
     let biped = Biped::new(Biped11Params::servo_robot()).unwrap();
     let mut wp = WalkParamsC::from_params(&WalkParams::for_biped(&biped.params));
     wp.steps = 14;
@@ -380,6 +383,7 @@ fn rust_run() -> Vec<f64> {
     let mut c = Controller::new(&biped, &walk, &options).unwrap();
     let mut servos = Servos::for_biped(&biped).unwrap();
     let mut q = TickOutputC::from_output(c.inner.output()).position;
+    let mut models = ServoModels::new(&reals(&q)).unwrap();
     c.inner.request_start().unwrap();
     let mut rows = Vec::with_capacity(WALK_TICKS * ROW);
     for k in 0..WALK_TICKS {
@@ -397,13 +401,21 @@ fn rust_run() -> Vec<f64> {
             &p.map(f64::from),
             masks.range | (masks.pulse << 16),
         );
-        q = o.position;
+        q = if servo_model {
+            let dt = (1.0 / 200.0) as Real;
+            models
+                .step(&reals(&o.position), dt, None)
+                .unwrap()
+                .map(f64::from)
+        } else {
+            o.position
+        };
     }
     rows
 }
 
 /// The same loop through the C ABI, called from Rust.
-fn abi_run() -> Vec<f64> {
+fn abi_run(servo_model: bool) -> Vec<f64> {
     let mut rows = Vec::with_capacity(WALK_TICKS * ROW);
     // SAFETY: every pointer is a live local or a live handle; arrays have the lengths passed.
     unsafe {
@@ -420,6 +432,8 @@ fn abi_run() -> Vec<f64> {
         let mut o: TickOutputC = core::mem::zeroed();
         assert_eq!(bipedyn_controller_output(c, &mut o), Status::Ok);
         let mut q = o.position;
+        let mut m = null_mut();
+        assert_eq!(bipedyn_servo_models_new(q.as_ptr(), 11, &mut m), Status::Ok);
         assert_eq!(bipedyn_controller_request_start(c), Status::Ok);
         for k in 0..WALK_TICKS {
             if k == STOP_AT_TICK {
@@ -455,8 +469,24 @@ fn abi_run() -> Vec<f64> {
                 Status::Ok
             );
             record(&mut rows, &o, &p, rc | (pc << 16));
-            q = o.position;
+            if servo_model {
+                let n = core::ptr::null();
+                let st = bipedyn_servo_models_step(
+                    m,
+                    o.position.as_ptr(),
+                    11,
+                    1.0 / 200.0,
+                    n,
+                    0,
+                    q.as_mut_ptr(),
+                    11,
+                );
+                assert_eq!(st, Status::Ok);
+            } else {
+                q = o.position;
+            }
         }
+        bipedyn_servo_models_free(m);
         bipedyn_servos_free(s);
         bipedyn_controller_free(c);
         bipedyn_walk_free(w);
@@ -465,19 +495,30 @@ fn abi_run() -> Vec<f64> {
     rows
 }
 
-/// The walk of the C program, by the Rust API and through the C ABI: the same bits. It walks (most ticks in
-/// single support), stops after the request, and `BIPEDYN_EMBED_REFERENCE=path` writes it for the C program.
+/// The walks of the C program (measurements = previous commands; measurements = the servo models), by the Rust
+/// API and through the C ABI: the same bits. They walk (most ticks in single support), stop after the request,
+/// and `BIPEDYN_EMBED_REFERENCE=path` writes both, one after the other, for the C program.
 #[test]
 fn reference_walk() {
-    let rows = rust_run();
+    let rows = rust_run(false);
     assert_eq!(rows.len(), WALK_TICKS * ROW);
-    let abi = abi_run();
+    let abi = abi_run(false);
     assert!(
         rows.iter()
             .zip(&abi)
             .all(|(a, b)| a.to_bits() == b.to_bits()),
         "the C ABI changes the numbers"
     );
+    let servo_rows = rust_run(true);
+    let servo_abi = abi_run(true);
+    assert!(
+        servo_rows
+            .iter()
+            .zip(&servo_abi)
+            .all(|(a, b)| a.to_bits() == b.to_bits()),
+        "the C ABI changes the numbers of the servo-model run"
+    );
+    assert!(rows != servo_rows, "the servo models lag the commands");
     let state = |k: usize| rows[k * ROW + 2] as i32;
     let support = |k: usize| rows[k * ROW + 3] as i32;
     let walking = (0..WALK_TICKS)
@@ -506,8 +547,20 @@ fn reference_walk() {
         })
         .fold(0.0, f64::max);
     assert!(moved > 0.1, "largest joint excursion {moved} rad");
+    // With the servo models the walk is the same walk, stopped alike, all ticks without a fault.
+    for k in 0..WALK_TICKS {
+        assert_eq!(
+            servo_rows[k * ROW + 2],
+            rows[k * ROW + 2],
+            "state at tick {k}"
+        );
+    }
     if let Some(path) = std::env::var_os("BIPEDYN_EMBED_REFERENCE") {
-        let bytes: Vec<u8> = rows.iter().flat_map(|x| x.to_ne_bytes()).collect();
+        let bytes: Vec<u8> = rows
+            .iter()
+            .chain(&servo_rows)
+            .flat_map(|x| x.to_ne_bytes())
+            .collect();
         std::fs::write(&path, bytes).expect("write the reference");
     }
 }

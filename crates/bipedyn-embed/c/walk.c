@@ -393,6 +393,32 @@ static void bad_input(bipedyn_biped *biped, bipedyn_walk *walk, bipedyn_controll
     co.limit_policy = 7;
     expect(bipedyn_controller_new(biped, walk, &co, &c), BIPEDYN_STATUS_INVALID_PARAMETER, "an unknown policy");
 
+    /* The servo models: NaN commands, a step ≤ 0, a wrong length; nothing moves on an error. */
+    {
+        bipedyn_servo_models *m = (bipedyn_servo_models *)1;
+        double y[BIPEDYN_NQ], y2[BIPEDYN_NQ];
+        expect(bipedyn_servo_models_new(nan_q, BIPEDYN_NQ, &m), BIPEDYN_STATUS_NOT_FINITE, "servos at a NaN angle");
+        if (m != NULL) fail("a failed constructor leaves its handle NULL");
+        expect(bipedyn_servo_models_new(q, BIPEDYN_NQ, &m), BIPEDYN_STATUS_OK, "servo models");
+        expect(bipedyn_servo_models_step(m, nan_q, BIPEDYN_NQ, 0.005, NULL, 0, y, BIPEDYN_NQ),
+               BIPEDYN_STATUS_NOT_FINITE, "servo models: a NaN command");
+        expect(bipedyn_servo_models_step(m, q, BIPEDYN_NQ, 0.0, NULL, 0, y, BIPEDYN_NQ),
+               BIPEDYN_STATUS_INVALID_PARAMETER, "servo models: dt = 0");
+        expect(bipedyn_servo_models_step(m, q, BIPEDYN_NQ, NAN, NULL, 0, y, BIPEDYN_NQ),
+               BIPEDYN_STATUS_INVALID_PARAMETER, "servo models: dt NaN");
+        expect(bipedyn_servo_models_step(m, q, BIPEDYN_NQ, 0.005, nan_q, BIPEDYN_NQ, y, BIPEDYN_NQ),
+               BIPEDYN_STATUS_NOT_FINITE, "servo models: a NaN load");
+        expect(bipedyn_servo_models_step(m, q, BIPEDYN_NQ, 0.005, NULL, 0, y, 4), BIPEDYN_STATUS_WRONG_LENGTH,
+               "servo models: 4 outputs");
+        expect(bipedyn_servo_models_step(m, q, BIPEDYN_NQ, 0.005, NULL, 0, y, BIPEDYN_NQ), BIPEDYN_STATUS_OK,
+               "servo models: holding 0");
+        expect(bipedyn_servo_models_step(m, q, BIPEDYN_NQ, 0.005, NULL, 0, y2, BIPEDYN_NQ), BIPEDYN_STATUS_OK,
+               "servo models: holding 0");
+        if (memcmp(y, q, sizeof y) != 0 || memcmp(y2, q, sizeof y2) != 0)
+            fail("servo models at rest at 0, commanded 0, unloaded: they stay at 0 (the errors moved nothing)");
+        bipedyn_servo_models_free(m);
+    }
+
     /* Out of range, another kind of handle. */
     expect(bipedyn_walk_len(walk, &n), BIPEDYN_STATUS_OK, "walk length");
     expect(bipedyn_walk_sample(walk, n, &sample), BIPEDYN_STATUS_INDEX_OUT_OF_RANGE, "the sample past the end");

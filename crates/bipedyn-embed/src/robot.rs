@@ -338,6 +338,7 @@ pub struct ServoModels {
 impl ServoModels {
     /// The servos at rest at `angles` (rad).
     pub fn new(angles: &[Real; NQ]) -> Result<Self, Status> {
+        bipedyn_core::check::finite_slice("angles", angles)?;
         let mut servos: [HobbyServo; NQ] = core::array::from_fn(|_| HobbyServo::servo_robot());
         for (s, a) in servos.iter_mut().zip(angles) {
             s.reset(*a)?;

@@ -564,3 +564,29 @@ fn reference_walk() {
         std::fs::write(&path, bytes).expect("write the reference");
     }
 }
+
+/// Walks too long or too finely sampled are statuses (the planner's bound, the heap's pre-flight check), never
+/// an attempt to allocate them.
+#[test]
+fn oversized_walks_are_statuses() {
+    let b = servo_robot();
+    // SAFETY: live handle, local out-parameters.
+    unsafe {
+        let mut wp: WalkParamsC = core::mem::zeroed();
+        assert_eq!(bipedyn_walk_params_default(b, &mut wp), Status::Ok);
+        let base = wp;
+        for (steps, rate) in [(u32::MAX, 200.0), (2000, 200.0), (6, 1e12), (6, f64::MAX)] {
+            wp = base;
+            wp.steps = steps;
+            wp.sample_rate = rate;
+            let mut w = null_mut();
+            let s = bipedyn_walk_plan(b, &wp, &mut w);
+            assert!(
+                matches!(s, Status::OutOfMemory | Status::InvalidParameter),
+                "steps {steps}, rate {rate}: {s:?}"
+            );
+            assert!(w.is_null());
+        }
+        bipedyn_biped_free(b);
+    }
+}

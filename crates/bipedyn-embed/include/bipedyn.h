@@ -296,13 +296,6 @@ typedef struct {
 extern "C" {
 #endif // __cplusplus
 
-// The unwinding personality routine, as a symbol only. The precompiled `alloc` of the stable toolchain is built
-// for unwinding, and its allocation-error path (pulled in by the allocator shim) carries a reference to
-// `rust_eh_personality` in its unwinding tables; with `panic = "abort"` nothing ever unwinds, so nothing calls
-// it. Defining the symbol here means a C program links the library as it is, without a stub of its own (the
-// proper lang item `eh_personality` needs a nightly compiler). Should it ever be called, it aborts.
-void rust_eh_personality(void);
-
 // A sentence describing `status` (a static NUL-terminated string; never NULL; "unknown status" for a code
 // that is none of `bipedyn_status`).
 const char *bipedyn_status_message(int32_t status);

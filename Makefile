@@ -69,12 +69,18 @@ nostd:
 ## The C program against the static library: the crate's tests (the header is cbindgen's output, the C ABI's
 ## bad-input statuses, the Rust run of the 10 s walk, written as the reference), then walk.c compiled by gcc,
 ## linked with the static library alone, run: bit for bit against the reference, 0 allocations over
-## 1,000,000 ticks, bad input from C. Then the single-precision build (embed-f32).
+## 1,000,000 ticks, bad input from C; c/panic_probe.c: a panic aborts. Then the single-precision build
+## (embed-f32).
 embed: nostd
 	BIPEDYN_EMBED_REFERENCE=$(EMBED_REFERENCE) $(EMBED_CARGO) test --manifest-path $(EMBED)/Cargo.toml --lib
 	gcc $(EMBED_CFLAGS) -I $(EMBED)/include $(EMBED)/c/walk.c $(EMBED_TARGET_DIR)/release/libbipedyn_embed.a \
 		-lm -o $(EMBED_TARGET_DIR)/walk
 	$(EMBED_TARGET_DIR)/walk $(EMBED_REFERENCE)
+	@# a panic aborts, never hangs: the library with the test-only `panic-probe` (a debug build, not shipped)
+	$(EMBED_CARGO) build --manifest-path $(EMBED)/Cargo.toml --features panic-probe
+	gcc $(EMBED_CFLAGS) $(EMBED)/c/panic_probe.c $(EMBED_TARGET_DIR)/debug/libbipedyn_embed.a \
+		-o $(EMBED_TARGET_DIR)/panic_probe
+	$(EMBED_TARGET_DIR)/panic_probe
 	$(MAKE) embed-f32
 
 ## Single precision: the static library with `--features f32` (Real = f32, the C ABI still in double), the same

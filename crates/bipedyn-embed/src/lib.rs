@@ -90,5 +90,15 @@ fn stop() -> ! {
     }
 }
 
+/// Test builds only (feature `panic-probe`, not in the header): indexes a two-element array at `index`, so that
+/// an index ≥ 2 panics — the check that the panic handler aborts instead of hanging (c/panic_probe.c).
+/// cbindgen:ignore
+#[cfg(feature = "panic-probe")]
+#[no_mangle]
+pub extern "C" fn bipedyn_panic_probe(index: u32) -> u32 {
+    let values = [1u32, 2];
+    values[core::hint::black_box(index) as usize]
+}
+
 #[cfg(test)]
 mod tests;

@@ -1,6 +1,12 @@
 //! The heap: a fixed static buffer handed to the [talc](https://crates.io/crates/talc) allocator (a free-list
 //! allocator with size-class bins; it frees and coalesces), behind a spin lock, wrapped in counters.
 //!
+//! Why talc (crates.io, MIT): of the allocators for a fixed region, `linked_list_allocator` searches a first-fit
+//! list; `embedded-alloc` (its LLFF on that list, or TLSF) locks through the platform's `critical-section`
+//! implementation, one more thing a host build or a firmware must supply; talc keeps its free chunks in
+//! size-class bins, frees and coalesces, and needs only a `lock_api` mutex (`spinning_top`'s here). Nothing is
+//! written by hand but the counting wrapper.
+//!
 //! Everything the library allocates — the model, its `Data`, the planned walk, the controller — comes from this
 //! buffer at start-up; ticks allocate nothing, which the counters let a caller verify
 //! ([`bipedyn_heap_stats`](crate::ffi::bipedyn_heap_stats)).

@@ -72,6 +72,20 @@ fn stop() -> ! {
     unsafe { abort() }
 }
 
+#[cfg(all(
+    not(test),
+    target_os = "none",
+    not(any(
+        target_arch = "arm",
+        target_arch = "aarch64",
+        target_arch = "riscv32",
+        target_arch = "riscv64"
+    ))
+))]
+compile_error!(
+    "bipedyn-embed: no trap instruction for this bare-metal architecture (the panic handler must not hang): add one to stop()"
+);
+
 /// Ends the program on a bare-metal target: a permanently undefined instruction (ARM `udf`, RISC-V `unimp`),
 /// which the core turns into a fault exception that the firmware's fault handler (or a debugger) sees.
 #[cfg(all(not(test), target_os = "none"))]

@@ -255,14 +255,17 @@ static void compare(const double *rows, const double *ref, const char *label) {
 }
 
 /* 1,000,000 more ticks (walking again whenever it stands) without a single allocation. */
-static void count_allocations(bipedyn_controller *ctrl, bipedyn_servos *servos) {
+static void count_allocations(bipedyn_controller *ctrl, bipedyn_servos *servos, bipedyn_walk *walk) {
     bipedyn_heap_counters before, after;
     bipedyn_tick_output out;
-    double q[BIPEDYN_NQ], pulses[BIPEDYN_NQ];
+    bipedyn_gait_sample first;
+    double q[BIPEDYN_NQ], start[BIPEDYN_NQ], pulses[BIPEDYN_NQ];
     uint32_t rc, pc;
     long k, walking = 0;
     bipedyn_status s;
     clock_t cpu;
+    expect(bipedyn_walk_sample(walk, 0, &first), BIPEDYN_STATUS_OK, "first sample");
+    memcpy(start, first.q, sizeof start);
     expect(bipedyn_controller_output(ctrl, &out), BIPEDYN_STATUS_OK, "output");
     memcpy(q, out.position, sizeof q);
     expect(bipedyn_heap_stats(&before), BIPEDYN_STATUS_OK, "heap counters");
@@ -270,7 +273,14 @@ static void count_allocations(bipedyn_controller *ctrl, bipedyn_servos *servos) 
     for (k = 0; k < COUNT_TICKS; k++) {
         if (out.state == BIPEDYN_STATE_STANDING) {
             s = bipedyn_controller_request_start(ctrl);
-            if (s != BIPEDYN_STATUS_OK && s != BIPEDYN_STATUS_REFUSED_CANNOT_RESTART) expect(s, 0, "restart");
+            if (s == BIPEDYN_STATUS_REFUSED_CANNOT_RESTART) {
+                /* The walk's end posture is not its start (single precision: by more than the controller's
+                 * 1e-6 rad): back to the start, as an operator would bring the robot there, and walk again. */
+                expect(bipedyn_controller_reset(ctrl), BIPEDYN_STATUS_OK, "reset to the start");
+                memcpy(q, start, sizeof q);
+                s = bipedyn_controller_request_start(ctrl);
+            }
+            if (s != BIPEDYN_STATUS_OK) expect(s, BIPEDYN_STATUS_OK, "restart");
         }
         s = bipedyn_controller_tick(ctrl, (WALK_TICKS + k) / RATE_HZ, q, BIPEDYN_NQ, NULL, 0, NULL, 0, &out);
         if (s != BIPEDYN_STATUS_OK) {
@@ -293,9 +303,7 @@ static void count_allocations(bipedyn_controller *ctrl, bipedyn_servos *servos) 
            (unsigned long long)(after.deallocations - before.deallocations), (unsigned long long)after.bytes_in_use,
            (unsigned long long)after.peak_bytes, (unsigned long long)after.capacity);
     if (k != COUNT_TICKS) fail("the allocation count did not run all its ticks");
-    /* A single-precision walk cannot be walked again: its end posture differs from its start by more than the
-     * controller's 1e-6 rad (it then stands, still ticking). */
-    if (bipedyn_real_bytes() == 8 && walking < COUNT_TICKS / 2) fail("the allocation count did not walk most of the time");
+    if (walking < COUNT_TICKS / 2) fail("the allocation count did not walk most of the time");
     if (after.allocations != before.allocations || after.deallocations != before.deallocations)
         fail("ticks allocated");
     if (after.failures != 0) fail("an allocation failed");
@@ -507,7 +515,7 @@ int main(int argc, char **argv) {
         compare(rows, ref, "measurements = previous commands");
         compare(rows + block, ref + block, "measurements = hobby-servo models");
     }
-    count_allocations(ctrl, servos);
+    count_allocations(ctrl, servos, walk);
     bad_input(biped, walk, ctrl, servos);
     bipedyn_servos_free(servos);
     bipedyn_controller_free(ctrl);

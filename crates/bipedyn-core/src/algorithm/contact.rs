@@ -877,9 +877,12 @@ fn solve_upper(l: &DMatrix, b: &mut [Real]) {
 pub fn se3_log(m: &SE3) -> Vector6 {
     let w = super::ik::rotation_log(&m.rotation);
     let theta = w.norm();
-    let c = if theta < 1e-4 {
-        // 1/12 + θ²/720 + O(θ⁴).
-        1.0 / 12.0 + theta * theta / 720.0
+    // c = (1 − (θ/2) cot(θ/2)) / θ²: the closed form cancels for small θ (catastrophically in f32 below
+    // θ ≈ 0.1), so below the threshold the series 1/12 + θ²/720 + θ⁴/30240 + O(θ⁶) (truncation < 2e-8
+    // relative at θ = 0.5, < 1e-22 at 1e-4).
+    let c = if theta < crate::math::by_precision(1e-4, 0.5) {
+        let t2 = theta * theta;
+        1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0
     } else {
         let (s, co) = crate::math::sin_cos(theta);
         (1.0 - theta * s / (2.0 * (1.0 - co))) / (theta * theta)
@@ -900,13 +903,18 @@ mod tests {
         let w = Vector3::new(x[3], x[4], x[5]);
         let theta = w.norm();
         let wx = Matrix3::new(0.0, -w.z, w.y, w.z, 0.0, -w.x, -w.y, w.x, 0.0);
-        let (a, b) = if theta < 1e-8 {
-            (0.5, 1.0 / 6.0)
+        // (1 − cos θ)/θ² by the half angle; (θ − sin θ)/θ³ by its series where it cancels (f32 below 0.5).
+        let half = (0.5 * theta).sin();
+        let a = if theta < 1e-8 {
+            0.5
         } else {
-            (
-                (1.0 - theta.cos()) / (theta * theta),
-                (theta - theta.sin()) / (theta * theta * theta),
-            )
+            2.0 * half * half / (theta * theta)
+        };
+        let t2 = theta * theta;
+        let b = if theta < crate::math::by_precision(1e-8, 0.5) {
+            1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0
+        } else {
+            (theta - theta.sin()) / (t2 * theta)
         };
         let r = if theta < 1e-12 {
             Matrix3::identity()
@@ -927,7 +935,9 @@ mod tests {
             let x = Vector6::new(rho.x, rho.y, rho.z, w.x, w.y, w.z);
             let m = se3_exp(&x);
             let y = se3_log(&m);
-            assert!((y - x).amax() < 1e-9, "{x:?} → {y:?}");
+            // f32: the exponential's round-off (≈ 6e-8 per entry) is amplified near θ = π.
+            let tol = crate::math::by_precision(1e-9, 1e-4);
+            assert!((y - x).amax() < tol, "{x:?} → {y:?}");
         }
     }
 }

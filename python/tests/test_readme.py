@@ -93,14 +93,51 @@ def test_every_block_is_run_or_marked() -> None:
     """Every block is Python, shell or text; the skipped ones are only make/cargo-install commands."""
     assert BLOCKS, "no code blocks found in README.md"
     for b in BLOCKS:
-        assert b.lang in ("python", "sh", "text"), f"README.md:{b.line}: block language {b.lang!r}"
+        assert b.lang in ("python", "sh", "text", "c"), f"README.md:{b.line}: block language {b.lang!r}"
+        if b.lang == "c":
+            # Not run here (it needs the static library and a servo board): compiled against the C header by
+            # test_c_blocks_compile_against_the_header.
+            assert b.skip is not None, f"README.md:{b.line}: a C block is marked (compiled, not run)"
+            continue
         if b.skip is not None:
-            assert b.lang == "sh", f"README.md:{b.line}: only shell blocks may be skipped"
+            assert b.lang == "sh", f"README.md:{b.line}: only shell and C blocks may be skipped"
             commands = [c for c in _commands(b.code)]
             assert commands and all(c.startswith(("make ", "cargo install ")) for c in commands), (
                 f"README.md:{b.line}: a skipped block may only hold make/cargo install commands: {commands}")
     assert any(b.lang == "python" and b.skip is None for b in BLOCKS)
     assert any(b.lang == "sh" and b.skip is None for b in BLOCKS)
+
+
+# What a README C block may use besides the header: the board's own functions and the loop's arrays.
+C_PRELUDE = """#include <stddef.h>
+#include <stdint.h>
+#include "bipedyn.h"
+void read_servo_angles(double *q);
+double now_s(void);
+void log_fault(long long fault, long long index);
+void write_pulses(const double *pulses);
+void readme_block(void);
+void readme_block(void) {
+    double q[BIPEDYN_NQ] = {0};
+    double pulses[BIPEDYN_NQ];
+    uint32_t range_clamped, pulse_clamped;
+"""
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="gcc is not installed")
+def test_c_blocks_compile_against_the_header(tmp_path: Path) -> None:
+    """Each C block of the README, inside a function with the board's functions declared, compiles against
+    crates/bipedyn-embed/include/bipedyn.h with the flags of `make embed` (syntax and types only: `make embed`
+    links and runs crates/bipedyn-embed/c/walk.c)."""
+    c_blocks = [b for b in BLOCKS if b.lang == "c"]
+    assert c_blocks, "the README has its C example"
+    include = ROOT / "crates" / "bipedyn-embed" / "include"
+    for b in c_blocks:
+        src = tmp_path / f"readme_{b.line}.c"
+        src.write_text(C_PRELUDE + b.code + "}\n", encoding="utf-8")
+        r = subprocess.run(["gcc", "-fsyntax-only", "-Wall", "-Wextra", "-Werror", "-std=c11", "-I", str(include),
+                            str(src)], capture_output=True, text=True)
+        assert r.returncode == 0, f"README.md:{b.line}: the C block does not compile:\n{r.stderr}"
 
 
 def _commands(code: str) -> List[str]:

@@ -415,6 +415,7 @@ class Model:
         gear_ratio: npt.ArrayLike | None = None,
         flip: Sequence[bool] | None = None,
         tool: npt.ArrayLike | None = None,
+        strict: bool = True,
     ) -> Model:
         """A serial chain from a Denavit–Hartenberg table.
 
@@ -457,7 +458,17 @@ class Model:
         tool : array_like, shape (4, 4), optional
             Placement of the frame ``tool`` in the last D-H frame (Robotics Toolbox's ``robot.tool``; default
             identity).
+        strict : bool
+            True (default): a link inertia that is not physically consistent (principal moments breaking the
+            triangle inequality, a massless link with rotational inertia) raises `InvalidInertia`. False: such
+            links are kept as given (published tables have them: Robotics Toolbox's Puma560, Stanford, UR10, P8)
+            and listed in `Model.warnings`; non-finite, negative-mass, indefinite and out-of-bound values still
+            raise.
         """
+    @property
+    def warnings(self) -> list[str]:
+        """What the lenient build of this model (``from_dh(..., strict=False)``) kept that a strict build refuses,
+        one ``"link: reason"`` per link; empty for every other model."""
     @property
     def name(self) -> str:
         """Model name."""

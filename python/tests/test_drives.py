@@ -164,8 +164,9 @@ def test_armature_and_friction_against_pinocchio() -> None:
 
 # ---- Robotics Toolbox ------------------------------------------------------------------------------------
 
-# Published models bipedyn's strict checks refuse; they wait for the lenient from_dh mode (issue 20).
-_BAD_INERTIA = "a massless link with a rotational inertia, or principal moments breaking the triangle inequality"
+# Published models bipedyn's strict checks refuse: built with ``strict=False`` (the lenient mode), which keeps
+# their inertias as given and lists the links in ``Model.warnings``.
+LENIENT = {"Puma560", "Stanford", "UR10", "P8"}
 @pytest.fixture(scope="module")
 def rtb() -> Iterator[Any]:
     """Robotics Toolbox, or a skip. It imports ``matplotlib.pyplot``, after which `bipedyn.plot` draws on
@@ -180,11 +181,8 @@ def rtb() -> Iterator[Any]:
         del sys.modules["matplotlib.pyplot"]
 
 
+# Refused in both modes: the bounds protect the algorithms from overflow.
 REFUSED = {
-    "Puma560": _BAD_INERTIA,
-    "Stanford": _BAD_INERTIA,
-    "UR10": _BAD_INERTIA,
-    "P8": _BAD_INERTIA,
     "IRB140": "link 2's centre of mass at (198290, 9730, 92430) m (a units slip in RTB's data), beyond MAX_LENGTH",
 }
 
@@ -216,7 +214,8 @@ def _switch_drives_on(robot: object) -> tuple[np.ndarray, np.ndarray, np.ndarray
 
 
 def _ours(
-    robot: object, ja: np.ndarray, b: np.ndarray, tc: np.ndarray, g: np.ndarray, tool: npt.ArrayLike | None = None
+    robot: object, ja: np.ndarray, b: np.ndarray, tc: np.ndarray, g: np.ndarray, tool: npt.ArrayLike | None = None,
+    strict: bool = True,
 ) -> Model:
     links = robot.links  # type: ignore[attr-defined]
     table, types, masses, coms, inertias = [], [], [], [], []
@@ -235,7 +234,7 @@ def _ours(
         joint_types="".join(types), masses=masses, coms=np.array(coms), inertias=np.array(inertias),
         base=np.asarray(robot.base.A),  # type: ignore[attr-defined]
         armature=ja, damping=b, friction=tc, gear_ratio=g,
-        flip=[bool(link.isflip) for link in links], tool=tool,
+        flip=[bool(link.isflip) for link in links], tool=tool, strict=strict,
     )
 
 
@@ -269,12 +268,21 @@ def _check_against_rtb(robot: object, ours: Model, name: str) -> None:
                                   "Puma560", "Sawyer", "Stanford", "TwoLink", "UR10", "UR3", "UR5"])
 def test_drives_against_robotics_toolbox(rtb: Any, name: str) -> None:
     assert name in _rtb_robots(rtb)
-    if name in REFUSED:
-        pytest.skip(f"{name}: refused by bipedyn's strict checks until from_dh has a lenient mode: {REFUSED[name]}")
     robot = getattr(rtb.models.DH, name)()
     robot.gravity = [0.0, 0.0, -9.80665]
     ja, b, tc, g = _switch_drives_on(robot)
-    ours = _ours(robot, ja, b, tc, g)
+    if name in REFUSED:
+        with pytest.raises(bipedyn.BipedynError):
+            _ours(robot, ja, b, tc, g, strict=False)
+        pytest.skip(f"{name}: refused by bipedyn in both modes: {REFUSED[name]}")
+    if name in LENIENT:
+        with pytest.raises(bipedyn.InvalidInertia):
+            _ours(robot, ja, b, tc, g)
+        ours = _ours(robot, ja, b, tc, g, strict=False)
+        assert ours.warnings and all(":" in w for w in ours.warnings), ours.warnings
+    else:
+        ours = _ours(robot, ja, b, tc, g)
+        assert ours.warnings == []
     np.testing.assert_array_equal(ours.armature, ja)
     _check_against_rtb(robot, ours, name)
 
@@ -361,7 +369,7 @@ def test_flip_and_tool_against_robotics_toolbox(rtb: Any) -> None:
         robot.tool = RtbSE3.Rx(0.3) * RtbSE3.Trans(0.01, -0.02, 0.12)
         flipped += sum(bool(link.isflip) for link in robot.links)
         ja, b, tc, g = _switch_drives_on(robot)
-        ours = _ours(robot, ja, b, tc, g, tool=np.asarray(robot.tool.A))
+        ours = _ours(robot, ja, b, tc, g, tool=np.asarray(robot.tool.A), strict=name not in LENIENT)
         rng = np.random.default_rng(sum(map(ord, name)))
         for _ in range(5):
             q = rng.uniform(-1.0, 1.0, robot.n)

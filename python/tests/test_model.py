@@ -359,3 +359,22 @@ def test_parameter_checks_are_the_cores_and_name_the_field() -> None:
     with pytest.raises(bd.SerdeError) as e3:
         Biped11Params.from_json("{")
     assert str(e3.value).startswith("serialisation: ") and e3.value.reason == str(e3.value)[len("serialisation: "):]
+
+
+def test_from_dh_lenient_keeps_implausible_inertias_with_warnings() -> None:
+    """Issue 20: a published table with a massless link carrying rotational inertia (Robotics Toolbox's
+    Puma560, link 1: m = 0, I = diag(0, 0.35, 0)) is refused by default; ``strict=False`` keeps it as given,
+    names the link in ``Model.warnings``, and its dynamics use the tensor (M = Izz about the joint axis)."""
+    table = np.array([[0.0, 0.0, 0.0, 0.0]])
+    inertias = np.diag([0.0, 0.0, 0.35]).reshape(1, 3, 3)
+    with pytest.raises(bd.InvalidInertia):
+        bd.Model.from_dh(table, convention="standard", masses=[0.0], inertias=inertias)
+    m = bd.Model.from_dh(table, convention="standard", masses=[0.0], inertias=inertias, strict=False)
+    assert len(m.warnings) == 1 and m.warnings[0].startswith("joint1_link")
+    assert "massless" in m.warnings[0]
+    assert m.mass_matrix([0.2])[0, 0] == 0.35
+    # Still refused in lenient mode: values the algorithms cannot use.
+    with pytest.raises(bd.InvalidInertia):
+        bd.Model.from_dh(table, convention="standard", masses=[-1.0], strict=False)
+    sound = bd.Model.from_dh(table, convention="standard", masses=[1.0], strict=False)
+    assert sound.warnings == [] and bd.Model.biped11().warnings == []

@@ -29,6 +29,8 @@ pub struct PyModel {
     pub(crate) model: Arc<Model>,
     data: Mutex<Data>,
     pub(crate) params: Option<Biped11Params>,
+    /// What a lenient build kept that a strict one refuses (`Model.warnings`).
+    warnings: Vec<String>,
 }
 
 /// `"world"` or `"local"` → [`ReferenceFrame`] (core's names).
@@ -45,6 +47,7 @@ impl PyModel {
             model: Arc::new(model),
             data: Mutex::new(data),
             params,
+            warnings: Vec::new(),
         })
     }
 
@@ -229,10 +232,16 @@ impl PyModel {
     /// tool : array_like, shape (4, 4), optional
     ///     Placement of the frame ``tool`` in the last D-H frame (Robotics Toolbox's ``robot.tool``; default
     ///     identity).
+    /// strict : bool
+    ///     True (default): a link inertia that is not physically consistent (principal moments breaking the
+    ///     triangle inequality, a massless link with rotational inertia) raises `InvalidInertia`. False: such
+    ///     links are kept as given (published tables have them: Robotics Toolbox's Puma560, Stanford, UR10, P8)
+    ///     and listed in `Model.warnings`; non-finite, negative-mass, indefinite and out-of-bound values still
+    ///     raise.
     #[staticmethod]
     #[pyo3(signature = (table, *, convention, **options))]
     #[pyo3(
-        text_signature = "(table, *, convention, joint_types=None, names=None, lower=None, upper=None, masses=None, coms=None, inertias=None, name='dh', base=None, armature=None, damping=None, friction=None, gear_ratio=None, flip=None, tool=None)"
+        text_signature = "(table, *, convention, joint_types=None, names=None, lower=None, upper=None, masses=None, coms=None, inertias=None, name='dh', base=None, armature=None, damping=None, friction=None, gear_ratio=None, flip=None, tool=None, strict=True)"
     )]
     fn from_dh(
         table: &Bound<'_, PyAny>,
@@ -257,6 +266,7 @@ impl PyModel {
             let gear_ratio: Option<Bound<'_, PyAny>> = kw.get("gear_ratio", None)?;
             let flip: Option<Vec<bool>> = kw.get("flip", None)?;
             let tool: Option<Bound<'_, PyAny>> = kw.get("tool", None)?;
+            let strict: bool = kw.get("strict", true)?;
             kw.finish()?;
             let (joint_types, lower, upper, masses) = (
                 joint_types.as_ref(),
@@ -357,11 +367,26 @@ impl PyModel {
                         .with_flip(flip[k]),
                 );
             }
-            let model =
-                bipedyn_core::model::dh::chain_model_with_tool(&name, conv, base, &rows, tool)
+            if strict {
+                let model =
+                    bipedyn_core::model::dh::chain_model_with_tool(&name, conv, base, &rows, tool)
+                        .py()?;
+                return Self::new(model, None);
+            }
+            let (model, warnings) =
+                bipedyn_core::model::dh::chain_model_lenient(&name, conv, base, &rows, tool)
                     .py()?;
-            Self::new(model, None)
+            let mut m = Self::new(model, None)?;
+            m.warnings = warnings;
+            Ok(m)
         })
+    }
+
+    /// What the lenient build of this model (``from_dh(..., strict=False)``) kept that a strict build refuses,
+    /// one ``"link: reason"`` per link; empty for every other model.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.warnings.clone()
     }
 
     /// Model name.

@@ -309,6 +309,30 @@ pub fn chain_model_with_tool(
     rows: &[DhRow],
     tool: SE3,
 ) -> Result<Model> {
+    chain_builder(name, convention, base, rows, tool)?.build()
+}
+
+/// [`chain_model_with_tool`] in lenient mode ([`ModelBuilder::build_lenient`]): links whose inertia is not
+/// physically consistent (as published for Robotics Toolbox's Puma560, Stanford, UR10 and P8) are kept as given
+/// and listed in the warnings instead of refused.
+pub fn chain_model_lenient(
+    name: &str,
+    convention: DhConvention,
+    base: SE3,
+    rows: &[DhRow],
+    tool: SE3,
+) -> Result<(Model, Vec<String>)> {
+    chain_builder(name, convention, base, rows, tool)?.build_lenient()
+}
+
+/// The builder of [`chain_model_with_tool`] and [`chain_model_lenient`].
+fn chain_builder(
+    name: &str,
+    convention: DhConvention,
+    base: SE3,
+    rows: &[DhRow],
+    tool: SE3,
+) -> Result<ModelBuilder> {
     let mut b = ModelBuilder::new(name, "base", Inertia::zero());
     let chain = b.add_dh_chain(convention, 0, base, rows)?;
     let (joint, at) = match (chain.joints.last(), chain.link_frames.last()) {
@@ -316,5 +340,5 @@ pub fn chain_model_with_tool(
         _ => (0, base),
     };
     b.add_frame("tool", joint, at * tool, FrameKind::Operational);
-    b.build()
+    Ok(b)
 }

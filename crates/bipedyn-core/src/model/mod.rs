@@ -86,6 +86,20 @@ fn check_inertia_bounds(body: &str, i: &Inertia) -> Result<()> {
     Ok(())
 }
 
+/// A body's inertia: [`Inertia::validate`] (strict, `warnings` = `None`) or [`Inertia::validate_lenient`] with
+/// its warning pushed as `"body: reason"`, then the bounds (in both modes).
+fn check_inertia(body: &str, i: &Inertia, warnings: &mut Option<&mut Vec<String>>) -> Result<()> {
+    match warnings {
+        None => i.validate(body)?,
+        Some(w) => {
+            if let Some(reason) = i.validate_lenient(body)? {
+                w.push(format!("{body}: {reason}"));
+            }
+        }
+    }
+    check_inertia_bounds(body, i)
+}
+
 /// [`MAX_LENGTH`] on each coordinate of a placement's translation.
 fn check_placement_bounds(what: &str, m: &SE3) -> Result<()> {
     for (k, &c) in m.translation.iter().enumerate() {
@@ -746,10 +760,25 @@ impl ModelBuilder {
     /// free-flyer ([`JointDrive::validate`]), gravity beyond [`MAX_GRAVITY`]; [`Error::Allocation`] if
     /// the njoints² joint-ancestor table of the dynamics cannot be had.
     pub fn build(&self) -> Result<Model> {
-        self.check_root()?;
+        self.build_checked(&mut None)
+    }
+
+    /// [`ModelBuilder::build`] in lenient mode: a link whose inertia is not physically consistent (principal
+    /// moments breaking the triangle inequality, a massless link with rotational inertia; see
+    /// [`Inertia::validate_lenient`]) is kept as given and reported in the returned warnings (`"link: reason"`,
+    /// in link order) instead of refused. Everything else is checked as by `build`.
+    pub fn build_lenient(&self) -> Result<(Model, Vec<String>)> {
+        let mut warnings = Vec::new();
+        let model = self.build_checked(&mut Some(&mut warnings))?;
+        Ok((model, warnings))
+    }
+
+    /// `build` (`warnings` = `None`: strict) or `build_lenient`.
+    fn build_checked(&self, warnings: &mut Option<&mut Vec<String>>) -> Result<Model> {
+        self.check_root(warnings)?;
         let mut tree = JointTree::root(self);
         for (k, s) in self.joints.iter().enumerate() {
-            let kind = tree.check_spec(k + 1, s)?;
+            let kind = tree.check_spec(k + 1, s, warnings)?;
             tree.push(s, kind);
         }
         let topology = Topology::of(&tree.joints);
@@ -759,11 +788,10 @@ impl ModelBuilder {
     }
 
     /// The checks of the model as a whole: names, the root link's inertia, gravity.
-    fn check_root(&self) -> Result<()> {
+    fn check_root(&self, warnings: &mut Option<&mut Vec<String>>) -> Result<()> {
         check_name("root link", &self.root_link)?;
         check_name("model", &self.name)?;
-        self.root_inertia.validate(&self.root_link)?;
-        check_inertia_bounds(&self.root_link, &self.root_inertia)?;
+        check_inertia(&self.root_link, &self.root_inertia, warnings)?;
         check_gravity(&self.gravity)
     }
 
@@ -889,7 +917,12 @@ impl JointTree {
 
     /// Checks the spec of joint `index` against the joints before it: names, parent, placement, offset, kind
     /// and axis, limits, inertia. Returns its kind with the axis normalised.
-    fn check_spec(&self, index: usize, s: &JointSpec) -> Result<JointKind> {
+    fn check_spec(
+        &self,
+        index: usize,
+        s: &JointSpec,
+        warnings: &mut Option<&mut Vec<String>>,
+    ) -> Result<JointKind> {
         self.check_names(index, s)?;
         if s.parent >= index {
             return Err(invalid_model(format!(
@@ -901,8 +934,7 @@ impl JointTree {
         let kind = checked_kind(s)?;
         check_limits(s)?;
         check_drive(s)?;
-        s.inertia.validate(&s.link)?;
-        check_inertia_bounds(&s.link, &s.inertia)?;
+        check_inertia(&s.link, &s.inertia, warnings)?;
         Ok(kind)
     }
 

@@ -1,5 +1,6 @@
 use alloc::format;
 use alloc::string::String;
+use alloc::vec::Vec;
 
 use crate::error::{Error, Result};
 use crate::math::{skew, Matrix3, Matrix6, Real, Vector3};
@@ -54,6 +55,28 @@ impl Inertia {
     /// no rotational inertia. Point masses (zero rotational inertia) are accepted. `body` names the body in the
     /// error.
     pub fn validate(&self, body: &str) -> Result<()> {
+        match self.check(body, false)? {
+            None => Ok(()),
+            // (`check` returns a warning only when lenient.)
+            Some(reason) => Err(Error::InvalidInertia {
+                body: String::from(body),
+                reason,
+            }),
+        }
+    }
+
+    /// [`Inertia::validate`] in lenient mode: what the algorithms cannot compute with (non-finite values, a
+    /// negative mass, an asymmetric or indefinite tensor) is still an error, but the physical-consistency
+    /// checks (the triangle inequality of the principal moments; a massless body with rotational inertia) give
+    /// a warning instead — published robot data has such links (Robotics Toolbox's Puma560, Stanford, UR10, P8),
+    /// and the dynamics stay well defined with them (the spatial inertia is still positive semi-definite).
+    pub fn validate_lenient(&self, body: &str) -> Result<Option<String>> {
+        self.check(body, true)
+    }
+
+    /// The checks of [`Inertia::validate`]; with `lenient`, the physical-consistency failures are returned as
+    /// `Ok(Some(reason))`.
+    fn check(&self, body: &str, lenient: bool) -> Result<Option<String>> {
         let bad = |reason: String| Error::InvalidInertia {
             body: String::from(body),
             reason,
@@ -85,21 +108,28 @@ impl Inertia {
                 )));
             }
         }
+        // Physical consistency: strict mode reports the first failure, lenient mode all of them.
+        let mut implausible: Vec<String> = Vec::new();
         for k in 0..3 {
             let others = ev[(k + 1) % 3] + ev[(k + 2) % 3];
             if ev[k] > others + tol {
-                return Err(bad(format!(
+                implausible.push(format!(
                     "principal moments {:e}, {:e}, {:e} violate the triangle inequality",
                     ev[0], ev[1], ev[2]
-                )));
+                ));
+                break;
             }
         }
         if self.mass == 0.0 && scale > 1e-300 && self.inertia.abs().max() > 0.0 {
-            return Err(bad(String::from(
+            implausible.push(String::from(
                 "a massless body cannot have rotational inertia",
-            )));
+            ));
         }
-        Ok(())
+        match (implausible.is_empty(), lenient) {
+            (true, _) => Ok(None),
+            (false, true) => Ok(Some(implausible.join("; "))),
+            (false, false) => Err(bad(implausible.swap_remove(0))),
+        }
     }
     /// Rotational inertia about the body-frame origin: `I_c + m (|c|² 1 − c cᵀ)`.
     pub fn inertia_about_origin(&self) -> Matrix3 {

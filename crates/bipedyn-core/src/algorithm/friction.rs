@@ -31,7 +31,7 @@ use crate::math::{DVector, Real};
 use crate::model::Model;
 
 use super::aba::aba_unchecked;
-use super::rnea::rnea_unchecked;
+use super::rnea::rnea;
 
 /// The Coulomb friction law `σ(q̇)` of [`friction_torques`]; see the module docs for which algorithm uses
 /// which and why.
@@ -107,11 +107,8 @@ pub fn rnea_with_friction<'a>(
     v: &[Real],
     a: &[Real],
 ) -> Result<&'a DVector> {
-    data.check_model(model)?;
-    model.check_q(q)?;
-    model.check_v("v", v)?;
-    model.check_v("a", a)?;
-    rnea_unchecked(model, data, q, v, Some(a));
+    // The rigid-body + armature torques with rnea's own checks, then the friction on top.
+    rnea(model, data, q, v, a)?;
     friction_unchecked(model, &mut data.friction_torque, v, CoulombModel::SetValued);
     data.tau += &data.friction_torque;
     crate::check::check_result("tau", data.tau.as_slice())?;

@@ -352,6 +352,18 @@ impl TaskPlan {
     }
 }
 
+/// The swing foot at phase `s` ∈ [0, 1] of its swing from `from` to `to`: the floor position along the
+/// minimum-jerk profile ([`min_jerk`]) and the height `step_height · lift(s)` ([`lift`]). One rule for the batch
+/// planner and the streaming planner (`gait::stream`), which must agree bit for bit.
+pub(crate) fn swing_foot(from: &Point2, to: &Point2, s: Real, step_height: Real) -> (Point2, Real) {
+    let b = min_jerk(s);
+    let p = [
+        from[0] + (to[0] - from[0]) * b,
+        from[1] + (to[1] - from[1]) * b,
+    ];
+    (p, step_height * lift(s))
+}
+
 /// Smooth 0 → 1 blend with zero velocity and acceleration at both ends (minimum jerk): `10s³ − 15s⁴ + 6s⁵`.
 #[inline]
 pub fn min_jerk(s: Real) -> Real {
@@ -560,12 +572,7 @@ impl Timeline<'_> {
                 Support::Left => left,
                 _ => right,
             };
-            let b = min_jerk(s);
-            let p = [
-                from[0] + (swing.position[0] - from[0]) * b,
-                from[1] + (swing.position[1] - from[1]) * b,
-            ];
-            let z = self.params.step_height * lift(s);
+            let (p, z) = swing_foot(&from, &swing.position, s, self.params.step_height);
             match swing.foot {
                 Support::Left => {
                     left = p;

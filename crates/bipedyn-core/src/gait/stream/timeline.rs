@@ -3,7 +3,7 @@
 //! from a queue as each swing begins instead of from a list made up front.
 
 use super::StreamError;
-use crate::gait::plan::{lift, min_jerk, Support, WalkParams};
+use crate::gait::plan::{min_jerk, Support, WalkParams};
 use crate::gait::support::Point2;
 use crate::math::{sqrt, Real};
 use crate::model::biped11::Biped11Params;
@@ -424,12 +424,7 @@ impl Timeline {
                 Support::Left => left,
                 _ => right,
             };
-            let b = min_jerk(s);
-            let p = [
-                from[0] + (swing.position[0] - from[0]) * b,
-                from[1] + (swing.position[1] - from[1]) * b,
-            ];
-            let z = self.step_height * lift(s);
+            let (p, z) = crate::gait::plan::swing_foot(&from, &swing.position, s, self.step_height);
             match swing.foot {
                 Support::Left => {
                     left = p;

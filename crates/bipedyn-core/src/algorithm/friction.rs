@@ -21,7 +21,7 @@
 //!   `ε`), and a stiffness of about `T_c / (ε · Jₖ)` (`Jₖ` the joint's inertia) that bounds the explicit step.
 //!   ε is the caller's (rad/s or m/s); 1e-3 to 1e-2 of the joint's working speed is usual.
 //!
-//! The plain algorithms ([`rnea`](crate::rnea), [`aba`](crate::aba), [`nonlinear_effects`](crate::nonlinear_effects),
+//! The plain algorithms ([`rnea`], [`aba`](crate::aba), [`nonlinear_effects`](crate::nonlinear_effects),
 //! [`crba`](crate::crba)) carry the armature but no friction, as Pinocchio's do (checked against Pinocchio
 //! 4.1: its `rnea`, `crba` and `aba` use `model.armature` and ignore `model.damping` and `model.friction`).
 
@@ -96,7 +96,7 @@ fn friction_unchecked(model: &Model, out: &mut DVector, v: &[Real], coulomb: Cou
     }
 }
 
-/// Inverse dynamics with friction: `τ = D(q) q̈ + C(q, q̇) q̇ + g(q) + B q̇ + T_c sign(q̇)` — [`rnea`](crate::rnea)
+/// Inverse dynamics with friction: `τ = D(q) q̈ + C(q, q̇) q̇ + g(q) + B q̇ + T_c sign(q̇)` — [`rnea`]
 /// (armature included) plus [`friction_torques`] with the set-valued Coulomb law ([`CoulombModel::SetValued`],
 /// `sign(0) = 0`), what Robotics Toolbox's `rne` computes. Result in `data.tau` (the friction part alone in
 /// `data.friction_torque`).
